@@ -1,0 +1,8 @@
+"""keepout: multiagent learning among limited robots, after Bowling (2003).
+
+Layers, each a subpackage, pointing one way: ``sim`` (MuJoCo world, camera, latency) ←
+``control`` (tracker, motion control, ERRT, agent loop) ← task code; ``learning`` stands
+alone and knows nothing of MuJoCo.
+"""
+
+__version__ = "0.1.0"

@@ -1,0 +1,5 @@
+import sys
+
+from keepout.cli import main
+
+sys.exit(main())

@@ -1,0 +1,69 @@
+"""The overhead camera: samples true poses once a frame, adds Gaussian noise, sometimes
+loses a frame. Randomness comes only from the Generator it is handed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True, eq=False)
+class Observation:
+    """One camera frame as the vision system reports it.
+
+    Attributes:
+        time: when the frame was captured (simulated s), not when it arrived.
+        names: robot names, in the order of ``poses``' rows.
+        poses: (n, 3) noisy ``[x, y, theta]`` (m, m, rad), theta wrapped to (-pi, pi].
+        ball: (2,) noisy ball position (m), or None when the world has no ball.
+    """
+
+    time: float
+    names: tuple[str, ...]
+    poses: np.ndarray
+    ball: np.ndarray | None
+
+    def pose(self, name: str) -> np.ndarray:
+        try:
+            return self.poses[self.names.index(name)]
+        except ValueError:
+            raise ValueError(f"no robot named {name!r} in this observation") from None
+
+
+def wrap_angle(theta: np.ndarray | float) -> np.ndarray | float:
+    """Wrap angles to (-pi, pi]."""
+    return np.pi - np.mod(np.pi - theta, 2 * np.pi)
+
+
+class Camera:
+    """Noise and frame loss of the overhead vision system."""
+
+    def __init__(
+        self,
+        names: tuple[str, ...],
+        position_noise: float,
+        angle_noise: float,
+        drop_probability: float,
+        rng: np.random.Generator,
+    ) -> None:
+        self.names = names
+        self._sigma = np.array([position_noise, position_noise, angle_noise])
+        self._ball_sigma = position_noise
+        self.drop_probability = drop_probability
+        self._rng = rng
+
+    def capture(
+        self, time: float, true_poses: np.ndarray, true_ball: np.ndarray | None
+    ) -> Observation | None:
+        """Observe the true state; None when this frame is lost."""
+        rng = self._rng
+        if self.drop_probability > 0.0 and rng.random() < self.drop_probability:
+            return None
+        poses = true_poses + rng.normal(size=true_poses.shape) * self._sigma
+        poses[:, 2] = wrap_angle(poses[:, 2])
+        ball = None
+        if true_ball is not None:
+            ball = true_ball + rng.normal(size=2) * self._ball_sigma
+        return Observation(time=time, names=self.names, poses=poses, ball=ball)

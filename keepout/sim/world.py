@@ -1,0 +1,292 @@
+"""The world: a MuJoCo model composed from the assets, stepped one camera frame at a time.
+
+Per frame: wheel commands enter the command delay line; the physics advances
+``steps_per_frame`` steps, switching the motors' set-points at the exact step each
+delayed command falls due; the camera captures the new true state; the observation delay
+line releases what has arrived. Everything random draws from the one Generator made from
+the world's seed.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+import mujoco
+import numpy as np
+from dm_control import mjcf
+
+from keepout.assets import BALL_XML, FIELD_XML, robot_xml
+from keepout.sim.camera import Camera, Observation, wrap_angle
+from keepout.sim.config import FieldGeometry, WorldConfig
+from keepout.sim.latency import DelayLine
+from keepout.sim.robots import RobotKind, robot_kind
+
+MAX_ROBOTS = 10  # 5 v 5
+BALL_RADIUS = 0.0215  # m
+Pose = Sequence[float]  # [x, y, theta] in m, m, rad
+
+
+def build_model(robots: Sequence[tuple[str, str]], ball: bool) -> mjcf.RootElement:
+    """Compose the field, the robots (each name-scoped as ``name/...``) and the ball."""
+    arena = mjcf.from_path(str(FIELD_XML))
+    for name, kind in robots:
+        robot = mjcf.from_path(str(robot_xml(kind)))
+        robot.model = name
+        arena.attach(robot)
+    if ball:
+        ball_model = mjcf.from_path(str(BALL_XML))
+        ball_model.model = "ball"
+        arena.attach(ball_model).add("freejoint", name="ball_free")
+    return arena
+
+
+def default_poses(names: Sequence[str]) -> dict[str, tuple[float, float, float]]:
+    """Robots evenly spaced on a 0.8 m circle round the centre, each facing it."""
+    poses = {}
+    for i, name in enumerate(names):
+        angle = 2 * np.pi * i / len(names)
+        poses[name] = (0.8 * np.cos(angle), 0.8 * np.sin(angle), float(wrap_angle(angle + np.pi)))
+    return poses
+
+
+class World:
+    """Field, robots and (optionally) ball, seen through a noisy, latent camera.
+
+    Args:
+        robots: ``(name, kind)`` pairs, 1 to 10 of them; kind is ``"omni"`` or ``"diff"``.
+        config: stepping, sensing and latency settings.
+        ball: whether the golf ball is on the field.
+        seed: seeds the one Generator behind camera noise and frame drops.
+        poses: initial ``[x, y, theta]`` per robot (default: a circle round the centre).
+        ball_position: initial ball ``[x, y]`` (default: the centre spot).
+    """
+
+    def __init__(
+        self,
+        robots: Sequence[tuple[str, str]],
+        config: WorldConfig | None = None,
+        *,
+        ball: bool = True,
+        seed: int | None = 0,
+        poses: Mapping[str, Pose] | None = None,
+        ball_position: Sequence[float] | None = None,
+    ) -> None:
+        self.config = config if config is not None else WorldConfig()
+        self.field = FieldGeometry()
+        robots = [tuple(r) for r in robots]
+        if not 1 <= len(robots) <= MAX_ROBOTS:
+            raise ValueError(f"a world holds 1 to {MAX_ROBOTS} robots, got {len(robots)}")
+        names = [name for name, _ in robots]
+        for name in names:
+            if not isinstance(name, str) or not name or "/" in name or name in ("ball", "wall"):
+                raise ValueError(f"invalid robot name {name!r} (non-empty, no '/', not ball/wall)")
+        duplicates = sorted({n for n in names if names.count(n) > 1})
+        if duplicates:
+            raise ValueError(f"duplicate robot names: {', '.join(duplicates)}")
+        self.robot_names: tuple[str, ...] = tuple(names)
+        self._row = {name: row for row, name in enumerate(names)}
+        self._kinds: dict[str, RobotKind] = {name: robot_kind(kind) for name, kind in robots}
+        self.has_ball = ball
+
+        self.mjcf_model = build_model(robots, ball)
+        self.physics = mjcf.Physics.from_mjcf_model(self.mjcf_model)
+        self.model: mujoco.MjModel = self.physics.model.ptr
+        self.data: mujoco.MjData = self.physics.data.ptr
+        self.model.opt.timestep = self.config.physics_dt
+        self._resolve_ids()
+
+        self._rng = np.random.default_rng(seed)
+        self._camera = Camera(
+            self.robot_names,
+            self.config.position_noise,
+            self.config.angle_noise,
+            self.config.drop_probability,
+            self._rng,
+        )
+        self._commands: DelayLine[tuple[str, np.ndarray]] = DelayLine(
+            self.config.steps(self.config.command_latency)
+        )
+        self._observations: DelayLine[Observation] = DelayLine(
+            self.config.steps(self.config.observation_latency)
+        )
+        self.step_count = 0
+        self.reset(poses, ball_position)
+
+    # -- set-up ---------------------------------------------------------------------------
+    def _resolve_ids(self) -> None:
+        """Look every named element up once; the per-frame code uses only index arrays."""
+        model = self.model
+        joints = [[model.joint(f"{n}/{j}") for j in ("x", "y", "yaw")] for n in self.robot_names]
+        self._qpos_idx = np.array([[j.qposadr[0] for j in row] for row in joints])
+        self._qvel_idx = np.array([[j.dofadr[0] for j in row] for row in joints])
+        self._wheel_ids = {
+            name: np.array(
+                [model.actuator(f"{name}/wheel{i}").id for i in range(self._kinds[name].n_wheels)]
+            )
+            for name in self.robot_names
+        }
+        if self.has_ball:
+            joint = model.joint("ball/ball_free/")  # free joint on the attachment frame
+            self._ball_qpos = int(joint.qposadr[0])
+            self._ball_qvel = int(joint.dofadr[0])
+        entity = []
+        for geom_id in range(model.ngeom):
+            name = model.geom(geom_id).name
+            if name.startswith("wall_"):
+                entity.append("wall")
+            elif "/" in name:
+                entity.append(name.split("/")[0])
+            else:
+                entity.append(name or "field")
+        self._geom_entity = np.array(entity, dtype=object)
+
+    def _check_poses(self, poses: Mapping[str, Pose]) -> dict[str, np.ndarray]:
+        unknown = sorted(set(poses) - set(self.robot_names))
+        if unknown:
+            raise ValueError(f"poses given for unknown robots: {', '.join(unknown)}")
+        full = {**default_poses(self.robot_names), **poses}
+        full = {name: np.asarray(pose, dtype=float) for name, pose in full.items()}
+        for name, pose in full.items():
+            if pose.shape != (3,) or not np.all(np.isfinite(pose)):
+                raise ValueError(f"pose of {name!r} must be three finite numbers [x, y, theta]")
+            if not self.field.contains(pose, margin=self._kinds[name].radius):
+                raise ValueError(
+                    f"robot {name!r} at ({pose[0]:.3f}, {pose[1]:.3f}) m is outside the field "
+                    f"(|x| <= {self.field.half_length - self._kinds[name].radius:.3f}, "
+                    f"|y| <= {self.field.half_width - self._kinds[name].radius:.3f})"
+                )
+        names = list(full)
+        for i, a in enumerate(names):
+            for b in names[i + 1 :]:
+                gap = np.hypot(*(full[a][:2] - full[b][:2]))
+                if gap < self._kinds[a].radius + self._kinds[b].radius:
+                    raise ValueError(f"robots {a!r} and {b!r} overlap ({gap:.3f} m apart)")
+        return full
+
+    def reset(
+        self,
+        poses: Mapping[str, Pose] | None = None,
+        ball_position: Sequence[float] | None = None,
+    ) -> list[Observation]:
+        """Place robots (and ball) at rest, zero every command, empty both delay lines.
+
+        Returns the observations available at once: none, since the first frame has not
+        been captured yet. The random stream is not reseeded.
+        """
+        full = self._check_poses(poses or {})
+        mujoco.mj_resetData(self.model, self.data)
+        for row, name in enumerate(self.robot_names):
+            self.data.qpos[self._qpos_idx[row]] = full[name]
+        if self.has_ball:
+            xy = np.zeros(2) if ball_position is None else np.asarray(ball_position, dtype=float)
+            if xy.shape != (2,) or not self.field.contains(xy, margin=BALL_RADIUS):
+                raise ValueError(f"ball position {ball_position!r} is not inside the field")
+            self.data.qpos[self._ball_qpos : self._ball_qpos + 7] = [*xy, BALL_RADIUS, 1, 0, 0, 0]
+        mujoco.mj_forward(self.model, self.data)
+        self._commands.clear()
+        self._observations.clear()
+        self.step_count = 0
+        return []
+
+    # -- stepping -------------------------------------------------------------------------
+    @property
+    def time(self) -> float:
+        """Simulated seconds since the last reset."""
+        return self.step_count * self.config.physics_dt
+
+    @property
+    def frame_dt(self) -> float:
+        return self.config.frame_dt
+
+    def kind(self, name: str) -> RobotKind:
+        return self._kinds[self._check_name(name)]
+
+    def _check_name(self, name: str) -> str:
+        if name not in self._row:
+            raise ValueError(f"no robot named {name!r}; robots: {', '.join(self.robot_names)}")
+        return name
+
+    def send(self, commands: Mapping[str, np.ndarray]) -> None:
+        """Queue wheel speeds (rad/s) per robot; each takes effect ``command_latency`` later."""
+        for name, wheels in commands.items():
+            kind = self.kind(name)
+            wheels = np.asarray(wheels, dtype=float)
+            if wheels.shape != (kind.n_wheels,) or not np.all(np.isfinite(wheels)):
+                raise ValueError(
+                    f"command for {name!r} ({kind.name}) must be {kind.n_wheels} finite wheel "
+                    f"speeds in rad/s, got {wheels!r}"
+                )
+            self._commands.push(self.step_count, (name, wheels))
+
+    def _apply_due_commands(self) -> None:
+        ctrl = self.data.ctrl
+        for name, wheels in self._commands.pop_due(self.step_count):
+            ctrl[self._wheel_ids[name]] = wheels
+
+    def advance(self, n_steps: int) -> None:
+        """Run the physics ``n_steps`` steps, switching commands at the steps they fall due."""
+        end = self.step_count + n_steps
+        model, data, commands = self.model, self.data, self._commands
+        while self.step_count < end:
+            self._apply_due_commands()
+            due = commands.next_due()
+            chunk = end - self.step_count if due is None else min(due, end) - self.step_count
+            mujoco.mj_step(model, data, nstep=chunk)
+            self.step_count += chunk
+        self._apply_due_commands()
+
+    def step_frame(self, commands: Mapping[str, np.ndarray] | None = None) -> list[Observation]:
+        """Send ``commands``, advance one camera frame, capture it, and return the
+        observations whose observation latency has now elapsed (oldest first)."""
+        if commands:
+            self.send(commands)
+        self.advance(self.config.steps_per_frame)
+        frame = self._camera.capture(self.time, self.true_poses(), self.true_ball())
+        if frame is not None:
+            self._observations.push(self.step_count, frame)
+        return list(self._observations.pop_due(self.step_count))
+
+    # -- ground truth ---------------------------------------------------------------------
+    def true_poses(self) -> np.ndarray:
+        """(n, 3) true ``[x, y, theta]`` of every robot, in ``robot_names`` order."""
+        poses = self.data.qpos[self._qpos_idx]
+        poses[:, 2] = wrap_angle(poses[:, 2])
+        return poses
+
+    def true_pose(self, name: str) -> np.ndarray:
+        return self.true_poses()[self._row[self._check_name(name)]]
+
+    def true_velocities(self) -> np.ndarray:
+        """(n, 3) true field-frame ``[vx, vy, omega]`` of every robot."""
+        return self.data.qvel[self._qvel_idx]
+
+    def true_velocity(self, name: str) -> np.ndarray:
+        return self.true_velocities()[self._row[self._check_name(name)]]
+
+    def true_ball(self) -> np.ndarray | None:
+        if not self.has_ball:
+            return None
+        return self.data.qpos[self._ball_qpos : self._ball_qpos + 2].copy()
+
+    def true_ball_velocity(self) -> np.ndarray | None:
+        if not self.has_ball:
+            return None
+        return self.data.qvel[self._ball_qvel : self._ball_qvel + 2].copy()
+
+    def wheel_commands(self, name: str) -> np.ndarray:
+        """The wheel speeds (rad/s) the motors of ``name`` are executing right now."""
+        return self.data.ctrl[self._wheel_ids[self._check_name(name)]].copy()
+
+    def contacts(self) -> set[frozenset[str]]:
+        """Pairs of entities touching now: robot names, ``"ball"``, ``"wall"`` (floor excluded)."""
+        ncon = self.data.ncon
+        if ncon == 0:
+            return set()
+        contact = self.data.contact
+        first = self._geom_entity[contact.geom1[:ncon]]
+        second = self._geom_entity[contact.geom2[:ncon]]
+        return {
+            frozenset((a, b))
+            for a, b in zip(first, second, strict=True)
+            if a != b and "floor" not in (a, b)
+        }
