@@ -1,0 +1,80 @@
+"""Checkpoints without pickle: one ``.npz`` holding named arrays and a JSON header.
+
+The header records a format name (which learner), a format version and whatever the
+learner needs to rebuild itself (configuration, counters). Files are written to a temporary
+file in the destination folder and moved into place with ``os.replace``, so a crash never
+leaves a half-written checkpoint under the real name. Anything unreadable, of another
+format or of another version raises ``ValueError`` with the path in the message.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+import zipfile
+from pathlib import Path
+
+import numpy as np
+
+FORMAT_VERSION = 1
+_HEADER_KEY = "__header__"
+
+
+def save_checkpoint(path: str | os.PathLike, fmt: str, header: dict,
+                    arrays: dict[str, np.ndarray]) -> Path:
+    """Atomically write ``arrays`` and ``header`` (JSON-serialisable) to ``path``."""
+    path = Path(path)
+    if _HEADER_KEY in arrays:
+        raise ValueError(f"array name {_HEADER_KEY!r} is reserved")
+    full = {"format": fmt, "version": FORMAT_VERSION, **header}
+    text = json.dumps(full, sort_keys=True)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as handle:
+            np.savez_compressed(handle, **{_HEADER_KEY: np.array(text)}, **arrays)
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    return path
+
+
+def load_checkpoint(path: str | os.PathLike, fmt: str) -> tuple[dict, dict[str, np.ndarray]]:
+    """Read a checkpoint of format ``fmt``; returns ``(header, arrays)``."""
+    path = Path(path)
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            names = list(data.files)
+            header_text = str(data[_HEADER_KEY]) if _HEADER_KEY in names else None
+            arrays = {name: data[name] for name in names if name != _HEADER_KEY}
+        header = json.loads(header_text) if header_text is not None else None
+    except (zipfile.BadZipFile, OSError, EOFError, KeyError, ValueError) as error:
+        # np.load raises ValueError for a non-npz file (it refuses to unpickle it).
+        raise ValueError(f"{path}: unreadable checkpoint ({error})") from error
+    if header is None:
+        raise ValueError(f"{path}: not a keepout checkpoint (no header)")
+    if not isinstance(header, dict) or header.get("format") != fmt:
+        found = header.get("format") if isinstance(header, dict) else None
+        raise ValueError(f"{path}: checkpoint format is {found!r}, expected {fmt!r}")
+    if header.get("version") != FORMAT_VERSION:
+        raise ValueError(f"{path}: checkpoint version {header.get('version')!r}, "
+                         f"this code reads version {FORMAT_VERSION}")
+    return header, arrays
+
+
+def require_arrays(path: str | os.PathLike, arrays: dict[str, np.ndarray],
+                   shapes: dict[str, tuple[int, ...]]) -> None:
+    """Raise ``ValueError`` unless every named array is present with the given shape."""
+    for name, shape in shapes.items():
+        if name not in arrays:
+            raise ValueError(f"{path}: checkpoint lacks array {name!r}")
+        if arrays[name].shape != shape:
+            raise ValueError(f"{path}: array {name!r} has shape {arrays[name].shape}, "
+                             f"expected {shape}")
+        if not np.all(np.isfinite(arrays[name])):
+            raise ValueError(f"{path}: array {name!r} holds non-finite values")

@@ -1,0 +1,133 @@
+"""Hashed tile coding (§6.2.4): continuous or integer inputs to a few active table indices.
+
+Each group of input dimensions is covered by ``tilings`` offset grids; a point lies in one
+tile of each grid, and each tile is hashed into a table of fixed size. Tilings are offset
+by the asymmetric displacement (1, 3, 5, ...) of Miller and Glanz, so the offsets are not
+all along the diagonal. The hash is a multiply-add over the integer tile coordinates with
+constants drawn from splitmix64 of a seed, followed by the splitmix64 finalizer: pure
+integer arithmetic, so the same point gives the same tiles in every process, whatever
+Python's per-process hash seed.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+_MASK64 = (1 << 64) - 1
+_M1 = np.uint64(0xBF58476D1CE4E5B9)
+_M2 = np.uint64(0x94D049BB133111EB)
+
+
+def _splitmix64_stream(seed: int, count: int) -> list[int]:
+    """``count`` 64-bit values of the splitmix64 generator, in pure Python (version-proof)."""
+    out = []
+    state = seed & _MASK64
+    for _ in range(count):
+        state = (state + 0x9E3779B97F4A7C15) & _MASK64
+        z = state
+        z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & _MASK64
+        z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & _MASK64
+        out.append(z ^ (z >> 31))
+    return out
+
+
+def _finalize(h: np.ndarray) -> np.ndarray:
+    """splitmix64 finalizer on a uint64 array (wrapping arithmetic)."""
+    h = (h ^ (h >> np.uint64(30))) * _M1
+    h = (h ^ (h >> np.uint64(27))) * _M2
+    return h ^ (h >> np.uint64(31))
+
+
+@dataclass(frozen=True)
+class TilingGroup:
+    """Dimensions tiled together.
+
+    Attributes:
+        dims: indices into the input vector that this group tiles jointly.
+        widths: tile width per dimension, in the units of that input (m, m/s, cards...).
+        tilings: number of offset grids; each contributes one active tile.
+    """
+
+    dims: tuple[int, ...]
+    widths: tuple[float, ...]
+    tilings: int
+
+    def __post_init__(self) -> None:
+        if len(self.dims) == 0 or len(self.dims) != len(self.widths):
+            raise ValueError("a tiling group needs one width per dimension, and at least one")
+        if self.tilings < 1:
+            raise ValueError("a tiling group needs at least one tiling")
+        if any(w <= 0 for w in self.widths):
+            raise ValueError("tile widths must be positive")
+
+
+class TileCoder:
+    """Maps points to the indices of their active tiles in a hashed table.
+
+    ``tiles(x)`` accepts any leading batch shape, e.g. ``(n_actions, n_dims)`` for the
+    features of every action of one state, and returns ``(..., n_active)`` int64 indices in
+    ``[0, table_size)``. Every point has exactly ``n_active`` (= total tilings) indices.
+    """
+
+    def __init__(self, groups: Sequence[TilingGroup], table_size: int, seed: int = 0) -> None:
+        if table_size < 1:
+            raise ValueError("table_size must be positive")
+        self.groups = tuple(groups)
+        if not self.groups:
+            raise ValueError("a tile coder needs at least one tiling group")
+        self.table_size = int(table_size)
+        self.seed = int(seed)
+        self.n_dims = 1 + max(d for g in self.groups for d in g.dims)
+        self.n_active = sum(g.tilings for g in self.groups)
+        stream = iter(_splitmix64_stream(self.seed, sum(len(g.dims) + g.tilings for g in groups)))
+        self._plans = []
+        for group in self.groups:
+            t = group.tilings
+            k = np.arange(t, dtype=np.float64)[:, None]
+            odd = 2.0 * np.arange(len(group.dims), dtype=np.float64)[None, :] + 1.0
+            # Offset of tiling k along dimension j, in tile units: frac(k (2j + 1) / T).
+            offsets = np.mod(k * odd / t, 1.0)
+            multipliers = np.array([next(stream) | 1 for _ in group.dims], dtype=np.uint64)
+            bases = np.array([next(stream) for _ in range(t)], dtype=np.uint64)
+            inv_widths = 1.0 / np.asarray(group.widths, dtype=np.float64)
+            self._plans.append((np.asarray(group.dims), inv_widths, offsets, multipliers, bases))
+
+    def tiles(self, x: np.ndarray | Sequence[float]) -> np.ndarray:
+        """Active tile indices of the point(s) ``x`` (shape ``(..., n_dims)``)."""
+        x = np.asarray(x, dtype=np.float64)
+        if x.shape[-1:] != (self.n_dims,):
+            raise ValueError(f"expected points with {self.n_dims} dimensions, got {x.shape}")
+        parts = []
+        for dims, inv_widths, offsets, multipliers, bases in self._plans:
+            scaled = x[..., dims] * inv_widths  # (..., d)
+            coords = np.floor(scaled[..., None, :] + offsets)  # (..., T, d)
+            mixed = (coords.astype(np.int64).view(np.uint64) * multipliers).sum(
+                axis=-1, dtype=np.uint64
+            )
+            parts.append(_finalize(mixed + bases))
+        hashed = np.concatenate(parts, axis=-1)
+        return (hashed % np.uint64(self.table_size)).astype(np.int64)
+
+    def to_dict(self) -> dict:
+        """JSON-ready description, to store beside a learner's checkpoint."""
+        return {
+            "table_size": self.table_size,
+            "seed": self.seed,
+            "groups": [
+                {"dims": list(g.dims), "widths": list(g.widths), "tilings": g.tilings}
+                for g in self.groups
+            ],
+        }
+
+    @classmethod
+    def from_dict(cls, spec: dict) -> TileCoder:
+        """Inverse of :meth:`to_dict`."""
+        groups = [
+            TilingGroup(tuple(int(d) for d in g["dims"]), tuple(float(w) for w in g["widths"]),
+                        int(g["tilings"]))
+            for g in spec["groups"]
+        ]
+        return cls(groups, int(spec["table_size"]), int(spec["seed"]))

@@ -1,0 +1,119 @@
+"""Hashed tile coding: generalisation, determinism across processes, golden indices."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from keepout.learning.tiles import TileCoder, TilingGroup
+
+SNIPPET = """
+import json, numpy as np
+from keepout.learning.tiles import TileCoder, TilingGroup
+coder = TileCoder([TilingGroup((0, 1, 2), (0.8, 0.8, 1.6), 16), TilingGroup((2, 3), (1.0, 2.0), 4)],
+                  table_size=1_000_003, seed=7)
+pts = np.array([[0.1, -2.3, 0.7, 5.0], [10.0, 3.3, -0.2, 1.1]])
+print(json.dumps(coder.tiles(pts).tolist()))
+"""
+
+
+def keepout_like() -> TileCoder:
+    widths = (0.8,) * 4 + (1.6,) * 3 + (3.0,)
+    return TileCoder([TilingGroup(tuple(range(8)), widths, 16)], table_size=2**20)
+
+
+def test_shape_range_and_count():
+    coder = keepout_like()
+    x = np.random.default_rng(0).normal(size=(7, 8))
+    tiles = coder.tiles(x)
+    assert tiles.shape == (7, 16) and tiles.dtype == np.int64
+    assert tiles.min() >= 0 and tiles.max() < 2**20
+    assert coder.n_active == 16
+
+
+def test_nearby_points_share_most_tiles_and_far_points_none():
+    coder = keepout_like()
+    rng = np.random.default_rng(1)
+    for _ in range(20):
+        x = rng.normal(size=8)
+        near = x + 0.01
+        far = x + 50.0
+        shared_near = len(set(coder.tiles(x)) & set(coder.tiles(near)))
+        shared_far = len(set(coder.tiles(x)) & set(coder.tiles(far)))
+        assert shared_near >= 12
+        assert shared_far == 0
+
+
+def test_sharing_falls_off_with_distance_along_each_axis():
+    coder = keepout_like()
+    x = np.zeros(8)
+    for axis in range(8):
+        shared = []
+        for step in (0.0, 0.2, 0.4, 0.8, 4.0):
+            y = x.copy()
+            y[axis] += step * coder.groups[0].widths[axis]
+            shared.append(len(set(coder.tiles(x)) & set(coder.tiles(y))))
+        assert shared[0] == 16
+        assert all(a >= b for a, b in zip(shared, shared[1:], strict=False))
+        assert shared[-1] == 0
+
+
+def test_offsets_are_not_all_along_the_diagonal():
+    # A uniform (diagonal) offset gives every dimension the same offset per tiling.
+    offsets = keepout_like()._plans[0][2]
+    assert not np.allclose(offsets[:, 0], offsets[:, 1])
+    assert len({tuple(np.round(row, 9)) for row in offsets}) == 16
+
+
+def test_groups_are_tiled_separately():
+    coder = TileCoder([TilingGroup((0,), (1.0,), 4), TilingGroup((1,), (1.0,), 4)], 10_007)
+    a, b = coder.tiles([0.0, 0.0]), coder.tiles([0.0, 9.0])
+    assert list(a[:4]) == list(b[:4])  # first group unchanged
+    assert not set(a[4:]) & set(b[4:])
+
+
+def test_integer_inputs_are_all_distinguished_when_tilings_exceed_width():
+    # Goofspiel-style: width 4 cards, 8 tilings -> every integer value its own tile set.
+    coder = TileCoder([TilingGroup((0,), (4.0,), 8)], 1_000_000)
+    sets = [tuple(coder.tiles([v])) for v in range(1, 14)]
+    assert len(set(sets)) == 13
+
+
+def test_same_tiles_in_two_processes_with_different_hash_seeds():
+    outputs = []
+    for hash_seed in ("0", "12345"):
+        env = dict(os.environ, PYTHONHASHSEED=hash_seed)
+        result = subprocess.run([sys.executable, "-c", SNIPPET], capture_output=True,
+                                text=True, env=env, check=True)
+        outputs.append(json.loads(result.stdout))
+    assert outputs[0] == outputs[1]
+    local = {}
+    exec(SNIPPET.replace("print(json.dumps(coder.tiles(pts).tolist()))",
+                         "out = coder.tiles(pts).tolist()"), local)
+    assert local["out"] == outputs[0]
+
+
+def test_golden_indices():
+    # Regenerate only if the hash is changed on purpose (it invalidates every checkpoint).
+    coder = TileCoder([TilingGroup((0, 1), (1.0, 0.5), 4)], table_size=1000, seed=3)
+    assert coder.tiles([0.3, -1.2]).tolist() == [459, 568, 617, 628]
+
+
+def test_round_trip_through_dict():
+    coder = TileCoder([TilingGroup((0, 2), (0.5, 2.0), 3), TilingGroup((1,), (1.0,), 2)], 999, 5)
+    again = TileCoder.from_dict(json.loads(json.dumps(coder.to_dict())))
+    x = np.random.default_rng(2).normal(size=(5, 3))
+    assert np.array_equal(coder.tiles(x), again.tiles(x))
+
+
+def test_bad_input_raises():
+    coder = keepout_like()
+    with pytest.raises(ValueError):
+        coder.tiles(np.zeros(7))
+    with pytest.raises(ValueError):
+        TilingGroup((0, 1), (1.0,), 4)
