@@ -1,0 +1,4 @@
+"""Control stack of one robot: tracker -> ERRT navigator -> trapezoidal motion control.
+
+See DESIGN.md, Control. :class:`Agent` runs the column for one robot once a camera frame.
+"""
