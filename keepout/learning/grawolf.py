@@ -47,6 +47,11 @@ CHECKPOINT_FORMAT = "keepout.grawolf"
 _LOG_FLOOR = -745.0  # log(1 - beta) for beta = 1: exp of it is 0 in float64
 
 
+def _row_sums(x: np.ndarray) -> np.ndarray:
+    """Sum over the active tiles of each action (``phi_sa · v`` for every a)."""
+    return np.add.reduce(x, axis=1)
+
+
 class Variant(enum.Enum):
     """Which step size the actor uses (§6.4)."""
 
@@ -249,7 +254,7 @@ class GraWoLF:
         the chosen action as Sarsa's a'.
         """
         f = as_features(features)
-        pi = softmax(self.theta[f].sum(axis=1))
+        pi = softmax(_row_sums(self.theta[f]))
         action, explored = sample_epsilon_greedy(pi, self.config.epsilon, rng)
         if self._features is not None:
             if self._pending_dt <= 0.0:
@@ -298,10 +303,11 @@ class GraWoLF:
         t = self.updates
         discount = cfg.gamma ** dt
         phi = f[action]
-        q_sa = self.w[phi].sum()
+        q_sa = float(np.add.reduce(self.w[phi]))
         target = reward
         if next_features is not None:
-            target += discount * self.w[as_features(next_features)[next_action]].sum()
+            next_phi = as_features(next_features)[next_action]
+            target += discount * float(np.add.reduce(self.w[next_phi]))
         td = target - q_sa
         # Critic: accumulate, step, then decay the trace by the time this action took.
         self._trace.append((phi, 1.0))
@@ -319,18 +325,19 @@ class GraWoLF:
             self._trace = [(row, c * decay) for row, c in self._trace
                            if c * decay > cfg.trace_tolerance]
         # Actor: WoLF-chosen step along Eq. 6.4, with the updated critic.
-        q = self.w[f].sum(axis=1)
-        pi = softmax(self.theta[f].sum(axis=1))
+        q = _row_sums(self.w[f])
+        pi = softmax(_row_sums(self.theta[f]))
         v = float(pi @ q)
+        bar = self.average_theta(f)  # needed below in any case, to update theta lazily
         if cfg.variant is Variant.WOLF:
-            pi_bar = softmax(self.average_theta(f).sum(axis=1))
-            winning = v > float(pi_bar @ q)
+            winning = v > float(softmax(_row_sums(bar)) @ q)
         else:
             winning = cfg.variant is Variant.SLOW
         delta = (cfg.delta_w if winning else cfg.delta_l)(t) / m
         step = (cfg.gamma ** time) * delta * pi * (q - v)
         flat = f.ravel()
-        self._bring_average_up_to_date(flat)
+        self._bar[flat] = bar.ravel()  # theta_bar brought up to date before theta moves
+        self._bar_stamp[flat] = self._log_keep
         np.add.at(self.theta, flat, np.repeat(step, m))
         # Average parameters: theta_bar <- (1 - beta) theta_bar + beta theta, lazily.
         beta = cfg.beta(t)
@@ -339,10 +346,6 @@ class GraWoLF:
         self.winning_updates += int(winning)
         self.last_update = Update(float(td), bool(winning), delta, alpha)
         return self.last_update
-
-    def _bring_average_up_to_date(self, indices: np.ndarray) -> None:
-        self._bar[indices] = self.average_theta(indices)
-        self._bar_stamp[indices] = self._log_keep
 
     # ----------------------------------------------------------------- persistence
     def save(self, path: str | os.PathLike, extra: dict | None = None) -> None:

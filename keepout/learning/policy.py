@@ -19,7 +19,7 @@ def as_features(features: np.ndarray) -> np.ndarray:
     f = np.asarray(features)
     if f.ndim != 2 or f.shape[0] < 1 or f.shape[1] < 1:
         raise ValueError(f"features must be (n_actions, n_active) indices, got shape {f.shape}")
-    if not np.issubdtype(f.dtype, np.integer):
+    if f.dtype.kind not in "iu":
         raise ValueError("features must be integer table indices")
     return f.astype(np.intp, copy=False)
 
