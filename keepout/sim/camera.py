@@ -52,13 +52,13 @@ class Camera:
         self._sigma = np.array([position_noise, position_noise, angle_noise])
         self._ball_sigma = position_noise
         self.drop_probability = drop_probability
-        self._rng = rng
+        self.rng = rng
 
     def capture(
         self, time: float, true_poses: np.ndarray, true_ball: np.ndarray | None
     ) -> Observation | None:
         """Observe the true state; None when this frame is lost."""
-        rng = self._rng
+        rng = self.rng
         if self.drop_probability > 0.0 and rng.random() < self.drop_probability:
             return None
         poses = true_poses + rng.normal(size=true_poses.shape) * self._sigma

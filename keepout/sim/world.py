@@ -95,13 +95,12 @@ class World:
         self.model.opt.timestep = self.config.physics_dt
         self._resolve_ids()
 
-        self._rng = np.random.default_rng(seed)
         self._camera = Camera(
             self.robot_names,
             self.config.position_noise,
             self.config.angle_noise,
             self.config.drop_probability,
-            self._rng,
+            np.random.default_rng(seed),
         )
         self._commands: DelayLine[tuple[str, np.ndarray]] = DelayLine(
             self.config.steps(self.config.command_latency)
@@ -167,13 +166,17 @@ class World:
         self,
         poses: Mapping[str, Pose] | None = None,
         ball_position: Sequence[float] | None = None,
+        seed: int | Sequence[int] | None = None,
     ) -> list[Observation]:
         """Place robots (and ball) at rest, zero every command, empty both delay lines.
 
-        Returns the observations available at once: none, since the first frame has not
-        been captured yet. The random stream is not reseeded.
+        ``seed`` (if given) restarts the camera's random stream, so that an episode can be
+        replayed on its own (e.g. trial ``k`` of a resumed run). Returns the observations
+        available at once: none, since the first frame has not been captured yet.
         """
         full = self._check_poses(poses or {})
+        if seed is not None:
+            self._camera.rng = np.random.default_rng(seed)
         mujoco.mj_resetData(self.model, self.data)
         for row, name in enumerate(self.robot_names):
             self.data.qpos[self._qpos_idx[row]] = full[name]

@@ -1,0 +1,129 @@
+"""``keepout train`` and ``keepout eval``: headless keepout training and evaluation."""
+
+from __future__ import annotations
+
+import argparse
+
+PLAYER_HELP = ("wolf, fast, slow, challenger, random, straight, midpoint, zigzag, faker, "
+               "or a saved policy (.npz, frozen)")
+
+
+def add_task_options(parser: argparse.ArgumentParser) -> None:
+    """Options shared by every command that plays keepout."""
+    parser.add_argument("--radius", type=float, default=None,
+                        help="keepout circle radius, m (default: the measured default)")
+    parser.add_argument("--attacker-kind", default="omni", help="omni or diff")
+    parser.add_argument("--defender-kind", default="omni", help="omni or diff")
+    parser.add_argument("--no-collision-rule", action="store_true",
+                        help="let collisions happen without ending the trial")
+    parser.add_argument("--latency", type=float, default=0.1, help="total latency, s")
+    parser.add_argument("--seed", type=int, default=0)
+
+
+def keepout_config(args: argparse.Namespace):
+    from keepout.task.config import KeepoutConfig
+
+    spec = {"attacker_kind": args.attacker_kind, "defender_kind": args.defender_kind,
+            "collision_rule": not args.no_collision_rule}
+    if args.radius is not None:
+        spec["circle_radius"] = args.radius
+    return KeepoutConfig(**spec)
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    train = subparsers.add_parser(
+        "train", help="train keepout players headless",
+        description="Train an attacker and a defender against each other on the full stack "
+                    "(MuJoCo, camera noise, latency, tracking, ERRT), logging every trial "
+                    "and checkpointing atomically.")
+    train.add_argument("--attacker", default="wolf", help=PLAYER_HELP)
+    train.add_argument("--defender", default="wolf", help=PLAYER_HELP)
+    train.add_argument("--trials", type=int, default=300)
+    train.add_argument("--out", default="runs/keepout", help="output folder")
+    train.add_argument("--checkpoint-every", type=int, default=100, metavar="N")
+    train.add_argument("--resume", action="store_true",
+                       help="continue the run in --out from its last checkpoint")
+    train.add_argument("--record", type=int, default=3, metavar="N",
+                       help="trials of the final players to record to <out>/final.rrd "
+                            "(0: none)")
+    train.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_task_options(train)
+    train.set_defaults(func=run_train)
+
+    evaluate = subparsers.add_parser(
+        "eval", help="evaluate an attacker against a defender",
+        description="Play N trials of fixed players and print the attacker's expected "
+                    "discounted reward with a 95% confidence interval.")
+    evaluate.add_argument("--attacker", default="random", help=PLAYER_HELP)
+    evaluate.add_argument("--defender", default="random", help=PLAYER_HELP)
+    evaluate.add_argument("--trials", type=int, default=200)
+    evaluate.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_task_options(evaluate)
+    evaluate.set_defaults(func=run_eval)
+
+
+def run_train(args: argparse.Namespace) -> int:
+    from tqdm import tqdm
+
+    from keepout.task.training import Run, RunningRate, TrainConfig
+
+    config = TrainConfig(attacker=args.attacker, defender=args.defender, trials=args.trials,
+                         seed=args.seed, checkpoint_every=args.checkpoint_every,
+                         keepout=keepout_config(args), latency=args.latency)
+    run = Run(config, args.out, resume=args.resume)
+    rate = RunningRate(100)
+    bar = tqdm(total=run.config.trials, initial=run.done, unit="trial", disable=args.quiet,
+               desc="keepout")
+
+    def on_trial(k: int, record: dict) -> None:
+        success = rate.add(record["outcome"] == "scored")
+        bar.set_postfix_str(f"attacker success {success:.0%} (last 100)")
+        bar.update(1)
+
+    summary = run.train(on_trial)
+    bar.close()
+    print(f"trained {summary.trials} trials of {config.attacker} (attacker) v "
+          f"{config.defender} (defender), seed {config.seed}")
+    print(f"attacker success: {summary.success_rate:.1%} overall, "
+          f"{summary.recent_success_rate:.1%} over the last {min(500, summary.trials)} trials; "
+          f"mean discounted reward {summary.mean_return:.4f}")
+    print(f"log:        {run.log_path}")
+    print(f"checkpoint: {run.checkpoint_dir}")
+    for side, path in summary.policies.items():
+        print(f"{side} policy: {path}")
+    if args.record > 0:
+        from keepout.task.players import make_player
+        from keepout.task.recording import record_trials
+
+        players = {side: make_player(str(summary.policies.get(side, getattr(config, side))),
+                                     side, config.keepout) for side in ("attacker", "defender")}
+        path = run.folder / "final.rrd"
+        record_trials(run.match, players, args.record, seed=config.seed + 1, path=path)
+        print(f"recording:  {path} ({args.record} trials; open with `rerun {path}`)")
+    return 0
+
+
+def run_eval(args: argparse.Namespace) -> int:
+    from tqdm import tqdm
+
+    from keepout.task.evaluate import evaluate
+    from keepout.task.players import make_player
+    from keepout.task.rules import Outcome
+    from keepout.task.trial import KeepoutMatch
+
+    config = keepout_config(args)
+    players = {side: make_player(getattr(args, side), side, config)
+               for side in ("attacker", "defender")}
+    from keepout.sim import WorldConfig
+
+    world_config = WorldConfig(observation_latency=args.latency * 2 / 3,
+                               command_latency=args.latency / 3)
+    match = KeepoutMatch(config, world_config)
+    with tqdm(total=args.trials, unit="trial", disable=args.quiet, desc="eval") as bar:
+        result = evaluate(match, players, args.trials, args.seed, lambda _: bar.update(1))
+    print(f"{args.attacker} (attacker) v {args.defender} (defender), {args.trials} trials, "
+          f"circle radius {config.circle_radius} m")
+    print(f"attacker expected discounted reward: {result.value}")
+    print(f"attacker success rate: {result.success}")
+    print("outcomes: " + ", ".join(f"{o.value} {result.fraction(o):.1%}" for o in Outcome))
+    return 0

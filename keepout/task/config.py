@@ -1,0 +1,79 @@
+"""Keepout's rules and representation, as one frozen configuration (SI units)."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+from keepout.sim.robots import robot_kind
+
+#: Default keepout-circle radius, m. The thesis leaves it open; fixed by measurement on the
+#: full stack (README, "Choosing the circle's radius"; ``scripts/measure_radius.py``).
+DEFAULT_CIRCLE_RADIUS = 0.30
+
+
+@dataclass(frozen=True)
+class KeepoutConfig:
+    """Attributes:
+    circle_radius: radius of the circle the attacker must reach, m (centre at the field's).
+    start_distance: attacker's distance from the centre at the start, m; the defender
+        starts half-way between.
+    time_limit: a trial ends with reward 0 after this long, s.
+    discount: discount per second of delay (0.8, §6.1.2).
+    decision_period: time between decisions, s (0.1 s = three frames), skipped while the
+        agent's active tiles are unchanged.
+    n_actions: points on the action line (7).
+    line_factor: action line length / attacker's distance (3).
+    collision_rule: a collision with the defender nearer the centre than the attacker ends
+        the trial as a failure for the attacker (the thesis's simulator rule).
+    attacker_kind, defender_kind: ``"omni"`` or ``"diff"``.
+    tilings: tilings over the 8-D state-action space (16).
+    distance_tile: tile width of distance dimensions, m (0.8).
+    velocity_tile: tile width of velocity dimensions, m/s (1.6).
+    table_size: hashed tile table length.
+    """
+
+    circle_radius: float = DEFAULT_CIRCLE_RADIUS
+    start_distance: float = 1.0
+    time_limit: float = 10.0
+    discount: float = 0.8
+    decision_period: float = 0.1
+    n_actions: int = 7
+    line_factor: float = 3.0
+    collision_rule: bool = True
+    attacker_kind: str = "omni"
+    defender_kind: str = "omni"
+    tilings: int = 16
+    distance_tile: float = 0.8
+    velocity_tile: float = 1.6
+    table_size: int = 2**18
+
+    def __post_init__(self) -> None:
+        robot_kind(self.attacker_kind)
+        robot_kind(self.defender_kind)
+        positive = ("circle_radius", "start_distance", "time_limit", "decision_period",
+                    "line_factor", "distance_tile", "velocity_tile")
+        for name in positive:
+            if not getattr(self, name) > 0:
+                raise ValueError(f"{name} must be positive, got {getattr(self, name)!r}")
+        if not 0 < self.discount <= 1:
+            raise ValueError(f"discount must lie in (0, 1], got {self.discount!r}")
+        if self.n_actions < 2:
+            raise ValueError(f"n_actions must be at least 2, got {self.n_actions}")
+        if self.circle_radius >= self.start_distance / 2:
+            raise ValueError(
+                f"circle_radius {self.circle_radius} m must be under half the start distance "
+                f"({self.start_distance / 2} m), where the defender starts"
+            )
+        if self.tilings < 1 or self.table_size < 1:
+            raise ValueError("tilings and table_size must be positive")
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, spec: dict) -> KeepoutConfig:
+        known = set(cls.__dataclass_fields__)
+        unknown = sorted(set(spec) - known)
+        if unknown:
+            raise ValueError(f"unknown keepout settings: {', '.join(unknown)}")
+        return cls(**spec)

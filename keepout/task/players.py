@@ -1,0 +1,72 @@
+"""Players by name: learners, the random policy, scripted players and saved policies.
+
+A saved policy (``.npz`` written by a keepout training run) is loaded frozen: it plays its
+learnt Gibbs policy and learns nothing more. Its file records the side and the tile coder
+it was trained with; a mismatch with the current task is an error, not a silent mis-read.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from keepout.learning import GraWoLF, UniformPolicy, Variant, challenger_config, keepout_config
+from keepout.learning.policy import Agent as Player
+from keepout.task.config import KeepoutConfig
+from keepout.task.geometry import make_tile_coder
+from keepout.task.scripted import Faker, FixedAction, ZigZag
+
+LEARNERS = {"wolf": Variant.WOLF, "fast": Variant.FAST, "slow": Variant.SLOW}
+SCRIPTED = {
+    "straight": lambda config: FixedAction(config.n_actions // 2),
+    "midpoint": lambda config: FixedAction(config.n_actions // 2),
+    "zigzag": lambda config: ZigZag(actions=(0, config.n_actions - 1)),
+    "faker": lambda config: Faker(actions=(1, config.n_actions - 2)),
+}
+NAMES = (*LEARNERS, "challenger", "random", *SCRIPTED)
+
+
+def is_learner(player: Player) -> bool:
+    return isinstance(player, GraWoLF)
+
+
+def make_learner(name: str, config: KeepoutConfig) -> GraWoLF:
+    """A fresh GraWoLF learner (all weights zero: the random policy) for keepout."""
+    if name == "challenger":
+        return GraWoLF(challenger_config(keepout_config(config.table_size)))
+    return GraWoLF(keepout_config(config.table_size, LEARNERS[name]))
+
+
+def policy_header(side: str, config: KeepoutConfig) -> dict:
+    """What a saved keepout policy records about how its features were made."""
+    return {"task": "keepout", "side": side, "tile_coder": make_tile_coder(config).to_dict()}
+
+
+def load_policy(path: str | Path, side: str, config: KeepoutConfig) -> GraWoLF:
+    """Load a saved keepout learner, checking it was trained for this side and features."""
+    learner = GraWoLF.load(path)
+    extra = learner.extra
+    if extra.get("task") != "keepout":
+        raise ValueError(f"{path}: not a keepout policy (task {extra.get('task')!r})")
+    if extra.get("side") != side:
+        raise ValueError(f"{path}: a {extra.get('side')} policy cannot play {side}")
+    if extra.get("tile_coder") != make_tile_coder(config).to_dict():
+        raise ValueError(f"{path}: trained with different tile coding than this task's "
+                         f"(tilings, tile widths or table size differ)")
+    return learner
+
+
+def make_player(spec: str, side: str, config: KeepoutConfig) -> Player:
+    """``spec``: a learner (wolf, fast, slow, challenger), ``random``, a scripted player
+    (straight, midpoint, zigzag, faker) or the path of a saved policy (frozen)."""
+    if spec in LEARNERS or spec == "challenger":
+        return make_learner(spec, config)
+    if spec == "random":
+        return UniformPolicy()
+    if spec in SCRIPTED:
+        return SCRIPTED[spec](config)
+    if spec.endswith(".npz"):
+        if not Path(spec).is_file():
+            raise ValueError(f"no saved policy at {spec}")
+        return load_policy(spec, side, config).frozen()
+    raise ValueError(f"unknown player {spec!r}: use one of {', '.join(NAMES)} "
+                     f"or the path of a saved policy (.npz)")

@@ -1,0 +1,63 @@
+"""Keepout's referee: when a trial ends and what each side is paid (§6.1.2, §6.4.2).
+
+The referee sees the true state, not either agent's view.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+
+import numpy as np
+
+from keepout.task.config import KeepoutConfig
+
+
+class Outcome(enum.Enum):
+    SCORED = "scored"  #: the attacker reached the circle: attacker +1, defender -1
+    TIMEOUT = "timeout"  #: the time limit passed: 0 to both
+    COLLISION = "collision"  #: they collided with the defender nearer the circle: 0 to both
+
+
+@dataclass(frozen=True)
+class Payoff:
+    """Rewards paid at the end of a trial; keepout has no others."""
+
+    attacker: float
+    defender: float
+
+
+PAYOFFS = {
+    Outcome.SCORED: Payoff(attacker=1.0, defender=-1.0),
+    Outcome.TIMEOUT: Payoff(attacker=0.0, defender=0.0),
+    Outcome.COLLISION: Payoff(attacker=0.0, defender=0.0),
+}
+
+
+def judge(
+    attacker_xy: np.ndarray,
+    defender_xy: np.ndarray,
+    touching: bool,
+    time: float,
+    config: KeepoutConfig,
+) -> Outcome | None:
+    """The outcome if the trial ends now, else None.
+
+    The attacker scores when its centre is inside the circle. With the collision rule on,
+    touching robots end the trial when the defender is nearer the centre than the attacker
+    (it stands between the attacker and the circle).
+    """
+    attacker_distance = float(np.hypot(attacker_xy[0], attacker_xy[1]))
+    if attacker_distance <= config.circle_radius:
+        return Outcome.SCORED
+    if config.collision_rule and touching:
+        if float(np.hypot(defender_xy[0], defender_xy[1])) < attacker_distance:
+            return Outcome.COLLISION
+    if time >= config.time_limit - 1e-9:
+        return Outcome.TIMEOUT
+    return None
+
+
+def discounted_return(outcome: Outcome, time: float, config: KeepoutConfig) -> float:
+    """The attacker's discounted reward of a trial that ended at ``time`` seconds."""
+    return PAYOFFS[outcome].attacker * config.discount**time

@@ -1,0 +1,259 @@
+"""One keepout trial on the full stack: world, two control agents, two players.
+
+Each frame, each side folds the arrived camera frames into its own tracker; at a decision
+point it builds the 7-D state from *its own view* (own robot predicted to when its next
+command lands, the opponent extrapolated from its latent estimate) and lets its player pick
+an action point; its agent plans with ERRT and sends wheel commands through the command
+delay line. The referee judges the true state after the frame.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from keepout.control.agent import Agent as RobotAgent
+from keepout.learning.policy import Agent as Player
+from keepout.learning.policy import Decision
+from keepout.sim import World, WorldConfig
+from keepout.task.config import KeepoutConfig
+from keepout.task.geometry import (
+    action_points,
+    defender_targets,
+    make_tile_coder,
+    state_action_points,
+    state_features,
+)
+from keepout.task.rules import PAYOFFS, Outcome, discounted_return, judge
+
+ATTACKER, DEFENDER = "attacker", "defender"
+SIDES = (ATTACKER, DEFENDER)
+
+
+@dataclass
+class SideView:
+    """What one side knows and chose at its latest decision (for recordings and logs)."""
+
+    state: np.ndarray | None = None  # the 7-D features
+    attacker: np.ndarray | None = None  # the attacker's position in this view, m
+    tiles: np.ndarray | None = None  # (n_actions, tilings) active tiles at the last decision
+    points: np.ndarray | None = None  # (n_actions, 2) action points in this view, m
+    action: int | None = None
+    probabilities: np.ndarray | None = None
+    target: np.ndarray | None = None
+    entropies: list[float] = field(default_factory=list)
+    decisions: int = 0
+
+
+@dataclass(frozen=True)
+class TrialResult:
+    """Attributes: outcome; duration (s); the attacker's discounted reward; decisions per
+    side; each side's mean policy entropy (nats) over its decisions."""
+
+    outcome: Outcome
+    duration: float
+    attacker_return: float
+    decisions: dict[str, int]
+    mean_entropy: dict[str, float]
+
+
+FrameHook = Callable[["Trial"], None]
+
+
+def start_poses(bearing: float, config: KeepoutConfig) -> dict[str, tuple[float, float, float]]:
+    """Attacker ``start_distance`` from the centre at ``bearing``, defender half-way, both
+    facing the centre and the attacker respectively (rad)."""
+    u = np.array([np.cos(bearing), np.sin(bearing)])
+    attacker = u * config.start_distance
+    defender = attacker / 2
+    return {
+        ATTACKER: (*attacker, float(np.arctan2(-u[1], -u[0]))),
+        DEFENDER: (*defender, float(bearing)),
+    }
+
+
+def max_start_distance(world: World) -> float:
+    """Largest start distance that fits the field at every bearing, m."""
+    kind = world.kind(ATTACKER)
+    return min(world.field.half_length, world.field.half_width) - kind.radius
+
+
+class KeepoutMatch:
+    """A reusable arena for keepout trials: the world and the tile coder stay, the agents
+    (trackers, waypoint caches) are new each trial."""
+
+    def __init__(self, config: KeepoutConfig | None = None,
+                 world_config: WorldConfig | None = None) -> None:
+        self.config = config if config is not None else KeepoutConfig()
+        self.world = World(
+            [(ATTACKER, self.config.attacker_kind), (DEFENDER, self.config.defender_kind)],
+            config=world_config,
+            ball=False,
+        )
+        if self.config.start_distance > max_start_distance(self.world):
+            raise ValueError(
+                f"start_distance {self.config.start_distance} m does not fit the field "
+                f"(at most {max_start_distance(self.world):.3f} m)"
+            )
+        self.coder = make_tile_coder(self.config)
+        self.frames_per_decision = max(1, round(self.config.decision_period / self.world.frame_dt))
+
+    def begin(self, seed: int | list[int]) -> Trial:
+        """Start a trial; ``seed`` fixes the start, the camera and the planners' draws."""
+        return Trial(self, seed)
+
+    def run_trial(
+        self,
+        players: dict[str, Player],
+        seed: int | list[int],
+        on_frame: FrameHook | None = None,
+    ) -> TrialResult:
+        """Play one trial between two players (learners, frozen or scripted policies).
+
+        A side decides every ``decision_period`` unless its active tiles are unchanged
+        since its last decision (§6.4.2); its player then learns from the rewards and
+        durations reported each frame.
+        """
+        trial = self.begin(seed)
+        for player in players.values():
+            player.begin_episode()
+        while trial.outcome is None:
+            trial.sense()
+            for side in SIDES:
+                if trial.decision_due(side):
+                    view = trial.views[side]
+                    state = trial.state(side)
+                    tiles = self.coder.tiles(state_action_points(state, self.config.n_actions))
+                    trial.decision_taken(side)
+                    if view.tiles is not None and np.array_equal(tiles, view.tiles):
+                        continue  # the features have not changed: keep going
+                    action = players[side].act(tiles, trial.player_rngs[side])
+                    trial.choose(side, action, getattr(players[side], "last_decision", None))
+                    view.tiles = tiles
+            outcome = trial.advance()
+            for side in SIDES:
+                if trial.views[side].action is not None:
+                    reward = 0.0 if outcome is None else getattr(PAYOFFS[outcome], side)
+                    players[side].observe(reward, trial.frame_dt, done=outcome is not None)
+            if on_frame is not None:
+                on_frame(trial)
+        return trial.result()
+
+
+class Trial:
+    """One trial in progress, advanced a frame at a time by its driver (the trainer's
+    :meth:`KeepoutMatch.run_trial`, or the PettingZoo environment)."""
+
+    def __init__(self, match: KeepoutMatch, seed: int | list[int]) -> None:
+        self.match = match
+        self.config = config = match.config
+        self.world = world = match.world
+        sequence = np.random.SeedSequence(seed)
+        start_seed, camera_seed, *side_seeds = sequence.spawn(2 + 2 * len(SIDES))
+        self.bearing = float(np.random.default_rng(start_seed).uniform(-np.pi, np.pi))
+        self._observations = world.reset(start_poses(self.bearing, config), seed=camera_seed)
+        self.agents: dict[str, RobotAgent] = {}
+        self.player_rngs: dict[str, np.random.Generator] = {}
+        for i, side in enumerate(SIDES):
+            self.agents[side] = RobotAgent(
+                side, world.kind(side), world.config, world.field,
+                np.random.default_rng(side_seeds[2 * i]),
+            )
+            self.player_rngs[side] = np.random.default_rng(side_seeds[2 * i + 1])
+        self.views = {side: SideView() for side in SIDES}
+        self.frame_dt = world.frame_dt
+        self.outcome: Outcome | None = None
+        self._since_decision = dict.fromkeys(SIDES, match.frames_per_decision)
+        margin = max(world.kind(side).radius for side in SIDES) + 0.01  # off the walls, m
+        self._target_limit = np.array([world.field.half_length, world.field.half_width]) - margin
+
+    @property
+    def time(self) -> float:
+        return self.world.time
+
+    def sense(self) -> None:
+        """Fold the camera frames that have arrived into both trackers."""
+        for agent in self.agents.values():
+            for observation in self._observations:
+                agent.tracker.observe(observation)
+        self._observations = []
+
+    def ready(self, side: str) -> bool:
+        """Whether ``side``'s tracker has seen both robots (it can form a state)."""
+        tracker = self.agents[side].tracker
+        return all(tracker.has(s) for s in SIDES)
+
+    def decision_due(self, side: str) -> bool:
+        return self.ready(side) and self._since_decision[side] >= self.match.frames_per_decision
+
+    def decision_taken(self, side: str) -> None:
+        """Restart ``side``'s decision clock (whether or not it changed its action)."""
+        self._since_decision[side] = 0
+
+    def view(self, side: str) -> tuple[np.ndarray, np.ndarray]:
+        """``[x, y, vx, vy]`` of attacker and defender as ``side``'s tracker sees them when
+        its next command lands: its own robot predicted, the opponent extrapolated."""
+        agent = self.agents[side]
+        land = self.world.time + agent.command_latency
+        own = agent.tracker.predict_own(land).state[[0, 1, 3, 4]]
+        other = DEFENDER if side == ATTACKER else ATTACKER
+        opponent = agent.tracker.extrapolate(other, land).state[[0, 1, 3, 4]]
+        return (own, opponent) if side == ATTACKER else (opponent, own)
+
+    def state(self, side: str) -> np.ndarray:
+        """The 7-D state features in ``side``'s own view."""
+        view = self.views[side]
+        attacker, defender = self.view(side)
+        view.state = state_features(attacker, defender)
+        view.points = action_points(attacker[:2], self.config)
+        view.attacker = attacker[:2]
+        return view.state
+
+    def choose(self, side: str, action: int, decision: Decision | None = None) -> np.ndarray:
+        """Send ``side`` to action point ``action`` of its latest :meth:`state`; returns the
+        navigation target (the defender's bisects the attacker and the point)."""
+        view = self.views[side]
+        if view.points is None:
+            self.state(side)
+        if not 0 <= action < self.config.n_actions:
+            raise ValueError(f"action must lie in 0..{self.config.n_actions - 1}, got {action!r}")
+        point = view.points[action]
+        if side == DEFENDER:
+            point = defender_targets(view.attacker, point[None, :])[0]
+        target = np.clip(point, -self._target_limit, self._target_limit)
+        self.agents[side].set_target(target)
+        view.action, view.target = int(action), target
+        view.probabilities = None if decision is None else decision.probabilities
+        view.entropies.append(0.0 if decision is None else decision.entropy)
+        view.decisions += 1
+        return target
+
+    def advance(self) -> Outcome | None:
+        """Both agents plan and command; the world runs one frame; the referee judges."""
+        world = self.world
+        time = world.time
+        commands = {side: agent.step((), time) for side, agent in self.agents.items()}
+        for side in SIDES:
+            self._since_decision[side] += 1
+        self._observations = world.step_frame(commands)
+        poses = world.true_poses()
+        touching = frozenset(SIDES) in world.contacts()
+        self.outcome = judge(poses[0, :2], poses[1, :2], touching, world.time, self.config)
+        return self.outcome
+
+    def result(self) -> TrialResult:
+        if self.outcome is None:
+            raise ValueError("the trial has not ended")
+        views = self.views
+        return TrialResult(
+            outcome=self.outcome,
+            duration=self.world.time,
+            attacker_return=discounted_return(self.outcome, self.world.time, self.config),
+            decisions={side: views[side].decisions for side in SIDES},
+            mean_entropy={
+                side: float(np.mean(views[side].entropies)) if views[side].entropies else 0.0
+                for side in SIDES
+            },
+        )
