@@ -13,13 +13,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from keepout.learning.games.goofspiel import goofspiel_coder, play_agents
 from keepout.learning.games.matrix import (
     GAMES,
     distance_from_equilibrium,
     matrix_learner,
     play_repeated,
 )
+from keepout.learning.grawolf import GraWoLF, Variant, challenger_config, goofspiel_config
 from keepout.learning.phc import PHCVariant
+from keepout.learning.policy import UniformPolicy
 
 
 @dataclass(frozen=True)
@@ -92,3 +95,69 @@ def format_table(rows: Sequence[Row]) -> str:
     out = [fmt.format(*header), fmt.format(*("-" * w for w in widths))]
     out += [fmt.format(*line) for line in lines]
     return "\n".join(out)
+
+
+@dataclass(frozen=True)
+class GoofspielResult:
+    """One goofspiel run (§6.4.1), values as fractions of the points in a game.
+
+    Attributes:
+        vs_random: the learnt policy's mean score difference against R (Fig 6.4).
+        vs_challenger: its mean score difference against a trained challenger (Fig 6.3).
+        winning_fraction: fraction of the learner's updates that used delta_w.
+    """
+
+    vs_random: float
+    vs_challenger: float
+    winning_fraction: float
+
+
+def goofspiel_run(n: int, variant: Variant, train_games: int, challenger_games: int,
+                  eval_games: int, seed: int, progress: bool = False) -> GoofspielResult:
+    """Self-play for ``train_games``, then the policy frozen against R and a challenger."""
+    from tqdm import tqdm
+
+    rng = np.random.default_rng(seed)
+    coder = goofspiel_coder(n, seed=seed)
+    config = goofspiel_config(coder.table_size, variant)
+    one, two = GraWoLF(config), GraWoLF(config)
+    for _ in tqdm(range(train_games), disable=not progress, desc=f"goofspiel {n} {variant.value}",
+                  unit="game", mininterval=1.0):
+        play_agents(n, one, two, coder, rng)
+    frozen = one.frozen()
+    points = n * (n + 1) / 2
+    vs_random = np.mean([play_agents(n, frozen, UniformPolicy(), coder, rng)
+                         for _ in range(eval_games)]) / points
+    challenger = GraWoLF(challenger_config(config))
+    for _ in tqdm(range(challenger_games), disable=not progress, desc="challenger",
+                  unit="game", mininterval=1.0):
+        play_agents(n, frozen, challenger, coder, rng)
+    fixed = challenger.frozen()
+    vs_challenger = np.mean([play_agents(n, frozen, fixed, coder, rng)
+                             for _ in range(eval_games)]) / points
+    return GoofspielResult(float(vs_random), float(vs_challenger),
+                           one.stats().winning_fraction)
+
+
+def validate_goofspiel(sizes: Sequence[int] = (4,), train_games: int = 40_000,
+                       challenger_games: int = 10_000, eval_games: int = 1_000,
+                       seeds: Sequence[int] = (0,), progress: bool = False) -> list[Row]:
+    """Fig 6.4 (LL v. R > 0) and Fig 6.3 (WoLF beats Fast and Slow against challengers)."""
+    rows = []
+    for n in sizes:
+        results = {v: [goofspiel_run(n, v, train_games, challenger_games, eval_games, s,
+                                     progress) for s in seeds] for v in Variant}
+        wolf_random = np.array([r.vs_random for r in results[Variant.WOLF]])
+        rows.append(Row(
+            f"goofspiel n={n}, GraWoLF self-play", "LL v. R, fraction of points",
+            f"{wolf_random.mean():+.3f}", "Fig 6.4: positive, significant for n = 4, 8, 13",
+            bool(wolf_random.mean() > 0),
+            f"{train_games} games, {eval_games} eval, seeds {list(seeds)}"))
+        ch = {v: np.mean([r.vs_challenger for r in results[v]]) for v in Variant}
+        rows.append(Row(
+            f"goofspiel n={n}, v. challenger", "value, WoLF / Fast / Slow",
+            " / ".join(f"{ch[v]:+.3f}" for v in Variant),
+            "Fig 6.3: WoLF above Fast and Slow (and above R's challenger value)",
+            bool(ch[Variant.WOLF] > max(ch[Variant.FAST], ch[Variant.SLOW])),
+            f"challenger {challenger_games} games, seeds {list(seeds)}"))
+    return rows
