@@ -68,11 +68,12 @@ class Agent:
         self.tracker = Tracker(name, kind, self.command_latency, tc)
         generator = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
         self.navigator = Navigator(field, kind.radius, generator, errt_config)
-        mc = motion_config or MotionConfig(lookahead=config.frame_dt)
+        mc = motion_config or MotionConfig(lookahead=1.2 * config.frame_dt)
         self.motion = MotionController(MotionLimits.of(kind), mc)
         self.radii = dict(radii or {})
         self.target: np.ndarray | None = None
         self.heading: float | None = None
+        self._hold_heading: float | None = None  # omni: the heading kept while driving
         self.obstacles = np.zeros((0, 3))
         self.plan: Plan | None = None
         self.predicted: np.ndarray | None = None
@@ -87,7 +88,7 @@ class Agent:
         """Drive to ``xy`` (field frame, m), optionally arriving facing ``heading`` (rad);
         None stops the robot. A target outside the field, or not finite, is a ValueError."""
         if xy is None:
-            self.target, self.heading = None, None
+            self.target, self.heading, self._hold_heading = None, None, None
             return
         target = np.asarray(xy, dtype=float)
         if target.shape != (2,) or not np.all(np.isfinite(target)):
@@ -100,6 +101,7 @@ class Agent:
         if heading is not None and not math.isfinite(heading):
             raise ValueError(f"heading must be finite, got {heading!r}")
         self.target, self.heading = target, heading
+        self._hold_heading = None
 
     def set_obstacles(self, circles: np.ndarray | Sequence[Sequence[float]]) -> None:
         """Extra circular obstacles ``[x, y, radius]`` (m) to avoid besides the other robots."""
@@ -128,7 +130,11 @@ class Agent:
         plan = self.navigator.plan(own[:2], self.target, self.obstacle_circles(land))
         self.plan = plan
         waypoint, through, final = self._leg(plan)
-        heading = self.heading if final else None
+        if self._hold_heading is None:
+            self._hold_heading = float(own[2])
+        heading = self.heading if final and self.heading is not None else self._hold_heading
+        if not self.kind.holonomic:
+            heading = self.heading if final else None
         body = self.motion.command(own, waypoint, through, heading=heading, final=final)
         return self._send(time, wheel_command(self.kind, body), body)
 

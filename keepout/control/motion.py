@@ -108,7 +108,11 @@ class MotionController:
         gv = np.zeros(2) if target_velocity is None else np.asarray(target_velocity, dtype=float)
         delta = goal - p
         dist = float(math.hypot(delta[0], delta[1]))
-        if dist < self.config.arrival_tolerance and float(np.hypot(*gv)) == 0.0:
+        if (
+            dist < self.config.arrival_tolerance
+            and float(np.hypot(*gv)) == 0.0
+            and float(np.hypot(*v)) < lim.acceleration * self.config.lookahead
+        ):
             return np.zeros(2)
         speed = float(math.hypot(v[0], v[1]))
         direction = delta / dist if dist > 1e-9 else np.zeros(2)

@@ -31,14 +31,18 @@ class ResponseModel:
 
     acceleration: float  # bound on the body's linear acceleration, m/s^2
     angular_acceleration: float  # bound on the body's angular acceleration, rad/s^2
-    time_constant: float = 0.02  # servo lag below the torque limit, s (default)
+    time_constant: float = 0.01  # servo lag below the torque limit, s (fitted here)
     max_substep: float = 1.0 / 120.0  # integration step of the replay, s (default)
 
     @classmethod
     def of(
-        cls, kind: RobotKind, *, margin: float = 1.15, time_constant: float = 0.02
+        cls, kind: RobotKind, *, margin: float = 1.18, time_constant: float = 0.01
     ) -> ResponseModel:
-        """Model of a robot kind: its rated accelerations, with the servo's physical margin."""
+        """Model of a robot kind: its rated accelerations times the servos' physical margin.
+
+        The defaults were fitted to the world's wheel servos: ramped commands are followed
+        with about 10 ms lag, and both kinds saturate near 1.18x their rated acceleration.
+        """
         return cls(
             acceleration=margin * float(kind.rated_acceleration),
             angular_acceleration=margin * float(kind.rated_angular_acceleration),

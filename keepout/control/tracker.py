@@ -18,6 +18,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Protocol
 
+import numba
 import numpy as np
 from filterpy.kalman import KalmanFilter
 
@@ -56,7 +57,7 @@ class TrackerConfig:
 
     position_noise: float = 0.002
     angle_noise: float = float(np.deg2rad(1.0))
-    own_acceleration_noise: float = 1.5
+    own_acceleration_noise: float = 0.5
     opponent_acceleration_noise: float = 4.0
     own_angular_noise: float = 10.0
     opponent_angular_noise: float = 20.0
@@ -106,8 +107,38 @@ def _process_noise(dt: float, sigmas: np.ndarray) -> np.ndarray:
     return q
 
 
+@numba.njit(cache=True)
+def predict_update(
+    x: np.ndarray,
+    p: np.ndarray,
+    f: np.ndarray,
+    q: np.ndarray,
+    u: np.ndarray,
+    h: np.ndarray,
+    r: np.ndarray,
+    z: np.ndarray,
+) -> None:
+    """One Kalman predict (``x = F x + u``) and update with ``z``, in place on ``x`` (n, 1)
+    and ``P``; the same algebra as filterpy's ``predict(u, B=I)`` then ``update`` (Joseph
+    form), compiled because it runs for every robot an agent tracks, every frame."""
+    n = x.shape[0]
+    xp = f @ x + u
+    pp = f @ p @ f.T + q
+    y = z - h @ xp
+    pht = pp @ h.T
+    s = h @ pht + r
+    k = pht @ np.linalg.inv(s)
+    i_kh = np.eye(n) - k @ h
+    x[:, :] = xp + k @ y
+    p[:, :] = i_kh @ pp @ i_kh.T + k @ r @ k.T
+
+
 class _Track:
-    """One filterpy filter, the time it stands at, and its noise model."""
+    """One filterpy filter, the time it stands at, and its noise model.
+
+    With ``fast`` the filter's ``x`` and ``P`` are advanced by :func:`predict_update`;
+    otherwise by filterpy's own ``predict`` and ``update`` (the reference).
+    """
 
     def __init__(
         self,
@@ -117,6 +148,7 @@ class _Track:
         r: np.ndarray,
         speed_std: float,
         angle_axis: int | None,
+        fast: bool = True,
     ) -> None:
         n = len(z)
         self.kf = KalmanFilter(dim_x=2 * n, dim_z=n)
@@ -128,6 +160,8 @@ class _Track:
         self.sigmas = sigmas
         self.angle_axis = angle_axis
         self.time = time
+        self.fast = fast
+        self._zero_u = np.zeros((2 * n, 1))
         self._matrices: dict[float, tuple[np.ndarray, np.ndarray]] = {}
 
     def matrices(self, dt: float) -> tuple[np.ndarray, np.ndarray]:
@@ -140,22 +174,22 @@ class _Track:
                 self._matrices[key] = found
         return found
 
-    def predict(self, dt: float, prior: np.ndarray | None = None) -> None:
-        """Advance by ``dt``; ``prior`` (when known) replaces the constant-velocity mean."""
+    def step(self, dt: float, z: np.ndarray, prior: np.ndarray | None = None) -> None:
+        """Advance by ``dt`` and fold in measurement ``z``; ``prior`` (when known) replaces
+        the constant-velocity prediction of the mean."""
+        kf = self.kf
         f, q = self.matrices(dt)
-        if prior is None:
-            self.kf.predict(F=f, Q=q)
-        else:
-            u = prior.reshape(-1, 1) - f @ self.kf.x
-            self.kf.predict(u=u, B=np.eye(2 * self.n), F=f, Q=q)
-
-    def update(self, z: np.ndarray) -> None:
-        z = np.array(z, dtype=float)
+        z = np.array(z, dtype=float).reshape(-1, 1)
+        u = self._zero_u if prior is None else prior.reshape(-1, 1) - f @ kf.x
         if self.angle_axis is not None:
             a = self.angle_axis
-            predicted = self.kf.x[a, 0]
-            z[a] = predicted + (z[a] - predicted + np.pi) % (2 * np.pi) - np.pi
-        self.kf.update(z.reshape(-1, 1))
+            predicted = f[a] @ kf.x[:, 0] + u[a, 0]
+            z[a, 0] = predicted + (z[a, 0] - predicted + np.pi) % (2 * np.pi) - np.pi
+        if self.fast:
+            predict_update(kf.x, kf.P, f, q, u, kf.H, kf.R, z)
+        else:
+            kf.predict(u=u, B=np.eye(2 * self.n), F=f, Q=q)
+            kf.update(z)
 
     def estimate(self) -> Estimate:
         return Estimate(self.time, self.kf.x[:, 0].copy(), self.kf.P.copy())
@@ -183,7 +217,10 @@ class Tracker:
         command_latency: float,
         config: TrackerConfig | None = None,
         response: ResponseModel | None = None,
+        fast: bool = True,
     ) -> None:
+        """``fast`` runs the filters through the compiled kernel; False uses filterpy's own
+        predict and update (the reference, slower by about 15 us a filter)."""
         if not np.isfinite(command_latency) or command_latency < 0:
             raise ValueError(f"command_latency must be finite and >= 0, got {command_latency!r}")
         self.own = own
@@ -191,6 +228,7 @@ class Tracker:
         self.command_latency = float(command_latency)
         self.config = config if config is not None else TrackerConfig()
         self.response = response if response is not None else ResponseModel.of(kind)
+        self.fast = fast
         c = self.config
         self._pose_r = np.array([c.position_noise, c.position_noise, c.angle_noise])
         self._tracks: dict[str, _Track] = {}
@@ -223,14 +261,13 @@ class Tracker:
                 own = name == self.own
                 sigmas = self._sigmas(own)
                 self._tracks[name] = _Track(
-                    pose, t, sigmas, self._pose_r, self.config.initial_speed_std, angle_axis=2
+                    pose, t, sigmas, self._pose_r, self.config.initial_speed_std, 2, self.fast
                 )
                 continue
             prior = None
             if name == self.own:
                 prior = self._replay(track.kf.x[:, 0], track.time, t)
-            track.predict(t - track.time, prior)
-            track.update(pose)
+            track.step(t - track.time, pose, prior)
             track.time = t
         ball = observation.ball
         if ball is not None and np.all(np.isfinite(ball)):
@@ -243,10 +280,10 @@ class Tracker:
                     np.full(2, c.position_noise),
                     c.initial_speed_std,
                     None,
+                    self.fast,
                 )
             else:
-                self._ball.predict(t - self._ball.time)
-                self._ball.update(ball)
+                self._ball.step(t - self._ball.time, ball)
                 self._ball.time = t
         self.last_observation_time = t
         self._forget_commands(t)

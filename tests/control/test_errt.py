@@ -1,0 +1,153 @@
+"""ERRT navigator: collision-free paths, partial paths, cache memory, kernels v. reference."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from keepout.control.errt import ERRTConfig, Navigator, grow_tree, segment_free, shortcut
+from keepout.sim.config import FieldGeometry
+
+FIELD = FieldGeometry()
+RADIUS = 0.09
+
+
+def _navigator(seed: int = 0, **config) -> Navigator:
+    return Navigator(FIELD, RADIUS, np.random.default_rng(seed), ERRTConfig(**config))
+
+
+def _path_ok(nav: Navigator, plan, obstacles) -> None:
+    circles = nav.inflate(obstacles)
+    first = 1 if plan.escaped else 0
+    path = plan.path
+    assert np.all(np.isfinite(path))
+    for a, b in zip(path[first:], path[first + 1 :], strict=False):
+        assert segment_free.py_func(a[0], a[1], b[0], b[1], circles, nav.bounds)
+
+
+xs = st.floats(-1.3, 1.3)
+ys = st.floats(-1.05, 1.05)
+circles = st.lists(st.tuples(xs, ys, st.floats(0.02, 0.25)), max_size=8)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    start=st.tuples(xs, ys), goal=st.tuples(xs, ys), obstacles=circles, seed=st.integers(0, 2**16)
+)
+def test_every_path_is_collision_free_and_inside(start, goal, obstacles, seed):
+    nav = _navigator(seed)
+    obstacles = np.array(obstacles, dtype=float).reshape(-1, 3)
+    plan = nav.plan(np.array(start), np.array(goal), obstacles)
+    _path_ok(nav, plan, obstacles)
+    np.testing.assert_allclose(plan.path[0], start)
+    if plan.reached:
+        np.testing.assert_allclose(plan.path[-1], plan.goal)
+
+
+def test_straight_line_when_clear():
+    plan = _navigator().plan(
+        np.array([-1.0, 0.5]), np.array([1.0, 0.5]), np.array([[0.0, -0.5, 0.09]])
+    )
+    assert plan.straight and plan.reached and len(plan.path) == 2
+
+
+def test_detours_around_a_robot():
+    obstacles = np.array([[0.0, 0.0, 0.09]])
+    nav = _navigator()
+    plan = nav.plan(np.array([-1.0, 0.0]), np.array([1.0, 0.0]), obstacles)
+    assert plan.reached and not plan.straight and len(plan.path) >= 3
+    _path_ok(nav, plan, obstacles)
+    assert len(nav.cache) > 0
+
+
+def test_no_path_reports_best_partial():
+    ring = np.array(
+        [
+            [0.5 + 0.3 * np.cos(a), 0.3 * np.sin(a), 0.1]
+            for a in np.linspace(0, 2 * np.pi, 12, endpoint=False)
+        ]
+    )
+    nav = _navigator()
+    plan = nav.plan(np.array([-1.0, 0.0]), np.array([0.5, 0.0]), ring)
+    assert not plan.reached
+    _path_ok(nav, plan, ring)
+    end_gap = np.hypot(*(plan.path[-1] - plan.goal))
+    assert end_gap == pytest.approx(np.min(np.hypot(*(plan.nodes - plan.goal).T)))
+    assert end_gap < 1.0
+
+
+def test_waypoint_cache_makes_consecutive_plans_alike():
+    """Replanning every frame from a start that creeps along, with and without the cache:
+    with it, consecutive paths stay closer to each other."""
+    obstacles = np.array([[0.0, 0.0, 0.12], [0.1, 0.35, 0.09], [0.1, -0.35, 0.09]])
+
+    def churn(p_waypoint: float) -> float:
+        changes = []
+        for seed in range(4):
+            nav = _navigator(seed, p_waypoint=p_waypoint)
+            previous = None
+            for k in range(25):
+                start = np.array([-1.0 + 0.01 * k, 0.02 * np.sin(k)])
+                path = nav.plan(start, np.array([1.0, 0.0]), obstacles).path
+                samples = _resample(path, 20)
+                if previous is not None:
+                    changes.append(np.mean(np.hypot(*(samples - previous).T)))
+                previous = samples
+        return float(np.mean(changes))
+
+    assert churn(0.6) < 0.7 * churn(0.0)
+
+
+def _resample(path: np.ndarray, n: int) -> np.ndarray:
+    lengths = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(path, axis=0).T))])
+    s = np.linspace(0.0, lengths[-1], n)
+    return np.column_stack([np.interp(s, lengths, path[:, 0]), np.interp(s, lengths, path[:, 1])])
+
+
+def test_compiled_kernels_match_reference():
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        circles = np.column_stack([rng.uniform(-1, 1, (6, 2)), rng.uniform(0.1, 0.3, 6)])
+        bounds = np.array([-1.3, 1.3, -1.05, 1.05])
+        cache = rng.uniform(-1, 1, (10, 2))
+        uniforms = rng.random((300, 4))
+        start, goal = np.array([-1.2, -0.9]), np.array([1.2, 0.9])
+        out = []
+        for fn in (grow_tree, grow_tree.py_func):
+            nodes, parents = np.zeros((200, 2)), np.zeros(200, dtype=np.int64)
+            n, g, b = fn(
+                start, goal, circles, bounds, cache, uniforms, 0.1, 0.5, 0.15, nodes, parents
+            )
+            out.append((n, g, b, nodes[:n].copy(), parents[:n].copy()))
+        assert out[0][:3] == out[1][:3]
+        np.testing.assert_array_equal(out[0][3], out[1][3])
+        np.testing.assert_array_equal(out[0][4], out[1][4])
+        path = out[0][3]
+        np.testing.assert_array_equal(
+            shortcut(path, circles, bounds, 0), shortcut.py_func(path, circles, bounds, 0)
+        )
+
+
+def test_bad_input_and_recovery():
+    nav = _navigator()
+    with pytest.raises(ValueError, match="outside the field"):
+        nav.plan(np.array([0.0, 0.0]), np.array([2.0, 0.0]))
+    with pytest.raises(ValueError, match="finite"):
+        nav.plan(np.array([np.nan, 0.0]), np.array([1.0, 0.0]))
+    with pytest.raises(ValueError, match="finite"):
+        nav.plan(np.array([0.0, 0.0]), np.array([1.0, 0.0]), np.array([[0, 0, np.inf]]))
+    # a start inside an obstacle is left by the shortest way, then planned from
+    obstacles = np.array([[0.0, 0.0, 0.09]])
+    plan = nav.plan(np.array([0.05, 0.0]), np.array([1.0, 0.5]), obstacles)
+    assert plan.escaped and plan.reached
+    assert np.hypot(*plan.path[1]) >= 0.09 + RADIUS + nav.config.clearance - 1e-9
+    _path_ok(nav, plan, obstacles)
+    # a goal inside an obstacle or against a wall is moved to the nearest free point
+    plan = nav.plan(np.array([-1.0, 0.0]), np.array([0.6, 0.0]), np.array([[0.6, 0.0, 0.09]]))
+    assert plan.reached and plan.goal[0] != 0.6
+    plan = nav.plan(np.array([-1.0, 0.0]), np.array([1.4, 1.15]))
+    assert plan.reached and FIELD.contains(plan.goal, margin=RADIUS)
+    with pytest.raises(ValueError):
+        ERRTConfig(p_goal=0.6, p_waypoint=0.6)

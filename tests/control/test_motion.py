@@ -1,0 +1,82 @@
+"""Motion control: trapezoid timing, limits, the diff robot's sideways target."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from keepout.control.drive import drive_around
+from keepout.control.motion import MotionConfig, MotionController, MotionLimits
+from keepout.control.response import ResponseModel
+from keepout.sim.robots import robot_kind
+
+
+def test_omni_one_metre_near_time_optimal_no_overshoot_within_limits():
+    kind = robot_kind("omni")
+    result = drive_around(
+        "omni",
+        start=(0.0, 0.0, 0.0),
+        target=(1.0, 0.0),
+        parked=(-1.0, -0.8, 0.0),
+        duration=2.5,
+        tolerance=0.02,
+    )
+    a, v = kind.rated_acceleration, kind.rated_speed
+    distance = 1.0
+    if distance < v * v / a:
+        optimal = 2 * math.sqrt(distance / a)
+    else:
+        optimal = distance / v + v / a
+    assert result.arrival_time <= 1.15 * optimal
+    assert result.overshoot < 0.02
+    assert result.arrival_error < 0.01
+    assert result.max_speed <= 1.05 * kind.rated_speed
+    assert result.max_wheel <= kind.max_wheel_speed + 1e-9
+
+
+def test_diff_reaches_a_target_to_its_side():
+    result = drive_around(
+        "diff", start=(0.0, 0.0, 0.0), target=(0.0, 0.5), parked=(-1.0, -0.8, 0.0), duration=4.0
+    )
+    assert result.arrival_error < 0.03 and not np.isnan(result.arrival_time)
+
+
+@pytest.mark.parametrize("kind_name", ["omni", "diff"])
+def test_commands_respect_limits_on_an_ideal_robot(kind_name):
+    """Closed loop on the response model alone: the commanded velocity never exceeds the
+    rated speed, changes by at most the rated acceleration a frame, and ends at the target."""
+    kind = robot_kind(kind_name)
+    limits = MotionLimits.of(kind)
+    dt = 1 / 30
+    control = MotionController(limits, MotionConfig(lookahead=dt))
+    model = ResponseModel.of(kind)
+    state = np.zeros(6)
+    target = np.array([0.8, 0.3])
+    previous = np.zeros(2)
+    for f in range(150):
+        body = control.command(state, target)
+        c, s = math.cos(state[2]), math.sin(state[2])
+        v_field = np.array([c * body[0] - s * body[1], s * body[0] + c * body[1]])
+        assert np.hypot(*v_field) <= limits.speed + 1e-9
+        assert abs(body[2]) <= limits.angular_speed + 1e-9
+        if kind.holonomic:
+            assert np.hypot(*(v_field - previous)) <= limits.acceleration * dt * 1.3 + 1e-9
+        else:
+            assert abs(body[1]) == 0.0
+        previous = v_field
+        state = model.replay(state, f * dt, (f + 1) * dt, np.array([f * dt]), body[None])
+    assert np.hypot(*(state[:2] - target)) < 0.02
+
+
+def test_bad_input():
+    control = MotionController(MotionLimits.of(robot_kind("omni")))
+    with pytest.raises(ValueError, match="finite"):
+        control.command(np.array([np.nan, 0, 0, 0, 0, 0]), np.array([1.0, 0.0]))
+    with pytest.raises(ValueError, match="finite"):
+        control.command(np.zeros(6), np.array([np.inf, 0.0]))
+    with pytest.raises(ValueError):
+        MotionLimits(
+            speed=0.0, acceleration=1, angular_speed=1, angular_acceleration=1, holonomic=True
+        )

@@ -1,0 +1,174 @@
+"""Tracker: filtering, latency prediction of the own robot v. extrapolation of an opponent."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from keepout.control.response import ResponseModel, advance
+from keepout.control.tracker import Tracker, TrackerConfig
+from keepout.sim import World, WorldConfig
+from keepout.sim.robots import robot_kind
+
+
+def _run(commands, config, frames, *, drop=()):
+    """Two omni robots run the same open-loop body-velocity schedule; robot "me" is tracked
+    as own (its commands recorded), robot "other" as an opponent. Returns per-frame records."""
+    kind = robot_kind("omni")
+    poses = {"me": (-0.8, 0.5, 0.0), "other": (-0.8, -0.5, 0.0)}
+    world = World(
+        [("me", "omni"), ("other", "omni")], config=config, ball=False, seed=3, poses=poses
+    )
+    observations = world.reset(poses=poses)
+    tracker = Tracker(
+        "me",
+        kind,
+        config.command_latency,
+        TrackerConfig(position_noise=max(config.position_noise, 1e-4)),
+    )
+    truth, records = {}, []
+    body = np.zeros(3)
+    for f in range(frames):
+        now = world.time
+        if f not in drop:
+            for ob in observations:
+                tracker.observe(ob)
+        # ramp the command at the rated acceleration, as the motion controller would
+        step = np.asarray(commands(now), dtype=float) - body
+        body = body + np.clip(step, -kind.rated_acceleration / 30, kind.rated_acceleration / 30)
+        land = now + config.command_latency
+        if tracker.has("me"):
+            records.append(
+                (
+                    land,
+                    tracker.predict_own(land),
+                    tracker.extrapolate("other", land),
+                    tracker.estimate("me"),
+                )
+            )
+        tracker.record_command(now, body)
+        wheels = kind.body_to_wheels(body)
+        observations = world.step_frame({"me": wheels, "other": wheels})
+        truth[round(world.time, 6)] = (
+            world.true_pose("me").copy(),
+            world.true_pose("other").copy(),
+            world.true_velocity("me").copy(),
+        )
+    return records, truth, tracker
+
+
+def test_filter_beats_camera_noise_on_steady_motion():
+    cfg = WorldConfig(position_noise=0.004)
+    records, truth, _ = _run(lambda t: (0.6, 0.0, 0.0), cfg, 60)
+    errors = [
+        np.hypot(*(latent.state[:2] - truth[round(latent.time, 6)][0][:2]))
+        for _, _, _, latent in records[20:]
+    ]
+    raw_rms = cfg.position_noise * np.sqrt(2)
+    assert np.sqrt(np.mean(np.square(errors))) < 0.6 * raw_rms
+
+
+def test_own_prediction_survives_reversal_opponent_lags():
+    """Both robots reverse at once. The own prediction tracks the reversal; the opponent's
+    estimate turns round about one latency later (what a fake exploits)."""
+    speed, flip = 1.0, 1.0
+    cfg = WorldConfig()
+    records, truth, _ = _run(lambda t: (speed if t < flip else -speed, 0.0, 0.0), cfg, 70)
+    own_err, own_v, opp_v, true_v = [], [], [], []
+    for land, own, other, _ in records:
+        key = round(land, 6)
+        if key in truth:
+            own_err.append(np.hypot(*(own.state[:2] - truth[key][0][:2])))
+            own_v.append((land, own.state[3]))
+            opp_v.append((land, other.state[3]))
+            true_v.append((land, truth[key][2][0]))
+
+    def turn(series):
+        return next(t for t, v in series if t > flip - 0.2 and v < 0.0)
+
+    frame = 1 / 30
+    assert max(own_err) < 0.04  # "within a few centimetres"
+    assert abs(turn(own_v) - turn(true_v)) <= 1.5 * frame
+    assert turn(opp_v) - turn(true_v) >= 0.8 * cfg.total_latency
+    # position lag of the opponent estimate while the robots run back at full speed
+    back = [
+        np.hypot(*(o.state[:2] - truth[round(t, 6)][1][:2]))
+        for t, _, o, _ in records
+        if flip + 0.2 < t < flip + 0.6 and round(t, 6) in truth
+    ]
+    assert max(back) > 4 * max(own_err[-20:])
+
+
+def test_dropped_frames_prediction_continues_covariance_grows():
+    cfg = WorldConfig()
+    gap = set(range(30, 40))
+    records, truth, _ = _run(lambda t: (0.5, 0.3, 0.0), cfg, 55, drop=gap)
+    by_frame = {round(land, 6): (own, other) for land, own, other, _ in records}
+    traces = []
+    for f in range(30, 40):
+        land = round(f / 30 + cfg.command_latency, 6)
+        own, other = by_frame[land]
+        traces.append(np.trace(other.covariance[:2, :2]))
+        assert np.hypot(*(own.state[:2] - truth[land][0][:2])) < 0.03
+    assert all(b > a for a, b in zip(traces, traces[1:], strict=False))
+    last_land, last_own, _, _ = records[-1]
+    assert np.hypot(*(last_own.state[:2] - truth[round(last_land, 6)][0][:2])) < 0.01
+
+
+def test_compiled_filter_matches_filterpy():
+    kind = robot_kind("omni")
+    rng = np.random.default_rng(1)
+    fast, ref = (Tracker("me", kind, 0.03, fast=f) for f in (True, False))
+
+    class Ob:
+        def __init__(self, t, poses, ball):
+            self.time, self.names, self.poses, self.ball = t, ("me", "op"), poses, ball
+
+    for f in range(40):
+        t = f / 30
+        poses = np.array([[0.02 * f, 0.0, 3.1 + 0.05 * f], [0.5, -0.01 * f, 0.0]])
+        poses += rng.normal(scale=0.002, size=poses.shape)
+        ob = Ob(t, poses, np.array([0.01 * f, 0.2]))
+        for tr in (fast, ref):
+            tr.observe(ob)
+            tr.record_command(t, np.array([0.6, 0.0, 1.5]))
+    for name in ("me", "op"):
+        np.testing.assert_allclose(fast.estimate(name).state, ref.estimate(name).state, atol=1e-9)
+        np.testing.assert_allclose(
+            fast.estimate(name).covariance, ref.estimate(name).covariance, atol=1e-12
+        )
+    np.testing.assert_allclose(fast.ball().state, ref.ball().state, atol=1e-9)
+    # the heading was tracked continuously across the +-pi seam
+    assert fast.estimate("me").state[2] > np.pi
+
+
+def test_response_kernel_matches_reference():
+    model = ResponseModel.of(robot_kind("diff"))
+    state = np.array([0.1, -0.2, 0.4, 0.3, 0.1, -1.0])
+    times = np.array([0.01, 0.03, 0.07])
+    cmds = np.array([[1.0, 0.0, 2.0], [-0.5, 0.0, 0.0], [0.2, 0.0, -3.0]])
+    args = (
+        state,
+        0.0,
+        0.1,
+        times,
+        cmds,
+        model.acceleration,
+        model.angular_acceleration,
+        model.time_constant,
+        model.max_substep,
+    )
+    fast, slow = np.empty(6), np.empty(6)
+    advance(*args, fast)
+    advance.py_func(*args, slow)
+    np.testing.assert_allclose(fast, slow, atol=1e-12)
+
+
+def test_bad_input():
+    tracker = Tracker("me", robot_kind("omni"), 0.03)
+    with pytest.raises(ValueError, match="not been observed"):
+        tracker.predict_own(0.1)
+    with pytest.raises(ValueError, match="finite"):
+        tracker.record_command(0.0, np.array([np.nan, 0, 0]))
+    with pytest.raises(ValueError):
+        TrackerConfig(position_noise=-1.0)
