@@ -1,0 +1,85 @@
+"""Training runs: the log, atomic checkpoints, and resuming a killed run exactly."""
+
+import json
+
+import numpy as np
+import pytest
+
+from keepout.learning import GraWoLF
+from keepout.task.players import make_player
+from keepout.task.training import Run, TrainConfig, read_log
+
+
+class Killed(Exception):
+    pass
+
+
+def config(trials: int) -> TrainConfig:
+    return TrainConfig(trials=trials, checkpoint_every=3, seed=11)
+
+
+def test_a_killed_run_resumes_to_the_same_result(tmp_path):
+    whole = Run(config(9), tmp_path / "whole").train()
+
+    def kill_after_trial_7(k, record):
+        if k == 7:
+            raise Killed  # after the checkpoint at 6, with trials 6 and 7 in the log
+
+    with pytest.raises(Killed):
+        Run(config(9), tmp_path / "killed").train(kill_after_trial_7)
+    assert len(read_log(tmp_path / "killed" / "trials.jsonl")) == 8
+    with (tmp_path / "killed" / "trials.jsonl").open("a") as log:
+        log.write('{"trial": 8, "outc')  # a line cut off by the kill
+    resumed = Run(config(9), tmp_path / "killed", resume=True).train()
+
+    assert read_log(tmp_path / "whole" / "trials.jsonl") == read_log(
+        tmp_path / "killed" / "trials.jsonl"
+    )
+    for side in ("attacker", "defender"):
+        a, b = GraWoLF.load(whole.policies[side]), GraWoLF.load(resumed.policies[side])
+        assert np.array_equal(a.w, b.w) and np.array_equal(a.theta, b.theta)
+        assert (a.updates, a.winning_updates) == (b.updates, b.winning_updates)
+
+
+def test_log_has_one_record_per_trial_with_learning_statistics(tmp_path):
+    Run(TrainConfig(trials=4, checkpoint_every=2), tmp_path).train()
+    records = read_log(tmp_path / "trials.jsonl")
+    assert [r["trial"] for r in records] == [0, 1, 2, 3]
+    for r in records:
+        assert r["outcome"] in ("scored", "timeout", "collision")
+        assert 0 < r["time"] <= 10.0
+        assert 0.0 <= r["attacker_return"] <= 1.0
+        assert 0.0 <= r["attacker_entropy"] <= np.log(7) + 1e-9
+        assert r["defender_winning_fraction"] is None or 0 <= r["defender_winning_fraction"] <= 1
+    stored = json.loads((tmp_path / "config.json").read_text())
+    assert TrainConfig.from_dict(stored) == TrainConfig(trials=4, checkpoint_every=2)
+    assert sorted(p.name for p in (tmp_path / "checkpoint").iterdir()) == [
+        "attacker-0000004.npz", "defender-0000004.npz", "state.json"]
+
+
+def test_refuses_to_overwrite_or_resume_the_wrong_run(tmp_path):
+    Run(TrainConfig(trials=1), tmp_path).train()
+    with pytest.raises(ValueError, match="already holds a run"):
+        Run(TrainConfig(trials=1), tmp_path)
+    with pytest.raises(ValueError, match="differs from the settings given"):
+        Run(TrainConfig(trials=2, seed=5), tmp_path, resume=True)
+    with pytest.raises(ValueError, match="nothing to resume"):
+        Run(TrainConfig(trials=1), tmp_path / "empty", resume=True)
+    (tmp_path / "checkpoint" / "state.json").write_text("{not json")
+    with pytest.raises(ValueError, match="corrupt checkpoint state"):
+        Run(TrainConfig(trials=2), tmp_path, resume=True)
+
+
+def test_saved_policies_play_frozen_and_only_their_own_side(tmp_path):
+    summary = Run(TrainConfig(trials=2), tmp_path).train()
+    config = TrainConfig().keepout
+    frozen = make_player(str(summary.policies["defender"]), "defender", config)
+    assert not hasattr(frozen, "updates")  # a frozen policy does not learn
+    with pytest.raises(ValueError, match="a defender policy cannot play attacker"):
+        make_player(str(summary.policies["defender"]), "attacker", config)
+    corrupt = tmp_path / "corrupt.npz"
+    corrupt.write_bytes(b"not a checkpoint")
+    with pytest.raises(ValueError, match="unreadable checkpoint"):
+        make_player(str(corrupt), "attacker", config)
+    with pytest.raises(ValueError, match="no saved policy"):
+        make_player(str(tmp_path / "missing.npz"), "attacker", config)

@@ -1,0 +1,67 @@
+"""Keepout trials on the full stack: determinism, separate views, decisions."""
+
+import numpy as np
+
+from keepout.learning import UniformPolicy
+from keepout.task.config import KeepoutConfig
+from keepout.task.trial import ATTACKER, DEFENDER, KeepoutMatch, start_poses
+
+
+def random_players():
+    return {ATTACKER: UniformPolicy(), DEFENDER: UniformPolicy()}
+
+
+def test_start_poses_put_the_defender_half_way():
+    poses = start_poses(0.7, KeepoutConfig())
+    attacker, defender = np.array(poses[ATTACKER][:2]), np.array(poses[DEFENDER][:2])
+    assert np.hypot(*attacker) == np.float64(1.0) or abs(np.hypot(*attacker) - 1.0) < 1e-12
+    assert np.allclose(defender, attacker / 2)
+
+
+def test_same_seed_same_trial_other_seed_other_trial():
+    match = KeepoutMatch()
+    first = match.run_trial(random_players(), [5, 0])
+    first_pose = match.world.true_poses().copy()
+    second = match.run_trial(random_players(), [5, 0])
+    assert first == second
+    assert np.array_equal(first_pose, match.world.true_poses())
+    other = match.run_trial(random_players(), [5, 1])
+    assert other != first
+
+
+def test_each_side_sees_the_world_through_its_own_tracker():
+    """The attacker's view of itself is predicted to when its next command lands (one
+    command latency, here one frame, ahead); the defender's view of the attacker is only
+    extrapolated from a latent estimate. So the two views differ, and the attacker's own is
+    nearer the truth one frame later."""
+    match = KeepoutMatch()
+    assert abs(match.world.config.command_latency - match.world.frame_dt) < 1e-3
+    trial = match.begin([1, 2])
+    gaps, own_errors, other_errors = [], [], []
+    while trial.outcome is None and trial.time < 2.0:
+        trial.sense()
+        for side in (ATTACKER, DEFENDER):
+            if trial.decision_due(side):
+                trial.state(side)
+                trial.decision_taken(side)
+                trial.choose(side, 0 if side == ATTACKER else 3)
+        measure = trial.time > 0.5
+        if measure:
+            by_attacker = trial.view(ATTACKER)[0][:2]
+            by_defender = trial.view(DEFENDER)[0][:2]
+            gaps.append(np.hypot(*(by_attacker - by_defender)))
+        trial.advance()
+        if measure:
+            truth = trial.world.true_pose(ATTACKER)[:2]
+            own_errors.append(np.hypot(*(by_attacker - truth)))
+            other_errors.append(np.hypot(*(by_defender - truth)))
+    assert max(gaps) > 0.01
+    assert np.mean(own_errors) < np.mean(other_errors)
+
+
+def test_decisions_come_at_most_every_three_frames():
+    match = KeepoutMatch()
+    result = match.run_trial(random_players(), [0, 3])
+    frames = round(result.duration / match.world.frame_dt)
+    for side in (ATTACKER, DEFENDER):
+        assert 1 <= result.decisions[side] <= frames // match.frames_per_decision + 1
