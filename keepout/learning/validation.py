@@ -14,6 +14,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from keepout.learning.games.goofspiel import goofspiel_coder, play_agents
+from keepout.learning.games.gridsoccer import (
+    GridSoccer,
+    percent_won_against_challenger,
+    soccer_config,
+)
+from keepout.learning.games.gridsoccer import train as soccer_train
 from keepout.learning.games.matrix import (
     GAMES,
     distance_from_equilibrium,
@@ -21,7 +27,7 @@ from keepout.learning.games.matrix import (
     play_repeated,
 )
 from keepout.learning.grawolf import GraWoLF, Variant, challenger_config, goofspiel_config
-from keepout.learning.phc import PHCVariant
+from keepout.learning.phc import PHCVariant, PolicyHillClimber
 from keepout.learning.policy import UniformPolicy
 
 
@@ -161,3 +167,46 @@ def validate_goofspiel(sizes: Sequence[int] = (4,), train_games: int = 40_000,
             bool(ch[Variant.WOLF] > max(ch[Variant.FAST], ch[Variant.SLOW])),
             f"challenger {challenger_games} games, seeds {list(seeds)}"))
     return rows
+
+
+SOCCER_PLAYERS = {"WoLF": (PHCVariant.WOLF, False), "PHC(L)": (PHCVariant.PHC, True),
+                  "PHC(W)": (PHCVariant.PHC, False)}
+
+
+def gridsoccer_run(player: str, train_steps: int, extra_steps: int, every: int,
+                   challenger_steps: int, eval_steps: int, seed: int,
+                   progress: bool = False) -> float:
+    """§4.4.3: self-play, then the worst % won against a Q-learning challenger over checkpoints."""
+    from tqdm import tqdm
+
+    variant, losing = SOCCER_PLAYERS[player]
+    rng = np.random.default_rng(seed)
+    game = GridSoccer(rng)
+    a, b = PolicyHillClimber(soccer_config(variant, losing)), PolicyHillClimber(
+        soccer_config(variant, losing))
+    chunk = max(train_steps // 100, 1)
+    for _ in tqdm(range(0, train_steps, chunk), disable=not progress, unit="chunk",
+                  desc=f"soccer {player}", mininterval=1.0):
+        soccer_train(game, a, b, chunk)
+    worst = percent_won_against_challenger(a, rng, challenger_steps, eval_steps)
+    for _ in range(0, extra_steps, every):
+        soccer_train(game, a, b, every)
+        worst = min(worst, percent_won_against_challenger(a, rng, challenger_steps, eval_steps))
+    return worst
+
+
+def validate_gridsoccer(train_steps: int = 1_000_000, extra_steps: int = 250_000,
+                        every: int = 50_000, challenger_steps: int = 100_000,
+                        eval_steps: int = 100_000, seeds: Sequence[int] = (0,),
+                        progress: bool = False) -> list[Row]:
+    """Fig 4.6: % of games won v. challenger, WoLF > PHC(L), PHC(W); Minimax-Q 37.5%."""
+    won = {p: np.mean([gridsoccer_run(p, train_steps, extra_steps, every, challenger_steps,
+                                      eval_steps, s, progress) for s in seeds])
+           for p in SOCCER_PLAYERS}
+    return [Row(
+        "grid soccer, self-play + Q challenger", "% won v. challenger, WoLF / PHC(L) / PHC(W)",
+        " / ".join(f"{won[p]:.1f}" for p in SOCCER_PLAYERS),
+        "Fig 4.6: WoLF highest (near Minimax-Q's 37.5%), both PHC lower",
+        bool(won["WoLF"] > max(won["PHC(L)"], won["PHC(W)"])),
+        f"{train_steps}+{extra_steps} steps, challenger {challenger_steps}+{eval_steps}, "
+        f"seeds {list(seeds)}")]
