@@ -91,7 +91,7 @@ class Agent:
             self.target, self.heading, self._hold_heading = None, None, None
             return
         target = np.asarray(xy, dtype=float)
-        if target.shape != (2,) or not np.all(np.isfinite(target)):
+        if target.shape != (2,) or not np.isfinite(target).all():
             raise ValueError(f"target must be two finite numbers (m), got {xy!r}")
         if not self.field.contains(target):
             raise ValueError(
@@ -106,7 +106,7 @@ class Agent:
     def set_obstacles(self, circles: np.ndarray | Sequence[Sequence[float]]) -> None:
         """Extra circular obstacles ``[x, y, radius]`` (m) to avoid besides the other robots."""
         c = np.asarray(circles, dtype=float).reshape(-1, 3)
-        if not np.all(np.isfinite(c)) or np.any(c[:, 2] < 0):
+        if not np.isfinite(c).all() or np.any(c[:, 2] < 0):
             raise ValueError(f"obstacles must be finite [x, y, radius>=0] rows, got {circles!r}")
         self.obstacles = c
 
@@ -133,7 +133,7 @@ class Agent:
         if self._hold_heading is None:
             self._hold_heading = float(own[2])
         heading = self.heading if final and self.heading is not None else self._hold_heading
-        if not self.kind.holonomic:
+        if not self.motion.limits.holonomic:
             heading = self.heading if final else None
         body = self.motion.command(own, waypoint, through, heading=heading, final=final)
         return self._send(time, wheel_command(self.kind, body), body)

@@ -236,7 +236,7 @@ def shortcut(path: np.ndarray, circles: np.ndarray, bounds: np.ndarray, first: i
 
 def _finite(name: str, value: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
     array = np.asarray(value, dtype=float)
-    if array.shape != shape or not np.all(np.isfinite(array)):
+    if array.shape != shape or not np.isfinite(array).all():
         raise ValueError(f"{name} must be finite with shape {shape}, got {value!r}")
     return array
 
@@ -276,8 +276,8 @@ class Navigator:
 
     def inflate(self, circles: np.ndarray) -> np.ndarray:
         """Obstacle circles ``[x, y, radius]`` grown by this robot's radius and the clearance."""
-        c = np.asarray(circles, dtype=float).reshape(-1, 3).copy()
-        if not np.all(np.isfinite(c)) or np.any(c[:, 2] < 0):
+        c = np.array(circles, dtype=float).reshape(-1, 3)
+        if not np.isfinite(c).all() or (c[:, 2] < 0).any():
             raise ValueError(f"obstacles must be finite [x, y, radius>=0] rows, got {circles!r}")
         c[:, 2] += self.robot_radius + self.config.clearance
         return c

@@ -102,50 +102,55 @@ class MotionController:
         direction of travel, so the recombined vector respects the robot's limits.
         """
         lim = self.limits
-        p = np.asarray(position, dtype=float)
-        v = np.asarray(velocity, dtype=float)
-        goal = np.asarray(target, dtype=float)
-        gv = np.zeros(2) if target_velocity is None else np.asarray(target_velocity, dtype=float)
-        delta = goal - p
-        dist = float(math.hypot(delta[0], delta[1]))
+        px, py = float(position[0]), float(position[1])
+        vx, vy = float(velocity[0]), float(velocity[1])
+        gx, gy = float(target[0]), float(target[1])
+        tvx, tvy = (0.0, 0.0) if target_velocity is None else map(float, target_velocity)
+        dx, dy = gx - px, gy - py
+        dist = math.hypot(dx, dy)
+        speed = math.hypot(vx, vy)
+        lookahead = self.config.lookahead
         if (
             dist < self.config.arrival_tolerance
-            and float(np.hypot(*gv)) == 0.0
-            and float(np.hypot(*v)) < lim.acceleration * self.config.lookahead
+            and tvx == 0.0
+            and tvy == 0.0
+            and speed < lim.acceleration * lookahead
         ):
             return np.zeros(2)
-        speed = float(math.hypot(v[0], v[1]))
-        direction = delta / dist if dist > 1e-9 else np.zeros(2)
-        heading = v / speed if speed > 1e-6 else np.zeros(2)
+        ux, uy = (dx / dist, dy / dist) if dist > 1e-9 else (0.0, 0.0)
+        hx, hy = (vx / speed, vy / speed) if speed > 1e-6 else (0.0, 0.0)
         # each axis gets the share of the limits its part of the motion needs: exact for a
         # straight run; when the velocity points elsewhere, the axes that must brake keep
         # their authority and the recombined vector is capped below
-        share = np.maximum(np.maximum(np.abs(direction), np.abs(heading)), 0.1)
-        cap = lim.speed * share
+        sx = max(abs(ux), abs(hx), 0.1)
+        sy = max(abs(uy), abs(hy), 0.1)
+        cx, cy = lim.speed * sx, lim.speed * sy
         inp = self._in_xy
-        inp.current_position = p.tolist()
-        inp.current_velocity = v.tolist()
+        inp.current_position = [px, py]
+        inp.current_velocity = [vx, vy]
         inp.current_acceleration = [0.0, 0.0]
-        inp.target_position = goal.tolist()
-        inp.target_velocity = np.clip(gv, -cap, cap).tolist()
+        inp.target_position = [gx, gy]
+        inp.target_velocity = [min(max(tvx, -cx), cx), min(max(tvy, -cy), cy)]
         inp.target_acceleration = [0.0, 0.0]
-        inp.max_velocity = cap.tolist()
-        inp.max_acceleration = (lim.acceleration * share).tolist()
+        inp.max_velocity = [cx, cy]
+        inp.max_acceleration = [lim.acceleration * sx, lim.acceleration * sy]
         result = self._otg_xy.calculate(inp, self._traj_xy)
         if result not in (Result.Working, Result.Finished):
-            raise ValueError(f"ruckig could not plan from {p} {v} to {goal}: {result}")
-        t = min(self.config.lookahead, self._traj_xy.duration)
-        _, vel, _ = self._traj_xy.at_time(t)
-        out = np.array(vel)
-        change = out - v
-        most = lim.acceleration * self.config.lookahead
-        norm = float(math.hypot(change[0], change[1]))
+            raise ValueError(
+                f"ruckig could not plan from {[px, py]} {[vx, vy]} to {[gx, gy]}: {result}"
+            )
+        _, vel, _ = self._traj_xy.at_time(min(lookahead, self._traj_xy.duration))
+        ox, oy = vel
+        # the recombined vector: at most the rated acceleration and speed
+        ex, ey = ox - vx, oy - vy
+        most = lim.acceleration * lookahead
+        norm = math.hypot(ex, ey)
         if norm > most:
-            out = v + change * (most / norm)
-        norm = float(math.hypot(out[0], out[1]))
+            ox, oy = vx + ex * most / norm, vy + ey * most / norm
+        norm = math.hypot(ox, oy)
         if norm > lim.speed:
-            out *= lim.speed / norm
-        return out
+            ox, oy = ox * lim.speed / norm, oy * lim.speed / norm
+        return np.array([ox, oy])
 
     def turn_rate(self, theta: float, omega: float, heading: float) -> float:
         """Turn rate one lookahead along the angular trapezoid from ``theta`` to ``heading``."""
@@ -180,10 +185,10 @@ class MotionController:
         not a waypoint to pass.
         """
         s = np.asarray(state, dtype=float)
-        if s.shape != (6,) or not np.all(np.isfinite(s)):
+        if s.shape != (6,) or not np.isfinite(s).all():
             raise ValueError(f"state must be 6 finite numbers, got {s!r}")
         goal = np.asarray(target, dtype=float)
-        if goal.shape != (2,) or not np.all(np.isfinite(goal)):
+        if goal.shape != (2,) or not np.isfinite(goal).all():
             raise ValueError(f"target must be 2 finite numbers, got {goal!r}")
         theta, omega = float(s[2]), float(s[5])
         v_field = self.field_velocity(s[:2], s[3:5], goal, target_velocity)

@@ -242,7 +242,7 @@ class Tracker:
     def record_command(self, time: float, body_velocity: np.ndarray) -> None:
         """Remember a command sent at ``time``; it will act ``command_latency`` later."""
         v = np.asarray(body_velocity, dtype=float)
-        if v.shape != (3,) or not np.all(np.isfinite(v)) or not np.isfinite(time):
+        if v.shape != (3,) or not np.isfinite(v).all() or not np.isfinite(time):
             raise ValueError(f"command must be 3 finite numbers at a finite time, got {v!r}")
         self._command_times.append(float(time) + self.command_latency)
         self._commands.append(v)
@@ -254,7 +254,7 @@ class Tracker:
             return
         poses = np.asarray(observation.poses, dtype=float)
         for name, pose in zip(observation.names, poses, strict=True):
-            if not np.all(np.isfinite(pose)):
+            if not np.isfinite(pose).all():
                 continue  # a corrupt detection is a missed one
             track = self._tracks.get(name)
             if track is None:
@@ -270,7 +270,7 @@ class Tracker:
             track.step(t - track.time, pose, prior)
             track.time = t
         ball = observation.ball
-        if ball is not None and np.all(np.isfinite(ball)):
+        if ball is not None and np.isfinite(ball).all():
             if self._ball is None:
                 c = self.config
                 self._ball = _Track(

@@ -1,0 +1,69 @@
+"""``keepout drive``: the full control stack driving robots around a parked one."""
+
+from __future__ import annotations
+
+import argparse
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "drive",
+        help="drive an omni and a diff robot around a parked robot with the full stack",
+        description=(
+            "For each robot kind, start a robot at rest, send it to a target 2 m away beyond "
+            "a parked robot, and run tracker -> ERRT -> motion control every frame through "
+            "camera noise and latency. Prints arrival error, arrival time, minimum clearance "
+            "to the parked robot, contact, and simulated seconds per wall second."
+        ),
+    )
+    parser.add_argument(
+        "--kind",
+        action="append",
+        choices=["omni", "diff"],
+        default=None,
+        help="robot kind to drive (repeatable; default both)",
+    )
+    parser.add_argument("--seconds", type=float, default=6.0, help="simulated time per drive, s")
+    parser.add_argument("--noise", type=float, default=0.002, help="camera position noise σ, m")
+    parser.add_argument(
+        "--latency", type=float, default=0.1, help="total latency, s (2/3 observation, 1/3 command)"
+    )
+    parser.add_argument("--drop", type=float, default=0.0, help="frame-drop probability")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from keepout.control.drive import drive_around
+    from keepout.sim import WorldConfig
+
+    if not np.isfinite(args.seconds) or args.seconds <= 0:
+        raise ValueError(f"--seconds must be positive, got {args.seconds}")
+    config = WorldConfig(
+        position_noise=args.noise,
+        angle_noise=float(np.deg2rad(1.0)) if args.noise > 0 else 0.0,
+        drop_probability=args.drop,
+        observation_latency=args.latency * 2 / 3,
+        command_latency=args.latency / 3,
+    )
+    print(
+        f"noise {args.noise * 1000:.1f} mm, latency {args.latency * 1000:.0f} ms, "
+        f"drop {args.drop:.2f}; from (-1, 0) to (1, 0) past a robot parked at (0, 0)"
+    )
+    print(
+        f"{'kind':<6}{'arrival error':>15}{'arrival time':>14}{'min clearance':>15}"
+        f"{'touched':>9}{'sim s / wall s':>16}"
+    )
+    drive_around("omni", duration=0.2, config=config)  # load the compiled kernels first
+    ok = True
+    for kind in args.kind or ["omni", "diff"]:
+        r = drive_around(kind, seed=args.seed, duration=args.seconds, config=config)
+        print(
+            f"{kind:<6}{r.arrival_error * 1000:>12.1f} mm{r.arrival_time:>12.2f} s"
+            f"{r.min_clearance * 1000:>12.1f} mm{'yes' if r.touched else 'no':>9}"
+            f"{r.speed_ratio:>16.1f}"
+        )
+        ok = ok and r.arrival_error < 0.03 and not r.touched
+    return 0 if ok else 1
