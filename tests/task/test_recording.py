@@ -1,0 +1,131 @@
+"""``keepout record``: the .rrd file is read back and checked for what it must hold."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+from collections import defaultdict
+
+import numpy as np
+import pyarrow as pa
+import pytest
+from rerun.chunk import RrdReader
+
+from keepout.cli import main
+from keepout.learning import UniformPolicy
+from keepout.task.recording import (
+    FIELD_OUTLINE,
+    KEEPOUT_CIRCLE,
+    OUTCOME,
+    check_output_path,
+    outcome_text,
+    plan_path,
+    record,
+    tree_segments,
+    true_path,
+    view_path,
+)
+from keepout.task.trial import SIDES, KeepoutMatch
+
+TRIALS = 2
+
+
+def read_entities(path) -> dict[str, pa.Table]:
+    """Every entity's rows in the first recording of ``path``, as one table each."""
+    batches = defaultdict(list)
+    for chunk in RrdReader(path).stream():
+        batches[chunk.entity_path.lstrip("/")].append(chunk.to_record_batch())
+    return {entity: pa.Table.from_batches(b) for entity, b in batches.items()}
+
+
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory):
+    match = KeepoutMatch()
+    path = tmp_path_factory.mktemp("rec") / "trials.rrd"
+    players = {side: UniformPolicy() for side in SIDES}
+    results = record(match, players, TRIALS, seed=0, path=path)
+    return match, path, results, read_entities(path)
+
+
+def test_recording_holds_every_layer(recorded):
+    _, _, _, entities = recorded
+    expected = {FIELD_OUTLINE, KEEPOUT_CIRCLE, OUTCOME}
+    for side in SIDES:
+        expected |= {true_path(side), f"{true_path(side)}/heading"}
+        expected |= {f"{view_path(side)}/{leaf}" for leaf in (
+            "own_predicted", "opponent_latent", "opponent_extrapolated", "action_points",
+            "chosen", "target", "probabilities", "action")}
+        expected |= {f"{plan_path(side)}/path", f"{plan_path(side)}/tree"}
+    assert expected <= set(entities)
+
+
+def test_one_row_per_frame_and_trials_in_sequence(recorded):
+    match, _, results, entities = recorded
+    frames = [round(r.duration / match.world.frame_dt) for r in results]
+    poses = entities[true_path("attacker")]
+    assert poses.num_rows == sum(frames)
+    trial = np.array(poses.column("trial").to_pylist())
+    assert [int(np.sum(trial == k)) for k in range(TRIALS)] == frames
+    time = np.array(poses.column("sim_time").cast(pa.int64()).to_pylist())
+    assert time[trial == 0].max() < time[trial == 1].min()  # trials never overlap
+
+
+def test_outcome_logged_at_each_trial_end(recorded):
+    _, _, results, entities = recorded
+    texts = [t[0] for t in entities[OUTCOME].column("TextLog:text").to_pylist()]
+    ends = [t for t in texts if " begins" not in t]
+    assert ends == [outcome_text(k, r) for k, r in enumerate(results)]
+    assert ends[0].startswith(f"trial 0: {results[0].outcome.value} after")
+
+
+def test_views_hold_seven_points_and_probabilities(recorded):
+    match, _, _, entities = recorded
+    n = match.config.n_actions
+    for side in SIDES:
+        points = entities[f"{view_path(side)}/action_points"].column("Points2D:positions")
+        assert {len(row) for row in points.to_pylist()} == {n}
+        bars = entities[f"{view_path(side)}/probabilities"].column("BarChart:values")
+        assert bars.num_chunks > 0 and bars.length() > 0
+
+
+def test_file_verifies_with_rerun_cli(recorded):
+    rerun = shutil.which("rerun")
+    if rerun is None:
+        pytest.skip("the rerun command line is not installed")
+    _, path, _, _ = recorded
+    done = subprocess.run([rerun, "rrd", "verify", str(path)], capture_output=True, text=True,
+                          timeout=60)
+    assert done.returncode == 0, done.stderr
+
+
+def test_tree_segments_by_hand():
+    nodes = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]])
+    segments = tree_segments(nodes, np.array([-1, 0, 1]))
+    np.testing.assert_array_equal(segments, [[[1, 0], [0, 0]], [[1, 1], [1, 0]]])
+    assert tree_segments(nodes[:1], np.array([-1])).shape == (0, 2, 2)
+
+
+def test_bad_paths_are_value_errors(tmp_path):
+    with pytest.raises(ValueError, match=r"\.rrd"):
+        check_output_path(tmp_path / "trials.txt")
+    with pytest.raises(ValueError, match="does not exist"):
+        check_output_path(tmp_path / "missing" / "trials.rrd")
+    (tmp_path / "dir.rrd").mkdir()
+    with pytest.raises(ValueError, match="is a folder"):
+        check_output_path(tmp_path / "dir.rrd")
+
+
+def test_record_command(tmp_path, capsys):
+    out = tmp_path / "cli.rrd"
+    code = main(["record", "--attacker", "random", "--defender", "random", "--trials", "1",
+                 "--seed", "0", "--out", str(out)])
+    assert code == 0 and out.is_file()
+    assert "recording written to" in capsys.readouterr().out
+    texts = [t[0] for t in read_entities(out)[OUTCOME].column("TextLog:text").to_pylist()]
+    assert texts[-1].startswith("trial 0: ")
+
+
+def test_record_command_rejects_unknown_policy(tmp_path, capsys):
+    code = main(["record", "--attacker", "nobody", "--out", str(tmp_path / "x.rrd")])
+    assert code == 2
+    assert "unknown player" in capsys.readouterr().err
