@@ -203,10 +203,14 @@ class GraWoLF:
     def __init__(self, config: GraWoLFConfig) -> None:
         self.config = config
         n = config.table_size
-        self.w = np.zeros(n)
-        self.theta = np.zeros(n)
-        self._bar = np.zeros(n)  # theta_bar as of the stamp below, per index
-        self._bar_stamp = np.zeros(n)  # value of _log_keep when _bar was last brought up to date
+        # One row per table entry holding w, theta, theta_bar and its stamp, so that one
+        # gather of the active rows fetches all four from the same cache line: the step is
+        # bound by random memory access into a large table, not by arithmetic.
+        self._table = np.zeros((n, 4))
+        self.w = self._table[:, 0]
+        self.theta = self._table[:, 1]
+        self._bar = self._table[:, 2]  # theta_bar as of the stamp below, per index
+        self._bar_stamp = self._table[:, 3]  # _log_keep when _bar was last brought up to date
         self._log_keep = 0.0  # sum over updates of log(1 - beta)
         self.updates = 0
         self.winning_updates = 0
@@ -325,10 +329,13 @@ class GraWoLF:
             self._trace = [(row, c * decay) for row, c in self._trace
                            if c * decay > cfg.trace_tolerance]
         # Actor: WoLF-chosen step along Eq. 6.4, with the updated critic.
-        q = _row_sums(self.w[f])
-        pi = softmax(_row_sums(self.theta[f]))
+        rows = self._table[f]  # (n_actions, m, 4): w, theta, theta_bar, stamp
+        q = _row_sums(rows[..., 0])
+        theta = rows[..., 1]
+        pi = softmax(_row_sums(theta))
         v = float(pi @ q)
-        bar = self.average_theta(f)  # needed below in any case, to update theta lazily
+        # theta_bar brought up to date; needed below in any case, to move theta lazily.
+        bar = theta + (rows[..., 2] - theta) * np.exp(self._log_keep - rows[..., 3])
         if cfg.variant is Variant.WOLF:
             winning = v > float(softmax(_row_sums(bar)) @ q)
         else:

@@ -1,0 +1,125 @@
+"""``keepout games ...``: run the learners on the thesis's small games.
+
+Subcommands: ``matrix`` (Table 2.1 games with PHC-family learners), ``goofspiel`` (GraWoLF),
+``gridsoccer`` (the challenger protocol of §4.4.3) and ``validate`` (the table beside the
+thesis's figures; reduced sizes unless ``--full``).
+"""
+
+from __future__ import annotations
+
+import argparse
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    games = subparsers.add_parser("games", help="learners on the thesis's small games")
+    sub = games.add_subparsers(dest="game", metavar="GAME", required=True)
+
+    matrix = sub.add_parser("matrix", help="repeated matrix game in self-play (Table 2.1)")
+    matrix.add_argument("--game", default="rps",
+                        choices=["matching-pennies", "rps", "coordination", "bach-stravinsky",
+                                 "blotto", "three-pennies"])
+    matrix.add_argument("--learner", default="wolf-phc", choices=["wolf-phc", "phc", "q"])
+    matrix.add_argument("--steps", type=int, default=1_000_000)
+    matrix.add_argument("--ratio", type=float, default=2.0, help="delta_l / delta_w")
+    matrix.add_argument("--seed", type=int, default=0)
+    matrix.set_defaults(func=_matrix)
+
+    goof = sub.add_parser("goofspiel", help="GraWoLF self-play, then v. random and challenger")
+    goof.add_argument("--cards", type=int, default=4)
+    goof.add_argument("--variant", default="wolf", choices=["wolf", "fast", "slow"])
+    goof.add_argument("--games", type=int, default=40_000)
+    goof.add_argument("--challenger-games", type=int, default=10_000)
+    goof.add_argument("--eval-games", type=int, default=1_000)
+    goof.add_argument("--seed", type=int, default=0)
+    goof.set_defaults(func=_goofspiel)
+
+    soccer = sub.add_parser("gridsoccer", help="self-play then Q-learning challengers")
+    soccer.add_argument("--learner", default="WoLF", choices=["WoLF", "PHC(L)", "PHC(W)"])
+    soccer.add_argument("--steps", type=int, default=1_000_000)
+    soccer.add_argument("--extra-steps", type=int, default=250_000)
+    soccer.add_argument("--every", type=int, default=50_000)
+    soccer.add_argument("--challenger-steps", type=int, default=100_000)
+    soccer.add_argument("--eval-steps", type=int, default=100_000)
+    soccer.add_argument("--seed", type=int, default=0)
+    soccer.set_defaults(func=_gridsoccer)
+
+    validate = sub.add_parser("validate", help="table of our results beside the thesis's")
+    validate.add_argument("--full", action="store_true", help="thesis-sized runs (long)")
+    validate.add_argument("--seeds", type=int, default=1, help="runs per experiment")
+    validate.add_argument("--only", choices=["matrix", "goofspiel", "gridsoccer"],
+                          action="append", help="restrict to these families")
+    validate.set_defaults(func=_validate)
+
+
+def _matrix(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from keepout.learning.games.matrix import (
+        GAMES,
+        distance_from_equilibrium,
+        matrix_learner,
+        play_repeated,
+    )
+    from keepout.learning.phc import PHCVariant
+
+    game = GAMES[args.game]
+    variant = PHCVariant(args.learner)
+    learners = [matrix_learner(game, i, variant, ratio=args.ratio) for i in range(game.n_players)]
+    record = play_repeated(game, learners, args.steps, np.random.default_rng(args.seed),
+                           record_every=max(args.steps // 1000, 1), progress=True)
+    for i, learner in enumerate(learners):
+        print(f"player {i + 1} policy: {np.round(learner.pi[0], 3).tolist()}")
+    if game.equilibrium is not None:
+        d = distance_from_equilibrium(game, record)
+        print(f"distance from equilibrium, last 20%: {d[-max(len(d) // 5, 1):].mean():.4f}")
+    return 0
+
+
+def _goofspiel(args: argparse.Namespace) -> int:
+    from keepout.learning.grawolf import Variant
+    from keepout.learning.validation import goofspiel_run
+
+    r = goofspiel_run(args.cards, Variant(args.variant), args.games, args.challenger_games,
+                      args.eval_games, args.seed, progress=True)
+    print(f"LL v. R: {r.vs_random:+.3f} of the points; v. challenger: {r.vs_challenger:+.3f}; "
+          f"winning updates {100 * r.winning_fraction:.1f}%")
+    return 0
+
+
+def _gridsoccer(args: argparse.Namespace) -> int:
+    from keepout.learning.validation import gridsoccer_run
+
+    won = gridsoccer_run(args.learner, args.steps, args.extra_steps, args.every,
+                         args.challenger_steps, args.eval_steps, args.seed, progress=True)
+    print(f"{args.learner}: {won:.1f}% of games won against the challenger "
+          f"(Minimax-Q, Littman 1994: 37.5%)")
+    return 0
+
+
+def _validate(args: argparse.Namespace) -> int:
+    from keepout.learning import validation as v
+
+    seeds = tuple(range(args.seeds))
+    families = args.only or ["matrix", "goofspiel", "gridsoccer"]
+    rows = []
+    if "matrix" in families:
+        steps = (1_000_000, 1_000_000) if args.full else (50_000, 120_000)
+        rows += v.validate_matrix(steps[0], steps[1], seeds, progress=True)
+    if "goofspiel" in families:
+        if args.full:
+            rows += v.validate_goofspiel((4, 8, 13), 40_000, 10_000, 1_000, seeds, True)
+        else:
+            rows += v.validate_goofspiel((4,), 4_000, 2_000, 1_000, seeds, True)
+    if "gridsoccer" in families:
+        if args.full:
+            rows += v.validate_gridsoccer(seeds=seeds, progress=True)
+        else:
+            rows += v.validate_gridsoccer(100_000, 50_000, 25_000, 30_000, 30_000, seeds, True)
+    print(v.format_table(rows))
+    differs = [r for r in rows if not r.agrees]
+    if differs:
+        print(f"\n{len(differs)} result(s) do not match the thesis's direction: "
+              + "; ".join(r.experiment for r in differs))
+    if not args.full:
+        print("\nreduced sizes: run with --full (and --seeds N) for the thesis's protocol")
+    return 0
