@@ -1,0 +1,194 @@
+"""A sweep of independent runs on Ray: skip what is done, retry what died, one progress bar.
+
+Each :class:`Task` is one Ray task that writes into its own folder ``root/runs/<key>``.
+A task is complete when its ``result.json`` exists (written atomically, last), so a
+stopped sweep started again submits only the rest. A worker that dies (killed, out of
+memory, a node lost) is retried up to ``max_retries`` times by Ray; task functions resume
+from their own checkpoints in the folder, so a retry redoes only the work since the last
+one. Tasks may need other tasks' results (``needs``): they are passed as Ray object
+references, so Ray starts a task as soon as its inputs exist, and independent chains
+pipeline across cores.
+
+A task function has the signature ``fn(params, folder, report, inputs) -> dict``:
+``params`` its JSON settings, ``report(done)`` progress in units of its ``cost``, and
+``inputs`` the results of the tasks it needs, by key. It must be a module-level function
+(Ray ships it to workers by reference).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from keepout.experiments.files import write_json_atomic
+
+Report = Callable[[int], None]
+TaskFn = Callable[[dict, Path, Report, dict[str, dict]], dict]
+REPORT_INTERVAL = 0.5  # s between progress messages from one task
+
+
+@dataclass(frozen=True)
+class Task:
+    """Attributes:
+    key: unique name, also the folder ``runs/<key>``.
+    fn: the work, a module-level function (see the module docstring).
+    params: JSON-serialisable settings; stored as ``task.json``, and a folder holding a
+        task of other settings is an error rather than a silent reuse.
+    cost: units of work (trials, games) for the progress display.
+    needs: keys of tasks whose results this one reads.
+    """
+
+    key: str
+    fn: TaskFn
+    params: dict
+    cost: int
+    needs: tuple[str, ...] = field(default=())
+
+
+@dataclass(frozen=True)
+class RayOptions:
+    """Attributes:
+    address: an existing cluster (``auto``, ``ray://host:10001``); None starts Ray locally.
+    num_cpus: CPUs of the local instance (None: all); ignored with ``address``.
+    max_retries: times a task whose worker died is run again.
+    """
+
+    address: str | None = None
+    num_cpus: int | None = None
+    max_retries: int = 3
+
+
+def connect(options: RayOptions) -> None:
+    """Start or join Ray once per process (later calls reuse the connection)."""
+    os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
+    import ray
+
+    if ray.is_initialized():
+        return
+    if options.address:
+        ray.init(address=options.address)
+    else:
+        ray.init(num_cpus=options.num_cpus, include_dashboard=False)
+
+
+def task_folder(root: Path, key: str) -> Path:
+    return root / "runs" / key
+
+
+def completed(root: Path, task: Task) -> dict | None:
+    """The stored result of a finished task, after checking it was run with these params."""
+    folder = task_folder(root, task.key)
+    spec_path = folder / "task.json"
+    if spec_path.is_file():
+        stored = json.loads(spec_path.read_text())
+        if stored != json.loads(json.dumps(task.params)):
+            raise ValueError(f"{folder} holds a run with other settings than this sweep's; "
+                             f"use another --out or remove it")
+    result_path = folder / "result.json"
+    return json.loads(result_path.read_text()) if result_path.is_file() else None
+
+
+def execute(fn: TaskFn, key: str, params: dict, folder: str, progress, names: Sequence[str],
+            *inputs: dict) -> dict:
+    """Run one task in a worker (or in-process when ``progress`` is None) and store its
+    result last, atomically: its presence is what marks the task complete."""
+    path = Path(folder)
+    result_path = path / "result.json"
+    if result_path.is_file():
+        return json.loads(result_path.read_text())
+    write_json_atomic(path / "task.json", params)
+    last = [0.0]
+
+    def report(done: int) -> None:
+        now = time.monotonic()
+        if progress is not None and now - last[0] >= REPORT_INTERVAL:
+            last[0] = now
+            progress.report.remote(key, done)
+
+    start = time.perf_counter()
+    result = fn(params, path, report, dict(zip(names, inputs, strict=True)))
+    result = {**result, "wall_s": time.perf_counter() - start}
+    write_json_atomic(result_path, result)
+    return result
+
+
+def _progress_actor():
+    import ray
+
+    @ray.remote(num_cpus=0)
+    class Progress:
+        """Latest progress of every running task, polled by the driver."""
+
+        def __init__(self) -> None:
+            self.done: dict[str, int] = {}
+
+        def report(self, key: str, done: int) -> None:
+            self.done[key] = done
+
+        def snapshot(self) -> dict[str, int]:
+            return dict(self.done)
+
+    return Progress.remote()
+
+
+def run_sweep(tasks: Sequence[Task], root: Path, options: RayOptions | None = None,
+              description: str = "sweep", show_progress: bool = True,
+              unit: str = "trial") -> dict[str, dict]:
+    """Run every task not yet complete under ``root``; returns every task's result by key.
+
+    Tasks must come in an order where each one's ``needs`` precede it.
+    """
+    from tqdm import tqdm
+
+    options = options or RayOptions()
+    keys = [task.key for task in tasks]
+    if len(set(keys)) != len(keys):
+        raise ValueError("task keys must be unique")
+    results: dict[str, dict] = {}
+    pending = []
+    for task in tasks:
+        stored = completed(root, task)
+        if stored is None:
+            pending.append(task)
+        else:
+            results[task.key] = stored
+    cost = {task.key: task.cost for task in tasks}
+    bar = tqdm(total=sum(cost.values()), unit=unit, desc=description,
+               disable=not show_progress, smoothing=0.05)
+    bar.update(sum(cost[key] for key in results))
+    if pending:
+        _submit_and_wait(pending, root, options, results, cost, bar)
+    bar.close()
+    return results
+
+
+def _submit_and_wait(pending: Sequence[Task], root: Path, options: RayOptions,
+                     results: dict[str, dict], cost: dict[str, int], bar) -> None:
+    connect(options)
+    import ray
+
+    remote = ray.remote(execute).options(max_retries=options.max_retries, num_cpus=1)
+    progress = _progress_actor()
+    refs: dict[str, object] = {}
+    for task in pending:
+        inputs = [refs[key] if key in refs else results[key] for key in task.needs]
+        refs[task.key] = remote.remote(task.fn, task.key, task.params,
+                                       str(task_folder(root, task.key)), progress,
+                                       list(task.needs), *inputs)
+    key_of = {ref: key for key, ref in refs.items()}
+    waiting = list(refs.values())
+    finished = sum(cost[key] for key in results)
+    while waiting:
+        ready, waiting = ray.wait(waiting, num_returns=1, timeout=REPORT_INTERVAL)
+        for ref in ready:
+            key = key_of[ref]
+            results[key] = ray.get(ref)
+            finished += cost[key]
+        running = ray.get(progress.snapshot.remote())
+        bar.n = finished + sum(done for key, done in running.items() if key not in results)
+        bar.refresh()
+    ray.kill(progress)

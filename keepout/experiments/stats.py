@@ -1,0 +1,116 @@
+"""Means with 95% intervals and one-sided Welch tests, for claims stated beside measurements.
+
+A group of independent runs is summarised over its runs (each run's evaluation is one
+value), as the thesis averages over ten or thirty runs. A group of a single run can only be
+judged on its own trials, which ignores run-to-run variance: the report says which level a
+test used.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import stats
+
+LEVEL = 0.05
+
+
+@dataclass(frozen=True)
+class Sample:
+    """Summary statistics of one sample: its mean, standard deviation (ddof 1) and size,
+    and what its units are ("runs" or "trials")."""
+
+    mean: float
+    sd: float
+    n: int
+    unit: str = "runs"
+
+    @property
+    def half_width(self) -> float:
+        """Half-width of the 95% Student-t interval of the mean (nan for one value)."""
+        if self.n < 2:
+            return math.nan
+        return float(stats.t.ppf(0.975, self.n - 1) * self.sd / math.sqrt(self.n))
+
+    def __str__(self) -> str:
+        if self.n < 2:
+            return f"{self.mean:.4f} (n=1 {self.unit[:-1]})"
+        return f"{self.mean:.4f} ± {self.half_width:.4f} (n={self.n} {self.unit})"
+
+
+def sample(values: Sequence[float], unit: str = "runs") -> Sample:
+    values = np.asarray(values, dtype=float)
+    if values.size == 0:
+        raise ValueError("no values to summarise")
+    sd = float(values.std(ddof=1)) if values.size > 1 else 0.0
+    return Sample(float(values.mean()), sd, int(values.size), unit)
+
+
+def group(evaluations: Sequence[tuple[float, float, int]]) -> Sample:
+    """Runs' evaluations ``(mean, sd, trials)``: over runs when there are two or more,
+    else the single run's own trials."""
+    if not evaluations:
+        raise ValueError("no evaluations to summarise")
+    if len(evaluations) >= 2:
+        return sample([mean for mean, _, _ in evaluations], "runs")
+    mean, sd, n = evaluations[0]
+    return Sample(float(mean), float(sd), int(n), "trials")
+
+
+@dataclass(frozen=True)
+class Claim:
+    """A claim of the thesis, what was measured, and whether it holds at 95% confidence.
+
+    ``relation`` is ``>`` or ``<`` (one-sided Welch test of left against right) or ``~``
+    (the thesis found no difference: holds when a two-sided test finds none).
+    """
+
+    section: str
+    statement: str
+    thesis: str
+    left_label: str
+    left: Sample
+    relation: str
+    right_label: str
+    right: Sample
+    p_value: float
+
+    @property
+    def verdict(self) -> str:
+        if math.isnan(self.p_value):
+            return "untestable (too few samples)"
+        if self.relation == "~":
+            return "holds (no significant difference)" if self.p_value >= LEVEL \
+                else "does not hold (significant difference)"
+        if self.p_value < LEVEL:
+            return "holds"
+        opposite = welch(self.left, self.right, "<" if self.relation == ">" else ">")
+        return "reversed (significant the other way)" if opposite < LEVEL \
+            else "not significant"
+
+
+def welch(left: Sample, right: Sample, relation: str) -> float:
+    """p-value of Welch's t-test of ``left relation right`` (``>``, ``<``, or ``~``)."""
+    if left.n < 2 or right.n < 2 or (left.sd == 0 and right.sd == 0):
+        if left.n >= 2 and right.n >= 2 and left.mean != right.mean:
+            holds = {">": left.mean > right.mean, "<": left.mean < right.mean, "~": False}
+            return 0.0 if holds[relation] else 1.0
+        return math.nan
+    alternative = {">": "greater", "<": "less", "~": "two-sided"}[relation]
+    result = stats.ttest_ind_from_stats(left.mean, left.sd, left.n, right.mean, right.sd,
+                                        right.n, equal_var=False, alternative=alternative)
+    return float(result.pvalue)
+
+
+def claim(section: str, statement: str, thesis: str, left_label: str, left: Sample,
+          relation: str, right_label: str, right: Sample) -> Claim:
+    return Claim(section, statement, thesis, left_label, left, relation, right_label, right,
+                 welch(left, right, relation))
+
+
+def constant(value: float, label_unit: str = "runs") -> Sample:
+    """A known value (zero, say) as a sample with no spread, for claims against it."""
+    return Sample(float(value), 0.0, 10**9, label_unit)
