@@ -8,7 +8,7 @@ from keepout.sim.robots import robot_kind
 
 #: Default keepout-circle radius, m. The thesis leaves it open; fixed by measurement on the
 #: full stack (README, "Choosing the circle's radius"; ``scripts/measure_radius.py``).
-DEFAULT_CIRCLE_RADIUS = 0.30
+DEFAULT_CIRCLE_RADIUS = 0.35
 
 
 @dataclass(frozen=True)

@@ -19,7 +19,7 @@ LEARNERS = {"wolf": Variant.WOLF, "fast": Variant.FAST, "slow": Variant.SLOW}
 SCRIPTED = {
     "straight": lambda config: FixedAction(config.n_actions // 2),
     "midpoint": lambda config: FixedAction(config.n_actions // 2),
-    "zigzag": lambda config: ZigZag(actions=(0, config.n_actions - 1)),
+    "zigzag": lambda config: ZigZag(actions=(1, config.n_actions - 2)),
     "faker": lambda config: Faker(actions=(1, config.n_actions - 2)),
 }
 NAMES = (*LEARNERS, "challenger", "random", *SCRIPTED)

@@ -36,10 +36,11 @@ class FixedAction:
 
 
 class ZigZag:
-    """Alternates between the two outer action points every ``period`` decisions: a fixed,
-    predictable weave."""
+    """Alternates between two action points every ``period`` decisions: a fixed,
+    predictable weave (by default between the points one step in from each end, every
+    0.5 s)."""
 
-    def __init__(self, period: int = 4, actions: tuple[int, int] = (0, 6)) -> None:
+    def __init__(self, period: int = 5, actions: tuple[int, int] = (1, 5)) -> None:
         if period < 1:
             raise ValueError(f"period must be at least one decision, got {period}")
         self.period = period
