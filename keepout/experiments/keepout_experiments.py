@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from keepout.experiments.experiment import Experiment
-from keepout.experiments.plots import Bars, Curves, bar_figure, curve_figure
+from keepout.experiments.plots import LABEL, Bars, Curves, bar_figure, curve_figure
 from keepout.experiments.runner import Report, Task
 from keepout.experiments.stats import Claim, claim, group, sample
 from keepout.task.config import KeepoutConfig
@@ -297,7 +297,7 @@ def challenger_figures(cfg: KeepoutExperimentConfig, rows: list[dict], folder: P
         values = {}
         for alg in cfg.algorithms:
             s = group(_per_run(rows, side=side, algorithm=alg))
-            values[alg.capitalize()] = [(s.mean, s.half_width)]
+            values[LABEL[alg]] = [(s.mean, s.half_width)]
         panels.append(Bars(f"{side} policies ({note})", ["v. challenger"], values,
                            "attacker's expected discounted reward"))
     return [bar_figure(folder / "challengers.png", panels,
@@ -315,9 +315,9 @@ def challenger_claims(cfg: KeepoutExperimentConfig, rows: list[dict]) -> list[Cl
     for other in ("fast", "slow"):
         if other in cfg.algorithms:
             claims.append(claim(
-                "6.4.2 Fig. 6.8", f"WoLF's defender is more robust than {other.capitalize()}'s "
+                "6.4.2 Fig. 6.8", f"WoLF's defender is more robust than {LABEL[other]}'s "
                 "(lower value v. its challenger)", "holds, significant",
-                "WoLF", of("defender", "wolf"), "<", other.capitalize(),
+                "WoLF", of("defender", "wolf"), "<", LABEL[other],
                 of("defender", other)))
     if "fast" in cfg.algorithms:
         claims.append(claim(
@@ -366,7 +366,7 @@ def improvement_figures(cfg: KeepoutExperimentConfig, rows: list[dict], folder: 
     values = {pairing: [(s.mean, s.half_width) for s in
                         (_pairing(rows, alg, pairing) for alg in cfg.algorithms)]
               for pairing in PAIRINGS}
-    panel = Bars("learned (LL) v. random (R)", [a.capitalize() for a in cfg.algorithms],
+    panel = Bars("learned (LL) v. random (R)", [LABEL[a] for a in cfg.algorithms],
                  values, "attacker's expected discounted reward")
     return [bar_figure(folder / "improvement.png", [panel],
                        "Keepout: learned policies versus the random policy (cf. Figure 6.9)")]
@@ -375,7 +375,7 @@ def improvement_figures(cfg: KeepoutExperimentConfig, rows: list[dict], folder: 
 def improvement_claims(cfg: KeepoutExperimentConfig, rows: list[dict]) -> list[Claim]:
     claims = []
     for alg in cfg.algorithms:
-        name = alg.capitalize()
+        name = LABEL[alg]
         ll_r, ll_ll, r_ll = (_pairing(rows, alg, p) for p in PAIRINGS)
         claims += [
             claim("6.4.2 Fig. 6.9", f"{name}: the defender prefers its learnt policy "
@@ -413,7 +413,7 @@ def curve_figures(cfg: KeepoutExperimentConfig, rows: list[dict], folder: Path
                 by_block[int(row["first_trial"])].append(float(row["value"]))
         x = sorted(by_block)
         summaries = [sample(by_block[k]) for k in x]
-        lines[alg.capitalize()] = ([k + cfg.block for k in x], [s.mean for s in summaries],
+        lines[LABEL[alg]] = ([k + cfg.block for k in x], [s.mean for s in summaries],
                                    [s.half_width for s in summaries])
     panel = Curves(f"self-play, {cfg.block}-trial blocks, {cfg.runs} runs", lines,
                    "training trials", "attacker's discounted reward")
@@ -432,7 +432,7 @@ def curve_claims(cfg: KeepoutExperimentConfig, rows: list[dict]) -> list[Claim]:
         first, last = min(int(r["block"]) for r in mine), max(int(r["block"]) for r in mine)
         values = {b: sample([float(r["value"]) for r in mine if int(r["block"]) == b])
                   for b in (first, last)}
-        claims.append(claim("6.4.2 Fig. 6.10", f"{alg.capitalize()}: value in the last block "
+        claims.append(claim("6.4.2 Fig. 6.10", f"{LABEL[alg]}: value in the last block "
                             "differs from the first", "no conclusion drawn", "last",
                             values[last], "~", "first", values[first]))
     return claims

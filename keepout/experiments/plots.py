@@ -19,6 +19,7 @@ import numpy as np  # noqa: E402
 
 from keepout.experiments.files import write_bytes_atomic  # noqa: E402
 
+LABEL = {"wolf": "WoLF", "fast": "Fast", "slow": "Slow"}
 COLOURS = {"wolf": "tab:blue", "fast": "tab:red", "slow": "tab:green", "random": "tab:gray"}
 
 

@@ -36,6 +36,8 @@ class Sample:
         return float(stats.t.ppf(0.975, self.n - 1) * self.sd / math.sqrt(self.n))
 
     def __str__(self) -> str:
+        if self.unit == "exact":
+            return f"{self.mean:g}"
         if self.n < 2:
             return f"{self.mean:.4f} (n=1 {self.unit[:-1]})"
         return f"{self.mean:.4f} ± {self.half_width:.4f} (n={self.n} {self.unit})"
@@ -111,6 +113,6 @@ def claim(section: str, statement: str, thesis: str, left_label: str, left: Samp
                  welch(left, right, relation))
 
 
-def constant(value: float, label_unit: str = "runs") -> Sample:
+def constant(value: float) -> Sample:
     """A known value (zero, say) as a sample with no spread, for claims against it."""
-    return Sample(float(value), 0.0, 10**9, label_unit)
+    return Sample(float(value), 0.0, 10**9, "exact")
