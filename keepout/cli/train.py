@@ -93,13 +93,15 @@ def run_train(args: argparse.Namespace) -> int:
         print(f"{side} policy: {path}")
     if args.record > 0:
         from keepout.task.players import make_player
-        from keepout.task.recording import record_trials
+        from keepout.task.recording import record
 
         players = {side: make_player(str(summary.policies.get(side, getattr(config, side))),
                                      side, config.keepout) for side in ("attacker", "defender")}
         path = run.folder / "final.rrd"
-        record_trials(run.match, players, args.record, seed=config.seed + 1, path=path)
-        print(f"recording:  {path} ({args.record} trials; open with `rerun {path}`)")
+        results = record(run.match, players, args.record, seed=config.seed + 1, path=path)
+        scored = sum(r.outcome.value == "scored" for r in results)
+        print(f"recording:  {path} ({args.record} trials of the final players, attacker "
+              f"scored {scored}; view with `rerun {path}`)")
     return 0
 
 

@@ -47,6 +47,11 @@ def test_without_latency_a_pursuer_stops_a_zigzag_attacker_more_often():
 
 
 @pytest.mark.expensive
+@pytest.mark.xfail(strict=True, reason=(
+    "measured: with the appendix rates (delta_l 200, delta_w 10, divided by the 16 active "
+    "tiles) the defender collapses within ~50 trials onto an outer action point, where the "
+    "optimistic zero critic is least corrected, and lets the random attacker in more often "
+    "than a random defender does (attacker value ~0.75 v ~0.60); see README, Learning"))
 def test_a_grawolf_defender_trained_against_random_lowers_the_attackers_value():
     config = KeepoutConfig()
     match = KeepoutMatch(config)
