@@ -359,12 +359,15 @@ class GraWoLF:
         """Write parameters, counters and configuration (not the trial in progress).
 
         ``extra`` is stored verbatim in the JSON header, e.g. the tile coder's ``to_dict()``.
+        The lazily-averaged theta_bar is stored as it is held (values, stamps and the running
+        log-sum), so a loaded learner continues bit for bit as the saved one would have.
         """
-        bar = self.average_theta(np.arange(self.config.table_size))
         header = {"config": self.config.to_dict(), "updates": self.updates,
-                  "winning_updates": self.winning_updates, "extra": extra or {}}
+                  "winning_updates": self.winning_updates, "log_keep": self._log_keep,
+                  "extra": extra or {}}
         save_checkpoint(path, CHECKPOINT_FORMAT, header,
-                        {"w": self.w, "theta": self.theta, "theta_bar": bar})
+                        {"w": self.w, "theta": self.theta, "theta_bar_lazy": self._bar,
+                         "theta_bar_stamp": self._bar_stamp})
 
     @classmethod
     def load(cls, path: str | os.PathLike, table_size: int | None = None) -> GraWoLF:
@@ -373,16 +376,20 @@ class GraWoLF:
         try:
             config = GraWoLFConfig.from_dict(header["config"])
             updates, winning = int(header["updates"]), int(header["winning_updates"])
+            log_keep = float(header["log_keep"])
         except (KeyError, TypeError, ValueError) as error:
             raise ValueError(f"{path}: malformed GraWoLF header ({error})") from error
         if table_size is not None and table_size != config.table_size:
             raise ValueError(f"{path}: table size {config.table_size}, expected {table_size}")
         n = config.table_size
-        require_arrays(path, arrays, {"w": (n,), "theta": (n,), "theta_bar": (n,)})
+        require_arrays(path, arrays, {"w": (n,), "theta": (n,), "theta_bar_lazy": (n,),
+                                      "theta_bar_stamp": (n,)})
         learner = cls(config)
         learner.w[:] = arrays["w"]
         learner.theta[:] = arrays["theta"]
-        learner._bar[:] = arrays["theta_bar"]
+        learner._bar[:] = arrays["theta_bar_lazy"]
+        learner._bar_stamp[:] = arrays["theta_bar_stamp"]
+        learner._log_keep = log_keep
         learner.updates, learner.winning_updates = updates, winning
         learner.extra = header.get("extra", {})
         return learner

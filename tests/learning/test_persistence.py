@@ -33,7 +33,7 @@ def test_round_trip_then_identical_learning(tmp_path):
     assert (loaded.updates, loaded.winning_updates) == (learner.updates, learner.winning_updates)
     assert np.array_equal(loaded.w, learner.w) and np.array_equal(loaded.theta, learner.theta)
     idx = np.arange(512)
-    assert np.allclose(loaded.average_theta(idx), learner.average_theta(idx), atol=1e-15)
+    assert np.array_equal(loaded.average_theta(idx), learner.average_theta(idx))
     assert TileCoder.from_dict(loaded.extra["tiles"]).to_dict() == coder.to_dict()
     # Both continue identically from the same generator state.
     for agent in (learner, loaded):
@@ -42,8 +42,10 @@ def test_round_trip_then_identical_learning(tmp_path):
         for step in range(4):
             agent.act(rng.integers(0, 512, size=(7, 16)), rng)
             agent.observe(1.0, 0.1, done=step == 3)
-    assert np.allclose(loaded.theta, learner.theta, atol=1e-12)
-    assert np.allclose(loaded.w, learner.w, atol=1e-12)
+    # bit for bit, average parameters included: a resumed run is the uninterrupted run
+    assert np.array_equal(loaded.theta, learner.theta)
+    assert np.array_equal(loaded.w, learner.w)
+    assert np.array_equal(loaded.average_theta(idx), learner.average_theta(idx))
     assert [p.name for p in tmp_path.iterdir()] == ["attacker.npz"]  # no temp files left
 
 
