@@ -74,6 +74,18 @@ def kind_of(task: Task) -> str:
     return task.params["kind"]
 
 
+def _scaled_rate(kind: str, rate: dict[str, float]) -> float:
+    """An unmeasured ``<base>-n<N>`` kind (goofspiel with N cards) from a measured one of the
+    same base, scaled by N/M: a game's cost grows with its rounds (measured here: n = 4, 8,
+    13 cost 2.7, 5.8, 7.6 ms a self-play game, so the scaling overestimates large n)."""
+    base, _, n = kind.rpartition("-n")
+    for known, value in rate.items():
+        known_base, _, m = known.rpartition("-n")
+        if base and known_base == base and n.isdigit() and m.isdigit():
+            return value * int(n) / int(m)
+    return math.nan
+
+
 def measure_timing(tasks: Sequence[Task], results: dict[str, dict],
                    full_tasks: Sequence[Task]) -> Timing:
     """Seconds per unit of work by task kind, measured on this sweep's tasks, applied to
@@ -84,6 +96,8 @@ def measure_timing(tasks: Sequence[Task], results: dict[str, dict],
         seconds[kind_of(task)] += results[task.key]["wall_s"]
         units[kind_of(task)] += task.cost
     rate = {kind: seconds[kind] / units[kind] for kind in units if units[kind]}
+    for task in full_tasks:
+        rate.setdefault(kind_of(task), _scaled_rate(kind_of(task), rate))
     by_key = {task.key: task for task in full_tasks}
     chain: dict[str, float] = {}
     for task in full_tasks:

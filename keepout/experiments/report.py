@@ -32,7 +32,7 @@ class Timing:
 
     def cores_for(self, seconds: float) -> int | None:
         """Cores at which the full size fits in ``seconds``, if any number does."""
-        if math.isnan(self.full_core_s) or self.critical_path_s > seconds:
+        if math.isnan(self.full_core_s) or not self.critical_path_s <= seconds:
             return None
         return max(1, math.ceil(self.full_core_s / seconds))
 
@@ -56,7 +56,8 @@ def timing_section(timing: Timing) -> list[str]:
               + (f"**{cores} cores** finish it in one hour." if cores else
                  "it cannot finish in one hour on any number of cores at this speed."),
               "Rates are per busy core; resumed tasks count only the time of their last "
-              "attempt, so a resumed sweep underestimates them.", ""]
+              "attempt, so a resumed sweep underestimates them. Goofspiel sizes not run "
+              "here are scaled from a measured size by cards per game.", ""]
     return lines
 
 
