@@ -1,7 +1,8 @@
 """``keepout games ...``: run the learners on the thesis's small games.
 
 Subcommands: ``matrix`` (Table 2.1 games with PHC-family learners), ``goofspiel`` (GraWoLF),
-``gridsoccer`` (the challenger protocol of §4.4.3) and ``validate`` (the table beside the
+``gridsoccer`` (the challenger protocol of §4.4.3), ``gridnav`` (Hu's grid navigation in
+self-play, §4.4.2) and ``validate`` (the table beside the
 thesis's figures; reduced sizes unless ``--full``).
 """
 
@@ -43,10 +44,16 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     soccer.add_argument("--seed", type=int, default=0)
     soccer.set_defaults(func=_gridsoccer)
 
+    nav = sub.add_parser("gridnav", help="Hu's grid navigation in self-play (§4.4.2)")
+    nav.add_argument("--learner", default="wolf-phc", choices=["wolf-phc", "phc", "q"])
+    nav.add_argument("--steps", type=int, default=100_000)
+    nav.add_argument("--seed", type=int, default=0)
+    nav.set_defaults(func=_gridnav)
+
     validate = sub.add_parser("validate", help="table of our results beside the thesis's")
     validate.add_argument("--full", action="store_true", help="thesis-sized runs (long)")
     validate.add_argument("--seeds", type=int, default=1, help="runs per experiment")
-    validate.add_argument("--only", choices=["matrix", "goofspiel", "gridsoccer"],
+    validate.add_argument("--only", choices=["matrix", "gridnav", "goofspiel", "gridsoccer"],
                           action="append", help="restrict to these families")
     validate.set_defaults(func=_validate)
 
@@ -96,15 +103,29 @@ def _gridsoccer(args: argparse.Namespace) -> int:
     return 0
 
 
+def _gridnav(args: argparse.Namespace) -> int:
+    from keepout.learning.games.gridnav import self_play
+    from keepout.learning.phc import PHCVariant
+
+    r = self_play(PHCVariant(args.learner), args.steps, args.seed)
+    print(f"first moves from the start: A {r.first_moves[0]}, B {r.first_moves[1]} "
+          f"(probability >= {r.start_confidence:.3f}); greedy games collision-free and "
+          f"complete: {100 * r.success:.0f}%, mean {r.mean_steps:.2f} steps")
+    print("at a Nash equilibrium" if r.at_equilibrium else "NOT at a Nash equilibrium")
+    return 0
+
+
 def _validate(args: argparse.Namespace) -> int:
     from keepout.learning import validation as v
 
     seeds = tuple(range(args.seeds))
-    families = args.only or ["matrix", "goofspiel", "gridsoccer"]
+    families = args.only or ["matrix", "gridnav", "goofspiel", "gridsoccer"]
     rows = []
     if "matrix" in families:
         steps = (1_000_000, 1_000_000) if args.full else (50_000, 120_000)
         rows += v.validate_matrix(steps[0], steps[1], seeds, progress=True)
+    if "gridnav" in families:
+        rows += v.validate_gridnav(100_000 if args.full else 40_000, seeds)
     if "goofspiel" in families:
         if args.full:
             rows += v.validate_goofspiel((4, 8, 13), 40_000, 10_000, 1_000, seeds, True)

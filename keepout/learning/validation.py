@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from keepout.learning.games.goofspiel import goofspiel_coder, play_agents
+from keepout.learning.games.gridnav import self_play as gridnav_self_play
 from keepout.learning.games.gridsoccer import (
     GridSoccer,
     percent_won_against_challenger,
@@ -210,3 +211,19 @@ def validate_gridsoccer(train_steps: int = 1_000_000, extra_steps: int = 250_000
         bool(won["WoLF"] > max(won["PHC(L)"], won["PHC(W)"])),
         f"{train_steps}+{extra_steps} steps, challenger {challenger_steps}+{eval_steps}, "
         f"seeds {list(seeds)}")]
+
+
+def validate_gridnav(steps: int = 100_000, seeds: Sequence[int] = (0,)) -> list[Row]:
+    """§4.4.2, Fig 4.5: WoLF-PHC (and PHC alike) in self-play reach a pure Nash equilibrium."""
+    rows = []
+    for variant, name in ((PHCVariant.WOLF, "WoLF-PHC"), (PHCVariant.PHC, "PHC")):
+        outcomes = [gridnav_self_play(variant, steps, s) for s in seeds]
+        reached = sum(o.at_equilibrium for o in outcomes)
+        moves = ", ".join(f"{o.first_moves[0]}{o.first_moves[1]}" for o in outcomes)
+        confidence = min(o.start_confidence for o in outcomes)
+        rows.append(Row(
+            f"grid navigation, {name} self-play", "runs at an equilibrium (first moves A B; "
+            "min start prob)", f"{reached}/{len(outcomes)} ({moves}; {confidence:.3f})",
+            "Fig 4.5: converges to one pure equilibrium (one E/W, one N); PHC similar",
+            reached == len(outcomes), f"{steps} steps, seeds {list(seeds)}"))
+    return rows
