@@ -44,7 +44,7 @@ def _hours(seconds: float) -> str:
 def timing_section(timing: Timing) -> list[str]:
     lines = ["## Cost", "",
              "| task kind | units | measured s/unit |", "|---|---:|---:|"]
-    for kind in sorted(timing.rate):
+    for kind in sorted(timing.units):
         lines.append(f"| {kind} | {timing.units[kind]} | {timing.rate[kind]:.4f} |")
     cores = timing.cores_for(3600.0)
     lines += ["",
