@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2  # 2: GraWoLF stores its lazy average state (theta_bar_lazy, stamps, log_keep)
 _HEADER_KEY = "__header__"
 
 

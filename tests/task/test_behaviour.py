@@ -47,23 +47,21 @@ def test_without_latency_a_pursuer_stops_a_zigzag_attacker_more_often():
 
 
 @pytest.mark.expensive
-@pytest.mark.xfail(strict=True, reason=(
-    "measured: with the appendix rates (delta_l 200, delta_w 10, divided by the 16 active "
-    "tiles) the defender collapses within ~50 trials onto an outer action point, where the "
-    "optimistic zero critic is least corrected, and lets the random attacker in more often "
-    "than a random defender does (attacker value ~0.75 v ~0.60); see README, Learning"))
 def test_a_grawolf_defender_trained_against_random_lowers_the_attackers_value():
+    """Measured learning curve: under the appendix rates the defender first collapses onto
+    an outer action point (the optimistic zero critic is least corrected there), then
+    recovers after about 600 trials; by 1,000 it holds the random attacker well below what
+    a random defender allows (README, "What learning does here")."""
     config = KeepoutConfig()
     match = KeepoutMatch(config)
     defender = make_learner("wolf", config)
-    evaluate(match, {"attacker": make_player("random", "attacker", config),
-                     "defender": defender}, trials=400, seed=1)
-    frozen = defender.frozen()
     random_attacker = make_player("random", "attacker", config)
-    learnt = evaluate(match, {"attacker": random_attacker, "defender": frozen}, 300, seed=2)
+    evaluate(match, {"attacker": random_attacker, "defender": defender}, trials=1000, seed=1)
+    learnt = evaluate(match, {"attacker": random_attacker, "defender": defender.frozen()},
+                      200, seed=2)
     untrained = evaluate(match, {"attacker": random_attacker,
                                  "defender": make_player("random", "defender", config)},
-                         300, seed=2)
+                         200, seed=2)
     difference = untrained.value.mean - learnt.value.mean
     se = math.hypot(untrained.value.half_width, learnt.value.half_width) / 1.96
     assert difference > 1.645 * se
