@@ -1,39 +1,20 @@
-"""Atomic writes and config files: a crash never leaves a half-written result under its name."""
+"""Result tables and config files (written atomically, see :mod:`keepout.atomic`)."""
 
 from __future__ import annotations
 
 import csv
 import io
 import json
-import os
-import tempfile
 import tomllib
 from collections.abc import Sequence
 from pathlib import Path
 
+from keepout.atomic import write_bytes_atomic, write_json_atomic, write_text_atomic
 
-def write_bytes_atomic(path: Path, data: bytes) -> None:
-    """Write to a temporary file beside ``path``, fsync, then move it into place."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
-def write_text_atomic(path: Path, text: str) -> None:
-    write_bytes_atomic(path, text.encode())
-
-
-def write_json_atomic(path: Path, data: dict) -> None:
-    write_text_atomic(path, json.dumps(data, indent=2, sort_keys=True) + "\n")
+__all__ = [
+    "load_config_file", "read_csv", "write_bytes_atomic", "write_csv_atomic",
+    "write_json_atomic", "write_text_atomic",
+]
 
 
 def write_csv_atomic(path: Path, rows: Sequence[dict]) -> None:

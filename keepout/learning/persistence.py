@@ -11,11 +11,12 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 import zipfile
 from pathlib import Path
 
 import numpy as np
+
+from keepout.atomic import write_atomic
 
 FORMAT_VERSION = 2  # 2: GraWoLF stores its lazy average state (theta_bar_lazy, stamps, log_keep)
 _HEADER_KEY = "__header__"
@@ -29,19 +30,9 @@ def save_checkpoint(path: str | os.PathLike, fmt: str, header: dict,
         raise ValueError(f"array name {_HEADER_KEY!r} is reserved")
     full = {"format": fmt, "version": FORMAT_VERSION, **header}
     text = json.dumps(full, sort_keys=True)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            np.savez_compressed(handle, **{_HEADER_KEY: np.array(text)}, **arrays)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path
+    return write_atomic(
+        path, lambda handle: np.savez_compressed(handle, **{_HEADER_KEY: np.array(text)}, **arrays)
+    )
 
 
 def load_checkpoint(path: str | os.PathLike, fmt: str) -> tuple[dict, dict[str, np.ndarray]]:

@@ -14,7 +14,9 @@ def parse_robot(text: str) -> tuple[str, str]:
     return name, kind
 
 
-def teams(per_side: int, blue_kind: str = "omni", yellow_kind: str = "diff") -> list[tuple[str, str]]:
+def teams(
+    per_side: int, blue_kind: str = "omni", yellow_kind: str = "diff"
+) -> list[tuple[str, str]]:
     """``per_side`` v ``per_side`` robots named blue0.. and yellow0.."""
     if not 1 <= per_side <= 5:
         raise ValueError(f"teams have 1 to 5 robots a side, got {per_side}")

@@ -16,13 +16,12 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import os
-import tempfile
 from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from keepout.atomic import write_json_atomic, write_text_atomic
 from keepout.learning import GraWoLF
 from keepout.learning.policy import Agent as Player
 from keepout.sim import WorldConfig
@@ -91,22 +90,6 @@ class TrainSummary:
     recent_success_rate: float  # over the last min(500, trials) trials
     mean_return: float  # the attacker's mean discounted reward over all trials
     policies: dict[str, Path]
-
-
-def write_json_atomic(path: Path, data: dict) -> None:
-    """Write JSON to a temporary file beside ``path`` and move it into place."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as handle:
-            json.dump(data, handle, indent=2, sort_keys=True)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 def trial_record(k: int, result: TrialResult, players: dict[str, Player],
@@ -206,9 +189,7 @@ class Run:
         kept = self.log_path.read_text().splitlines(keepends=True)[:lines]
         if len(kept) < lines:
             raise ValueError(f"{self.log_path} has {len(kept)} trials, checkpoint has {lines}")
-        tmp = self.log_path.with_suffix(".tmp")
-        tmp.write_text("".join(kept))
-        os.replace(tmp, self.log_path)
+        write_text_atomic(self.log_path, "".join(kept))
 
     # -- training -------------------------------------------------------------------------
     def train(self, on_trial: Callable[[int, dict], None] | None = None) -> TrainSummary:

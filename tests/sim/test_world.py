@@ -8,7 +8,9 @@ import pytest
 from keepout.sim import World, WorldConfig
 from keepout.sim.robots import world_to_body
 
-QUIET = WorldConfig(position_noise=0.0, angle_noise=0.0, observation_latency=0.0, command_latency=0.0)
+QUIET = WorldConfig(
+    position_noise=0.0, angle_noise=0.0, observation_latency=0.0, command_latency=0.0
+)
 
 
 def solo(kind: str, config: WorldConfig = QUIET, pose=(0.0, 0.0, 0.0)) -> World:
