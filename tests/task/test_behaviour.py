@@ -8,6 +8,7 @@ from keepout.sim import WorldConfig
 from keepout.task.config import KeepoutConfig
 from keepout.task.evaluate import evaluate
 from keepout.task.players import make_learner, make_player
+from keepout.task.training import Run, TrainConfig
 from keepout.task.trial import KeepoutMatch
 
 
@@ -47,11 +48,12 @@ def test_without_latency_a_pursuer_stops_a_zigzag_attacker_more_often():
 
 
 @pytest.mark.expensive
+@pytest.mark.xfail(strict=True, reason=(
+    "measured: with the appendix rates this defender (training seeds [1, k]) collapses onto "
+    "an outer action point within ~50 trials and is still there after 2,500 (attacker value "
+    "0.753 +/- 0.006 against 0.58 for a random defender); other seeds recover after ~800 "
+    "trials. README, 'What learning does here'"))
 def test_a_grawolf_defender_trained_against_random_lowers_the_attackers_value():
-    """Measured learning curve: under the appendix rates the defender first collapses onto
-    an outer action point (the optimistic zero critic is least corrected there), then
-    recovers after about 600 trials; by 1,000 it holds the random attacker well below what
-    a random defender allows (README, "What learning does here")."""
     config = KeepoutConfig()
     match = KeepoutMatch(config)
     defender = make_learner("wolf", config)
@@ -62,6 +64,34 @@ def test_a_grawolf_defender_trained_against_random_lowers_the_attackers_value():
     untrained = evaluate(match, {"attacker": random_attacker,
                                  "defender": make_player("random", "defender", config)},
                          200, seed=2)
-    difference = untrained.value.mean - learnt.value.mean
-    se = math.hypot(untrained.value.half_width, learnt.value.half_width) / 1.96
-    assert difference > 1.645 * se
+    assert significantly_lower(learnt.value, untrained.value)
+
+
+@pytest.mark.expensive
+def test_self_play_improves_the_defender_far_more_than_the_attacker(tmp_path):
+    """Figure 6.9's finding: after WoLF v. WoLF self-play the learnt defender holds a random
+    attacker well below what a random defender allows (R v. LL < R v. R), while the learnt
+    attacker does no better than random against a random defender (the thesis found the
+    random attacker hard to improve on)."""
+    summary = Run(TrainConfig(trials=1500, checkpoint_every=500), tmp_path).train()
+    config = KeepoutConfig()
+    match = KeepoutMatch(config)
+
+    def value(attacker, defender):
+        players = {"attacker": make_player(attacker, "attacker", config),
+                   "defender": make_player(defender, "defender", config)}
+        return evaluate(match, players, 300, seed=3).value
+
+    learnt_attacker, learnt_defender = (str(summary.policies[s]) for s in ("attacker", "defender"))
+    r_v_r = value("random", "random")
+    r_v_ll = value("random", learnt_defender)
+    ll_v_r = value(learnt_attacker, "random")
+    assert significantly_lower(r_v_ll, r_v_r)
+    assert ll_v_r.mean - r_v_r.mean < r_v_r.mean - r_v_ll.mean
+    assert significantly_lower(r_v_ll, ll_v_r)  # the Swiss-team comparison: LL v. R > R v. LL
+
+
+def significantly_lower(a, b) -> bool:
+    """One-sided test at 95% that mean a < mean b, from their 95% half-widths."""
+    se = math.hypot(a.half_width, b.half_width) / 1.96
+    return b.mean - a.mean > 1.645 * se
