@@ -39,7 +39,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     train.add_argument("--attacker", default="wolf", help=PLAYER_HELP)
     train.add_argument("--defender", default="wolf", help=PLAYER_HELP)
     train.add_argument("--trials", type=int, default=300)
-    train.add_argument("--out", default="runs/keepout", help="output folder")
+    train.add_argument("--out", default=None,
+                       help="output folder (default: the first free runs/keepout, "
+                            "runs/keepout-2, ...)")
     train.add_argument("--checkpoint-every", type=int, default=100, metavar="N")
     train.add_argument("--resume", action="store_true",
                        help="continue the run in --out from its last checkpoint")
@@ -70,7 +72,9 @@ def run_train(args: argparse.Namespace) -> int:
     config = TrainConfig(attacker=args.attacker, defender=args.defender, trials=args.trials,
                          seed=args.seed, checkpoint_every=args.checkpoint_every,
                          keepout=keepout_config(args), latency=args.latency)
-    run = Run(config, args.out, resume=args.resume)
+    if args.out is None and args.resume:
+        raise ValueError("--resume needs --out, the folder of the run to continue")
+    run = Run(config, args.out or next_free_folder("runs/keepout"), resume=args.resume)
     rate = RunningRate(100)
     bar = tqdm(total=run.config.trials, initial=run.done, unit="trial", disable=args.quiet,
                desc="keepout")
@@ -103,6 +107,17 @@ def run_train(args: argparse.Namespace) -> int:
         print(f"recording:  {path} ({args.record} trials of the final players, attacker "
               f"scored {scored}; view with `rerun {path}`)")
     return 0
+
+
+def next_free_folder(base: str) -> str:
+    """``base``, or ``base-2``, ``base-3``, ... : the first that does not exist yet."""
+    from pathlib import Path
+
+    candidate, n = Path(base), 1
+    while candidate.exists():
+        n += 1
+        candidate = Path(f"{base}-{n}")
+    return str(candidate)
 
 
 def run_eval(args: argparse.Namespace) -> int:
