@@ -68,7 +68,8 @@ def test_grawolf_in_self_play_beats_the_random_policy():
 
 @pytest.mark.expensive
 def test_wolf_beats_fast_and_slow_against_challengers():
-    # Reduced Fig 6.3 (n = 4): several seeds, so this belongs to the expensive run.
-    values = {v: np.mean([goofspiel_run(4, v, 10_000, 3_000, 1_000, s).vs_challenger
-                          for s in range(3)]) for v in Variant}
+    # Reduced Fig 6.3 at n = 8 (at n = 4 the three variants lie within one standard error
+    # of each other on one seed; README, learning validation): two seeds, ~3 min.
+    values = {v: np.mean([goofspiel_run(8, v, 10_000, 3_000, 1_000, s).vs_challenger
+                          for s in range(2)]) for v in Variant}
     assert values[Variant.WOLF] > max(values[Variant.FAST], values[Variant.SLOW])
