@@ -22,10 +22,12 @@ from keepout.sim import World, WorldConfig
 from keepout.sim.scenarios import teams
 
 
-def raw_physics(world: World, frames: int) -> float:
+def raw_physics(world: World, frames: int, commands: list[np.ndarray]) -> float:
+    """The same wheel commands written straight into ``ctrl``: no delay, no camera."""
     model, data, steps = world.model, world.data, world.config.steps_per_frame
     start = time.perf_counter()
-    for _ in range(frames):
+    for frame in range(frames):
+        data.ctrl[:] = commands[frame % len(commands)]
         mujoco.mj_step(model, data, nstep=steps)
     return time.perf_counter() - start
 
@@ -47,14 +49,18 @@ def bench(per_side: int, seconds: float, repeats: int) -> tuple[float, float]:
         for _ in range(64)
     ]
     frames = round(seconds / world.frame_dt)
+    ctrl = []
+    for command in commands:  # the same commands as a full ctrl vector (zero for "grip")
+        world.reset()
+        world.send(command)
+        world.advance(world.config.steps(world.config.command_latency))
+        ctrl.append(world.data.ctrl.copy())
     raw, full = [], []
     for _ in range(repeats):  # interleave so both see the same machine load
         world.reset()
         full.append(seconds / full_world(world, frames, commands))
         world.reset()
-        for name, wheels in commands[0].items():
-            world.data.ctrl[world._wheel_ids[name]] = wheels
-        raw.append(seconds / raw_physics(world, frames))
+        raw.append(seconds / raw_physics(world, frames, ctrl))
     return float(np.median(raw)), float(np.median(full))
 
 
