@@ -109,7 +109,9 @@ class World:
             self.config.steps(self.config.observation_latency)
         )
         self.step_count = 0
-        self.reset(poses, ball_position)
+        self._initial_poses = dict(poses or {})
+        self._initial_ball = ball_position
+        self.reset()
 
     # -- set-up ---------------------------------------------------------------------------
     def _resolve_ids(self) -> None:
@@ -170,11 +172,15 @@ class World:
     ) -> list[Observation]:
         """Place robots (and ball) at rest, zero every command, empty both delay lines.
 
+        Poses and ball position default to those the world was built with.
+
         ``seed`` (if given) restarts the camera's random stream, so that an episode can be
         replayed on its own (e.g. trial ``k`` of a resumed run). Returns the observations
         available at once: none, since the first frame has not been captured yet.
         """
-        full = self._check_poses(poses or {})
+        full = self._check_poses(self._initial_poses if poses is None else poses)
+        if ball_position is None:
+            ball_position = self._initial_ball
         if seed is not None:
             self._camera.rng = np.random.default_rng(seed)
         mujoco.mj_resetData(self.model, self.data)

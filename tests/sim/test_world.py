@@ -247,3 +247,14 @@ def test_five_a_side_world_is_name_scoped():
 def test_bad_input_is_a_value_error_that_names_the_problem(build, message):
     with pytest.raises(ValueError, match=message):
         build()
+
+
+def test_reset_returns_to_the_poses_the_world_was_built_with():
+    world = World([("a", "omni")], config=QUIET, poses={"a": (0.4, -0.3, 1.0)},
+                  ball_position=(-0.2, 0.1))
+    for _ in range(20):
+        world.step_frame({"a": world.kind("a").body_to_wheels([0.5, 0.0, 1.0])})
+    world.reset()
+    assert np.allclose(world.true_pose("a"), [0.4, -0.3, 1.0])
+    assert np.allclose(world.true_ball(), [-0.2, 0.1])
+    assert world.time == 0.0 and np.allclose(world.wheel_commands("a"), 0.0)
