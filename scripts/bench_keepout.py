@@ -18,8 +18,10 @@ from collections import defaultdict
 from pathlib import Path
 
 import mujoco
+import numpy as np
 
 from keepout.task.training import Run, TrainConfig, read_log
+from keepout.task.trial import start_poses
 
 CATEGORIES = (  # first match wins: (label, substring of the function's file or name)
     ("physics (mj_step)", "mj_step"),
@@ -36,15 +38,34 @@ CATEGORIES = (  # first match wins: (label, substring of the function's file or 
 )
 
 
-def raw_physics_speed(run: Run, seconds: float) -> float:
+def record_motions(run: Run, trials: int) -> list[tuple[dict, list[np.ndarray]]]:
+    """Start poses and the motors' set-points each frame of some trials."""
+    motions = []
+
+    def on_frame(trial) -> None:
+        motions[-1][1].append(trial.world.data.ctrl.copy())
+
+    for k in range(trials):
+        bearing_trial = run.match.begin([123, k])
+        motions.append((start_poses(bearing_trial.bearing, run.config.keepout), []))
+        run.match.run_trial(run.players, [123, k], on_frame=on_frame)
+    return motions
+
+
+def raw_physics_speed(run: Run, motions: list[tuple[dict, list[np.ndarray]]]) -> float:
+    """The same motions with nothing but MuJoCo: set-points written straight to ``ctrl``."""
     world = run.match.world
-    world.reset()
     model, data, steps = world.model, world.data, world.config.steps_per_frame
-    frames = round(seconds / world.frame_dt)
-    start = time.perf_counter()
-    for _ in range(frames):
-        mujoco.mj_step(model, data, nstep=steps)
-    return seconds / (time.perf_counter() - start)
+    simulated, wall = 0.0, 0.0
+    for poses, controls in motions:
+        world.reset(poses)
+        start = time.perf_counter()
+        for ctrl in controls:
+            data.ctrl[:] = ctrl
+            mujoco.mj_step(model, data, nstep=steps)
+        wall += time.perf_counter() - start
+        simulated += len(controls) * world.frame_dt
+    return simulated / wall
 
 
 def categorise(stats: pstats.Stats) -> dict[str, float]:
@@ -76,7 +97,7 @@ def main() -> None:
         summary = run.train()
         wall = time.perf_counter() - start
         simulated = sum(r["time"] for r in read_log(run.log_path))
-        raw = raw_physics_speed(run, min(simulated, 60.0))
+        raw = raw_physics_speed(run, record_motions(run, 40))
 
         profiled = Run(TrainConfig(attacker=args.attacker, defender=args.defender,
                                    trials=args.profile_trials, checkpoint_every=10**9, seed=7),
@@ -89,8 +110,8 @@ def main() -> None:
     print(f"{args.attacker} v {args.defender}: {summary.trials} trials in {wall:.1f} s "
           f"({summary.trials / wall * 60:.0f} trials/min), {simulated:.0f} simulated s, "
           f"mean trial {simulated / summary.trials:.2f} s")
-    print(f"training: {speed:.1f} simulated s per wall s; raw physics of the same world: "
-          f"{raw:.1f}; ratio {speed / raw:.2f}")
+    print(f"training: {speed:.1f} simulated s per wall s; raw physics of the same world and "
+          f"motions: {raw:.1f}; ratio {speed / raw:.2f}")
     print(f"4,000 trials of this length would take {4000 * wall / summary.trials / 60:.1f} min")
     totals = categorise(pstats.Stats(profiler))
     whole = sum(totals.values())
