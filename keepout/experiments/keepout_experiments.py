@@ -432,8 +432,9 @@ def curve_claims(cfg: KeepoutExperimentConfig, rows: list[dict]) -> list[Claim]:
         first, last = min(int(r["block"]) for r in mine), max(int(r["block"]) for r in mine)
         values = {b: sample([float(r["value"]) for r in mine if int(r["block"]) == b])
                   for b in (first, last)}
-        claims.append(claim("6.4.2 Fig. 6.10", f"{LABEL[alg]}: value in the last block "
-                            "differs from the first", "no conclusion drawn", "last",
+        claims.append(claim("6.4.2 Fig. 6.10", f"{LABEL[alg]}: the value in the last block "
+                            "equals the first", "no conclusion drawn (shown for completeness)",
+                            "last",
                             values[last], "~", "first", values[first]))
     return claims
 
