@@ -236,6 +236,9 @@ class Tracker:
         self._command_times: list[float] = []  # when each command takes effect, s
         self._commands: list[np.ndarray] = []  # body velocities [vx, vy, omega]
         self.last_observation_time: float | None = None
+        # The last own prediction: the task asks for it at a decision, the agent again for
+        # the same instant when it plans; nothing it depends on changes in between.
+        self._own_prediction: Estimate | None = None
 
     # -- input ---------------------------------------------------------------------------
 
@@ -246,6 +249,7 @@ class Tracker:
             raise ValueError(f"command must be 3 finite numbers at a finite time, got {v!r}")
         self._command_times.append(float(time) + self.command_latency)
         self._commands.append(v)
+        self._own_prediction = None
 
     def observe(self, observation: ObservationLike) -> None:
         """Fold in one camera frame; frames older than the last one are ignored."""
@@ -287,6 +291,7 @@ class Tracker:
                 self._ball.time = t
         self.last_observation_time = t
         self._forget_commands(t)
+        self._own_prediction = None
 
     # -- output --------------------------------------------------------------------------
 
@@ -312,10 +317,14 @@ class Tracker:
 
     def predict_own(self, time: float) -> Estimate:
         """Own robot at ``time``, replaying the commands sent but not yet executed."""
+        cached = self._own_prediction
+        if cached is not None and cached.time == time:
+            return cached
         track = self._track(self.own)
         state = self._replay(track.kf.x[:, 0], track.time, time)
         latent = track.extrapolate(time)  # covariance: the model's error grows like this
-        return Estimate(max(time, track.time), state, latent.covariance)
+        self._own_prediction = Estimate(max(time, track.time), state, latent.covariance)
+        return self._own_prediction
 
     def ball(self, time: float | None = None) -> Estimate | None:
         """The ball's latent estimate, extrapolated to ``time`` when given; None if unseen."""

@@ -172,3 +172,22 @@ def test_bad_input():
         tracker.record_command(0.0, np.array([np.nan, 0, 0]))
     with pytest.raises(ValueError):
         TrackerConfig(position_noise=-1.0)
+
+
+def test_own_prediction_is_reused_only_until_a_command_or_frame_changes_it():
+    kind = robot_kind("omni")
+    tracker = Tracker("me", kind, 0.1 / 3)
+
+    class Frame:
+        def __init__(self, time, x):
+            self.time, self.names, self.ball = time, ("me",), None
+            self.poses = np.array([[x, 0.0, 0.0]])
+
+    tracker.observe(Frame(0.0, 0.0))
+    first = tracker.predict_own(0.1)
+    assert tracker.predict_own(0.1) is first  # asked twice for one instant: computed once
+    tracker.record_command(0.0, np.array([1.0, 0.0, 0.0]))
+    commanded = tracker.predict_own(0.1)
+    assert commanded is not first and commanded.state[0] > first.state[0]
+    tracker.observe(Frame(1 / 30, 0.01))
+    assert tracker.predict_own(0.1) is not commanded
