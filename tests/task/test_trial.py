@@ -1,6 +1,7 @@
 """Keepout trials on the full stack: determinism, separate views, decisions."""
 
 import numpy as np
+import pytest
 
 from keepout.learning import UniformPolicy
 from keepout.task.config import KeepoutConfig
@@ -65,3 +66,14 @@ def test_decisions_come_at_most_every_three_frames():
     frames = round(result.duration / match.world.frame_dt)
     for side in (ATTACKER, DEFENDER):
         assert 1 <= result.decisions[side] <= frames // match.frames_per_decision + 1
+
+
+@pytest.mark.parametrize("attacker_kind, defender_kind", [("diff", "omni"), ("omni", "diff")])
+def test_every_robot_kind_plays_a_finite_repeatable_trial(attacker_kind, defender_kind):
+    match = KeepoutMatch(KeepoutConfig(attacker_kind=attacker_kind, defender_kind=defender_kind))
+    first = match.run_trial(random_players(), [9, 0])
+    poses = match.world.true_poses().copy()
+    assert np.all(np.isfinite(poses))
+    assert first == match.run_trial(random_players(), [9, 0])
+    assert np.array_equal(poses, match.world.true_poses())
+    assert first.decisions[ATTACKER] > 0 and first.decisions[DEFENDER] > 0
