@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Benchmark keepout training on one core: trials per minute and simulated seconds per wall
-second with both learners on, beside raw physics of the same world in the same run, and a
-profile of where the time goes.
+second with both learners on, beside raw physics replaying the same motions (interleaved
+trial by trial, so both see the same machine load), and a profile of where the time goes.
 
 Usage: ``python scripts/bench_keepout.py [--trials 200] [--attacker wolf --defender wolf]``.
 """
@@ -20,7 +20,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from keepout.task.training import Run, TrainConfig, read_log
+from keepout.task.training import Run, TrainConfig
 from keepout.task.trial import start_poses
 
 CATEGORIES = (  # first match wins: (label, substring of the function's file or name)
@@ -38,34 +38,35 @@ CATEGORIES = (  # first match wins: (label, substring of the function's file or 
 )
 
 
-def record_motions(run: Run, trials: int) -> list[tuple[dict, list[np.ndarray]]]:
-    """Start poses and the motors' set-points each frame of some trials."""
-    motions = []
+def interleaved(run: Run, trials: int) -> tuple[float, float, float]:
+    """Train ``trials`` trials (both players as configured), replaying each trial's motions
+    on raw MuJoCo straight after it, so that both see the same machine load.
 
-    def on_frame(trial) -> None:
-        motions[-1][1].append(trial.world.data.ctrl.copy())
-
-    for k in range(trials):
-        bearing_trial = run.match.begin([123, k])
-        motions.append((start_poses(bearing_trial.bearing, run.config.keepout), []))
-        run.match.run_trial(run.players, [123, k], on_frame=on_frame)
-    return motions
-
-
-def raw_physics_speed(run: Run, motions: list[tuple[dict, list[np.ndarray]]]) -> float:
-    """The same motions with nothing but MuJoCo: set-points written straight to ``ctrl``."""
-    world = run.match.world
+    Returns (simulated s, wall s training, wall s raw physics). Raw physics writes the
+    motors' set-points of each frame straight to ``ctrl`` and steps, nothing else.
+    """
+    match, config = run.match, run.config
+    world = match.world
     model, data, steps = world.model, world.data, world.config.steps_per_frame
-    simulated, wall = 0.0, 0.0
-    for poses, controls in motions:
-        world.reset(poses)
+    simulated = train_wall = raw_wall = 0.0
+    for k in range(trials):
+        controls: list[np.ndarray] = []
+
+        def record(trial, out: list[np.ndarray] = controls) -> None:
+            out.append(trial.world.data.ctrl.copy())
+
+        start = time.perf_counter()
+        result = match.run_trial(run.players, [config.seed, k], on_frame=record)
+        train_wall += time.perf_counter() - start
+        simulated += result.duration
+        bearing = match.begin([config.seed, k]).bearing
+        world.reset(start_poses(bearing, config.keepout))
         start = time.perf_counter()
         for ctrl in controls:
             data.ctrl[:] = ctrl
             mujoco.mj_step(model, data, nstep=steps)
-        wall += time.perf_counter() - start
-        simulated += len(controls) * world.frame_dt
-    return simulated / wall
+        raw_wall += time.perf_counter() - start
+    return simulated, train_wall, raw_wall
 
 
 def categorise(stats: pstats.Stats) -> dict[str, float]:
@@ -89,16 +90,9 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as folder:
         config = TrainConfig(attacker=args.attacker, defender=args.defender,
                              trials=args.trials, checkpoint_every=10**9)
-        run = Run(config, Path(folder) / "run")
-        run.match.run_trial(  # warm-up: numba compilation, caches
-            {"attacker": run.players["attacker"], "defender": run.players["defender"]}, [99, 0])
+        interleaved(Run(config, Path(folder) / "warm-up"), 3)  # numba kernels, caches
         run = Run(config, Path(folder) / "timed")
-        start = time.perf_counter()
-        summary = run.train()
-        wall = time.perf_counter() - start
-        simulated = sum(r["time"] for r in read_log(run.log_path))
-        raw = raw_physics_speed(run, record_motions(run, 40))
-
+        simulated, wall, raw_wall = interleaved(run, args.trials)
         profiled = Run(TrainConfig(attacker=args.attacker, defender=args.defender,
                                    trials=args.profile_trials, checkpoint_every=10**9, seed=7),
                        Path(folder) / "profiled")
@@ -106,13 +100,13 @@ def main() -> None:
         profiler.enable()
         profiled.train()
         profiler.disable()
-    speed = simulated / wall
-    print(f"{args.attacker} v {args.defender}: {summary.trials} trials in {wall:.1f} s "
-          f"({summary.trials / wall * 60:.0f} trials/min), {simulated:.0f} simulated s, "
-          f"mean trial {simulated / summary.trials:.2f} s")
-    print(f"training: {speed:.1f} simulated s per wall s; raw physics of the same world and "
-          f"motions: {raw:.1f}; ratio {speed / raw:.2f}")
-    print(f"4,000 trials of this length would take {4000 * wall / summary.trials / 60:.1f} min")
+    speed, raw = simulated / wall, simulated / raw_wall
+    print(f"{args.attacker} v {args.defender}: {args.trials} trials in {wall:.1f} s "
+          f"({args.trials / wall * 60:.0f} trials/min), {simulated:.0f} simulated s, "
+          f"mean trial {simulated / args.trials:.2f} s")
+    print(f"training: {speed:.1f} simulated s per wall s; raw physics of the same motions, "
+          f"interleaved trial by trial: {raw:.1f}; ratio {speed / raw:.2f}")
+    print(f"4,000 trials of this length would take {4000 * wall / args.trials / 60:.1f} min")
     totals = categorise(pstats.Stats(profiler))
     whole = sum(totals.values())
     print("where the time goes (cProfile, own time):")

@@ -11,6 +11,12 @@ the plan into wheel speeds. The loop around it belongs to the caller::
     while ...:
         commands = {n: a.step(observations, world.time) for n, a in agents.items()}
         observations = world.step_frame(commands)
+
+Speed: every robot runs this every frame, and Python's cost per call dwarfs the arithmetic.
+So by default a frame is two or three compiled calls on the tracker's, navigator's and
+controller's own arrays -- everything but the two ruckig solves -- built from the same
+kernels those objects use. ``fast=False`` runs the frame through the objects' public
+methods instead: the readable reference, which the tests hold the compiled frame to.
 """
 
 from __future__ import annotations
@@ -19,15 +25,174 @@ import math
 from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING
 
+import numba
 import numpy as np
 
-from keepout.control.errt import ERRTConfig, Navigator, Plan
-from keepout.control.motion import MotionConfig, MotionController, MotionLimits, wheel_command
+from keepout.control.errt import ERRTConfig, Navigator, Plan, plan_path
+from keepout.control.motion import (
+    MotionConfig,
+    MotionController,
+    MotionLimits,
+    body_velocity,
+    drive_wheels,
+    turn_goal,
+    xy_limit,
+    xy_request,
+)
+from keepout.control.response import advance
 from keepout.control.tracker import Estimate, ObservationLike, Tracker, TrackerConfig
 
 if TYPE_CHECKING:
     from keepout.sim.config import FieldGeometry, WorldConfig
     from keepout.sim.robots import RobotKind
+
+# slots of Agent._goal, the target as the kernels read it
+_HAS_TARGET, _TX, _TY, _HEADING, _HOLD = range(5)
+# slots of Agent._request past ruckig's twelve xy inputs: the leg the frame drives
+_WX, _WY, _LEG_HEADING, _FINAL = range(12, 16)
+_TIME_EPS = 1e-9
+
+
+# -- kernels ---------------------------------------------------------------------------------
+
+
+@numba.njit(cache=True)
+def leg(path: np.ndarray, m: int, reached: bool, limits: np.ndarray) -> tuple[
+    float, float, float, float, bool
+]:
+    """The first leg of a path of ``m`` points: waypoint, the velocity to pass it with, and
+    whether it ends the path (then the velocity is zero).
+
+    Passing speed: what still allows stopping at the end of the path, reduced by the turn
+    the path takes at the waypoint.
+    """
+    if m <= 2:
+        return path[m - 1, 0], path[m - 1, 1], 0.0, 0.0, reached
+    wx, wy = path[1, 0], path[1, 1]
+    ox, oy = path[2, 0] - wx, path[2, 1] - wy
+    out_len = math.hypot(ox, oy)
+    ix, iy = wx - path[0, 0], wy - path[0, 1]
+    in_len = math.hypot(ix, iy)
+    if out_len < 1e-9:
+        return wx, wy, 0.0, 0.0, False
+    remaining = out_len
+    for k in range(2, m - 1):
+        remaining += math.hypot(path[k + 1, 0] - path[k, 0], path[k + 1, 1] - path[k, 1])
+    speed = min(limits[0], math.sqrt(2 * limits[1] * remaining))
+    if in_len > 1e-9:
+        cos_turn = (ix * ox + iy * oy) / (in_len * out_len)
+        if cos_turn < 0.95:
+            speed *= max(0.0, cos_turn) * 0.5 + 0.1
+    return wx, wy, ox / out_len * speed, oy / out_len * speed, False
+
+
+@numba.njit(cache=True)
+def prepare_frame(
+    land: float,
+    means: np.ndarray,
+    times: np.ndarray,
+    own_row: int,
+    opponent_rows: np.ndarray,
+    opponent_radii: np.ndarray,
+    command_times: np.ndarray,
+    commands: np.ndarray,
+    response: np.ndarray,
+    extra: np.ndarray,
+    pad: float,
+    bounds: np.ndarray,
+    settings: np.ndarray,
+    cache: np.ndarray,
+    counts: np.ndarray,
+    pool: np.ndarray,
+    nodes: np.ndarray,
+    parents: np.ndarray,
+    path: np.ndarray,
+    free_goal: np.ndarray,
+    goal: np.ndarray,
+    limits: np.ndarray,
+    motion: np.ndarray,
+    predicted: np.ndarray,
+    plan_info: np.ndarray,
+    request: np.ndarray,
+) -> bool:
+    """Everything of a frame up to the xy trapezoid: the own robot predicted to ``land``, the
+    opponents extrapolated to it and inflated with the extra circles, the ERRT plan (into
+    the navigator's buffers, ``plan_info`` = [length, nodes, reached, straight, escaped]),
+    its first leg, and ruckig's inputs for it (``request``). False: the robot has arrived
+    and stops without a solve. What :meth:`Agent._reference_step` does call by call."""
+    start = times[own_row]
+    if land <= start + _TIME_EPS:
+        predicted[:] = means[own_row]
+    else:
+        advance(means[own_row], start, land, command_times, commands, response[0], response[1],
+                response[2], response[3], predicted)
+    px, py, theta, vx, vy = predicted[0], predicted[1], predicted[2], predicted[3], predicted[4]
+    if goal[_HAS_TARGET] == 0.0:
+        plan_info[:] = 0
+        wx, wy, tvx, tvy, final, heading = px, py, 0.0, 0.0, True, theta
+    else:
+        n_others = opponent_rows.shape[0]
+        circles = np.empty((n_others + extra.shape[0], 3))
+        for j in range(n_others):
+            row = opponent_rows[j]
+            dt = land - times[row]
+            if dt <= _TIME_EPS:
+                dt = 0.0
+            circles[j, 0] = means[row, 0] + dt * means[row, 3]
+            circles[j, 1] = means[row, 1] + dt * means[row, 4]
+            circles[j, 2] = opponent_radii[j] + pad
+        for j in range(extra.shape[0]):
+            circles[n_others + j, 0] = extra[j, 0]
+            circles[n_others + j, 1] = extra[j, 1]
+            circles[n_others + j, 2] = extra[j, 2] + pad
+        m, n, reached, straight, escaped = plan_path(
+            predicted[:2], goal[_TX:_TY + 1], circles, bounds, settings, cache, counts, pool,
+            nodes, parents, path, free_goal,
+        )
+        plan_info[0], plan_info[1] = m, n
+        plan_info[2], plan_info[3], plan_info[4] = reached, straight, escaped
+        wx, wy, tvx, tvy, final = leg(path, m, reached, limits)
+        if math.isnan(goal[_HOLD]):
+            goal[_HOLD] = theta
+        wanted = goal[_HEADING]
+        if limits[4] != 0.0:
+            heading = wanted if final and not math.isnan(wanted) else goal[_HOLD]
+        else:
+            heading = wanted if final else math.nan
+    request[_WX], request[_WY] = wx, wy
+    request[_LEG_HEADING], request[_FINAL] = heading, 1.0 if final else 0.0
+    return xy_request(px, py, vx, vy, wx, wy, tvx, tvy, limits, motion, request)
+
+
+@numba.njit(cache=True)
+def aim_frame(
+    predicted: np.ndarray, request: np.ndarray, solved: bool, ox: float, oy: float,
+    limits: np.ndarray, motion: np.ndarray,
+) -> tuple[float, float, float]:
+    """After the xy solve (``ox, oy``; ``solved`` False: stopping): the field velocity held
+    to the limits, and the orientation the angular trapezoid aims at."""
+    fx, fy = 0.0, 0.0
+    if solved:
+        fx, fy = xy_limit(predicted[3], predicted[4], ox, oy, limits, motion)
+    goal = turn_goal(predicted[0], predicted[1], predicted[2], request[_WX], request[_WY],
+                     fx, fy, request[_LEG_HEADING], request[_FINAL] != 0.0, limits, motion)
+    return fx, fy, goal
+
+
+@numba.njit(cache=True)
+def finish_frame(
+    theta: float, fx: float, fy: float, w: float, limits: np.ndarray, motion: np.ndarray,
+    wheel_matrix: np.ndarray, wheel_pinv: np.ndarray, max_wheel_speed: float,
+    wheels: np.ndarray, executed: np.ndarray,
+) -> None:
+    """The body command for field velocity ``(fx, fy)`` and turn rate ``w``, as saturated
+    wheel speeds and the body velocity they produce."""
+    body = np.empty(3)
+    body_velocity(theta, fx, fy, w, limits, motion, body)
+    drive_wheels(body, wheel_matrix, wheel_pinv, max_wheel_speed, wheels, executed)
+
+
+# -- the agent ---------------------------------------------------------------------------------
 
 
 class Agent:
@@ -54,12 +219,14 @@ class Agent:
         tracker_config: TrackerConfig | None = None,
         errt_config: ERRTConfig | None = None,
         motion_config: MotionConfig | None = None,
+        fast: bool = True,
     ) -> None:
         """``radii`` gives other robots' radii (default: this robot's); ``rng`` (a Generator
-        or a seed) drives the navigator's sampling."""
+        or a seed) drives the navigator's sampling; ``fast`` False runs the reference frame."""
         self.name = name
         self.kind = kind
         self.field = field
+        self.fast = fast
         self.command_latency = float(config.command_latency)
         tc = tracker_config or TrackerConfig(
             position_noise=max(config.position_noise, 1e-4),
@@ -73,12 +240,32 @@ class Agent:
         self.radii = dict(radii or {})
         self.target: np.ndarray | None = None
         self.heading: float | None = None
-        self._hold_heading: float | None = None  # omni: the heading kept while driving
         self.obstacles = np.zeros((0, 3))
-        self.plan: Plan | None = None
         self.predicted: np.ndarray | None = None
         self.command = np.zeros(3)
-        self._zero_wheels = np.zeros(kind.n_wheels)
+        self._plan: Plan | None = None
+        self._goal = np.array([0.0, 0.0, 0.0, math.nan, math.nan])  # see _HAS_TARGET ...
+        self._request = np.empty(16)
+        self._plan_info = np.zeros(5, dtype=np.int64)
+        self._planned = False  # the compiled frame left a plan in the navigator's buffers
+        self._free_goal = np.empty(2)
+        self._opponent_radii = np.zeros(0)
+        self._wheel_matrix = np.ascontiguousarray(kind.wheel_matrix)
+        self._wheel_pinv = np.ascontiguousarray(kind.wheel_pinv)
+        self._max_wheel_speed = float(kind.max_wheel_speed)
+
+    def reset(self, rng: np.random.Generator | int | None = None) -> None:
+        """Start afresh (a new trial): nothing tracked, planned, sent or aimed at, no extra
+        obstacles, and the navigator drawing from ``rng``. Cheaper than a new agent."""
+        self.tracker.reset()
+        self.navigator.reset(rng if isinstance(rng, np.random.Generator)
+                             else np.random.default_rng(rng))
+        self.set_target(None)
+        self.obstacles = np.zeros((0, 3))
+        self.predicted = None
+        self.command = np.zeros(3)
+        self._plan, self._planned = None, False
+        self._opponent_radii = np.zeros(0)
 
     # -- what the caller sets ------------------------------------------------------------
 
@@ -87,11 +274,13 @@ class Agent:
     ) -> None:
         """Drive to ``xy`` (field frame, m), optionally arriving facing ``heading`` (rad);
         None stops the robot. A target outside the field, or not finite, is a ValueError."""
+        goal = self._goal
         if xy is None:
-            self.target, self.heading, self._hold_heading = None, None, None
+            self.target, self.heading = None, None
+            goal[_HAS_TARGET], goal[_HEADING], goal[_HOLD] = 0.0, math.nan, math.nan
             return
         target = np.asarray(xy, dtype=float)
-        if target.shape != (2,) or not np.isfinite(target).all():
+        if target.shape != (2,) or not math.isfinite(target[0] + target[1]):
             raise ValueError(f"target must be two finite numbers (m), got {xy!r}")
         if not self.field.contains(target):
             raise ValueError(
@@ -101,14 +290,16 @@ class Agent:
         if heading is not None and not math.isfinite(heading):
             raise ValueError(f"heading must be finite, got {heading!r}")
         self.target, self.heading = target, heading
-        self._hold_heading = None
+        goal[_HAS_TARGET], goal[_TX], goal[_TY] = 1.0, target[0], target[1]
+        goal[_HEADING] = math.nan if heading is None else heading
+        goal[_HOLD] = math.nan  # the heading an omni robot keeps: taken at the next frame
 
     def set_obstacles(self, circles: np.ndarray | Sequence[Sequence[float]]) -> None:
         """Extra circular obstacles ``[x, y, radius]`` (m) to avoid besides the other robots."""
         c = np.asarray(circles, dtype=float).reshape(-1, 3)
         if not np.isfinite(c).all() or np.any(c[:, 2] < 0):
             raise ValueError(f"obstacles must be finite [x, y, radius>=0] rows, got {circles!r}")
-        self.obstacles = c
+        self.obstacles = np.ascontiguousarray(c)
 
     # -- the frame -----------------------------------------------------------------------
 
@@ -119,37 +310,32 @@ class Agent:
         for observation in observations:
             self.tracker.observe(observation)
         if not self.tracker.has(self.name):
-            return self._send(time, self._zero_wheels, np.zeros(3))
-        land = time + self.command_latency
-        own = self.tracker.predict_own(land).state
-        self.predicted = own
-        if self.target is None:
-            self.plan = None
-            body = self.motion.command(own, own[:2], heading=own[2])
-            return self._send(time, wheel_command(self.kind, body), body)
-        plan = self.navigator.plan(own[:2], self.target, self.obstacle_circles(land))
-        self.plan = plan
-        waypoint, through, final = self._leg(plan)
-        if self._hold_heading is None:
-            self._hold_heading = float(own[2])
-        heading = self.heading if final and self.heading is not None else self._hold_heading
-        if not self.motion.limits.holonomic:
-            heading = self.heading if final else None
-        body = self.motion.command(own, waypoint, through, heading=heading, final=final)
-        return self._send(time, wheel_command(self.kind, body), body)
+            return self._send(time, np.zeros(3))
+        if self.fast:
+            return self._compiled_step(time)
+        return self._reference_step(time)
+
+    @property
+    def plan(self) -> Plan | None:
+        """The last frame's plan (None before the first, or when the robot had no target)."""
+        if self._planned:
+            m, n, reached, straight, escaped = self._plan_info.tolist()
+            self._plan = self.navigator.plan_made(m, n, bool(reached), bool(straight),
+                                                  bool(escaped), self._free_goal.copy())
+            self._planned = False
+        return self._plan
 
     def obstacle_circles(self, time: float) -> np.ndarray:
         """Other robots as tracked, extrapolated to ``time``, plus the extra circles."""
-        rows = [
-            (
-                *self.tracker.extrapolate(other, time).state[:2],
-                self.radii.get(other, self.kind.radius),
-            )
-            for other in self.tracker.opponents
-        ]
-        if not rows:
+        others = self.tracker.opponents
+        if not others:
             return self.obstacles
-        return np.vstack([np.array(rows), self.obstacles])
+        circles = np.empty((len(others) + len(self.obstacles), 3))
+        for row, other in enumerate(others):
+            circles[row, :2] = self.tracker.extrapolated_state(other, time)[:2]
+            circles[row, 2] = self.radii.get(other, self.kind.radius)
+        circles[len(others):] = self.obstacles
+        return circles
 
     def estimate(self, name: str) -> Estimate:
         """Latent estimate of any robot (the own one's filtered state, at its capture time)."""
@@ -157,32 +343,67 @@ class Agent:
 
     # -- internals -----------------------------------------------------------------------
 
-    def _leg(self, plan: Plan) -> tuple[np.ndarray, np.ndarray | None, bool]:
-        """Next waypoint, the velocity to pass it with, and whether it ends the path.
+    def _compiled_step(self, time: float) -> np.ndarray:
+        tracker, nav, motion = self.tracker, self.navigator, self.motion
+        if len(self._opponent_radii) != len(tracker.opponent_rows):
+            self._opponent_radii = np.array(
+                [self.radii.get(other, self.kind.radius) for other in tracker.opponents]
+            )
+        nav.refill()
+        predicted = np.empty(6)
+        n = tracker.n_commands
+        lim, cfg, request = motion.limit_numbers, motion.setting_numbers, self._request
+        solved = prepare_frame(
+            time + self.command_latency, tracker.means, tracker.times, tracker.own_row,
+            tracker.opponent_rows, self._opponent_radii, tracker.command_times[:n],
+            tracker.commands[:n], tracker.response_numbers, self.obstacles, nav.pad,
+            nav.bounds, nav.settings, nav.cache_store, nav.counts, nav.pool, nav.nodes,
+            nav.parents, nav.path, self._free_goal, self._goal, lim, cfg, predicted,
+            self._plan_info, request,
+        )
+        self.predicted = predicted
+        self._planned = self.target is not None
+        if not self._planned:
+            self._plan = None
+        ox, oy = motion.solve_xy(request) if solved else (0.0, 0.0)
+        fx, fy, turn_to = aim_frame(predicted, request, solved, ox, oy, lim, cfg)
+        w = motion.solve_turn(predicted[2], predicted[5], turn_to)
+        wheels, executed = np.empty(len(self._wheel_matrix)), np.empty(3)
+        finish_frame(predicted[2], fx, fy, w, lim, cfg, self._wheel_matrix, self._wheel_pinv,
+                     self._max_wheel_speed, wheels, executed)
+        self.command = executed
+        self.tracker.record_command(time, executed)
+        return wheels
 
-        Passing speed: what still allows stopping at the end of the path, reduced by the
-        turn the path takes at the waypoint.
-        """
-        path = plan.path
-        if len(path) <= 2:
-            return path[-1], None, plan.reached
-        waypoint = path[1]
-        out = path[2] - waypoint
-        out_len = float(np.hypot(*out))
-        incoming = waypoint - path[0]
-        in_len = float(np.hypot(*incoming))
-        if out_len < 1e-9:
-            return waypoint, None, False
-        remaining = out_len + float(np.sum(np.hypot(*np.diff(path[2:], axis=0).T)))
-        limits = self.motion.limits
-        speed = min(limits.speed, math.sqrt(2 * limits.acceleration * remaining))
-        if in_len > 1e-9:
-            cos_turn = float(np.dot(incoming, out)) / (in_len * out_len)
-            speed *= max(0.0, cos_turn) * 0.5 + 0.1 if cos_turn < 0.95 else 1.0
-        return waypoint, out / out_len * speed, False
+    def _reference_step(self, time: float) -> np.ndarray:
+        """The frame through the objects' public methods (what the compiled frame fuses)."""
+        land = time + self.command_latency
+        own = self.tracker.predict_own(land).state
+        self.predicted = own
+        if self.target is None:
+            self._plan = None
+            return self._send(time, self.motion.command(own, own[:2], heading=own[2]))
+        plan = self.navigator.plan(own[:2], self.target, self.obstacle_circles(land))
+        self._plan = plan
+        wx, wy, tvx, tvy, final = leg.py_func(
+            plan.path, len(plan.path), plan.reached, self.motion.limit_numbers
+        )
+        if math.isnan(self._goal[_HOLD]):
+            self._goal[_HOLD] = float(own[2])
+        hold = float(self._goal[_HOLD])
+        heading = self.heading if final and self.heading is not None else hold
+        if not self.motion.limits.holonomic:
+            heading = self.heading if final else None
+        body = self.motion.command(own, np.array([wx, wy]), np.array([tvx, tvy]),
+                                   heading=heading, final=final)
+        return self._send(time, body)
 
-    def _send(self, time: float, wheels: np.ndarray, body: np.ndarray) -> np.ndarray:
-        executed = self.kind.wheels_to_body(wheels) if np.any(body) else np.zeros(3)
+    def _send(self, time: float, body: np.ndarray) -> np.ndarray:
+        """Wheel speeds for ``body``, saturated; the body velocity they produce is what the
+        tracker will replay."""
+        wheels, executed = np.empty(len(self._wheel_matrix)), np.empty(3)
+        drive_wheels(body, self._wheel_matrix, self._wheel_pinv, self._max_wheel_speed,
+                     wheels, executed)
         self.command = executed
         self.tracker.record_command(time, executed)
         return wheels

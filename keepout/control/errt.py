@@ -63,6 +63,12 @@ class ERRTConfig:
             raise ValueError("clearances must be non-negative")
 
 
+_NO_NODES = np.zeros((0, 2))  # shared by every straight plan: read-only
+_NO_NODES.flags.writeable = False
+_NO_PARENTS = np.zeros(0, dtype=np.int64)
+_NO_PARENTS.flags.writeable = False
+
+
 @dataclass(frozen=True)
 class Plan:
     """One frame's plan.
@@ -83,8 +89,8 @@ class Plan:
     path: np.ndarray
     reached: bool
     goal: np.ndarray
-    nodes: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
-    parents: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    nodes: np.ndarray = field(default_factory=lambda: _NO_NODES)
+    parents: np.ndarray = field(default_factory=lambda: _NO_PARENTS)
     straight: bool = False
     escaped: bool = False
 
@@ -145,13 +151,13 @@ def grow_tree(
     step: float,
     nodes: np.ndarray,
     parents: np.ndarray,
-) -> tuple[int, int, int]:
+) -> tuple[int, int, int, int]:
     """Grow an RRT from ``start`` until it connects to ``goal``.
 
     ``uniforms`` (iterations, 4) are the random numbers: which kind of target, which cached
     waypoint, and the two coordinates of a uniform sample. Writes the tree into ``nodes`` and
     ``parents``; returns (number of nodes, index of the goal node or -1, index of the node
-    nearest the goal).
+    nearest the goal, rows of ``uniforms`` used).
     """
     nodes[0, 0] = start[0]
     nodes[0, 1] = start[1]
@@ -161,9 +167,11 @@ def grow_tree(
     best_d2 = (start[0] - goal[0]) ** 2 + (start[1] - goal[1]) ** 2
     n_cache = cache.shape[0]
     capacity = nodes.shape[0]
+    used = 0
     for it in range(uniforms.shape[0]):
         if n >= capacity - 1:
             break
+        used = it + 1
         r = uniforms[it, 0]
         if r < p_goal:
             tx, ty = goal[0], goal[1]
@@ -202,8 +210,66 @@ def grow_tree(
             nodes[n, 1] = goal[1]
             parents[n] = n - 1
             n += 1
-            return n, n - 1, n - 1
-    return n, -1, best
+            return n, n - 1, n - 1, used
+    return n, -1, best, used
+
+
+@numba.njit(cache=True)
+def free_point(
+    x: float, y: float, circles: np.ndarray, bounds: np.ndarray, out: np.ndarray
+) -> None:
+    """Write to ``out`` the nearest free point to ``(x, y)``: pushed into the bounds and out of
+    each circle in turn (a few rounds, for circles that overlap)."""
+    for _ in range(8):
+        x = min(max(x, bounds[0]), bounds[1])
+        y = min(max(y, bounds[2]), bounds[3])
+        if point_free(x, y, circles, bounds):
+            break
+        for i in range(circles.shape[0]):
+            cx, cy, r = circles[i, 0], circles[i, 1], circles[i, 2]
+            dx, dy = x - cx, y - cy
+            dist = math.sqrt(dx * dx + dy * dy)
+            if dist < r:
+                ax, ay = (dx / dist, dy / dist) if dist > 1e-9 else (1.0, 0.0)
+                reach = r * (1 + 1e-6) + 1e-6
+                x, y = cx + ax * reach, cy + ay * reach
+    out[0] = x
+    out[1] = y
+
+
+@numba.njit(cache=True)
+def inflate(circles: np.ndarray, pad: float, out: np.ndarray) -> bool:
+    """Copy obstacle rows ``[x, y, radius]`` into ``out`` with radii grown by ``pad``; False
+    (and ``out`` unusable) when a number is not finite or a radius is negative."""
+    for i in range(circles.shape[0]):
+        x, y, r = circles[i, 0], circles[i, 1], circles[i, 2]
+        if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(r)) or r < 0.0:
+            return False
+        out[i, 0] = x
+        out[i, 1] = y
+        out[i, 2] = r + pad
+    return True
+
+
+@numba.njit(cache=True)
+def prepare(
+    start: np.ndarray, goal: np.ndarray, circles: np.ndarray, bounds: np.ndarray,
+    points: np.ndarray,
+) -> tuple[bool, bool]:
+    """The quick part of a plan: writes the free goal to ``points[0]`` and the free origin
+    (the start, or where it escapes to) to ``points[1]``; returns (escaped, straight), where
+    straight means the segment from the origin to the goal is clear."""
+    free_point(goal[0], goal[1], circles, bounds, points[0])
+    escaped = not point_free(start[0], start[1], circles, bounds)
+    if escaped:
+        free_point(start[0], start[1], circles, bounds, points[1])
+    else:
+        points[1, 0] = start[0]
+        points[1, 1] = start[1]
+    straight = segment_free(
+        points[1, 0], points[1, 1], points[0, 0], points[0, 1], circles, bounds
+    ) and point_free(points[0, 0], points[0, 1], circles, bounds)
+    return escaped, straight
 
 
 @numba.njit(cache=True)
@@ -231,13 +297,96 @@ def shortcut(path: np.ndarray, circles: np.ndarray, bounds: np.ndarray, first: i
     return keep[:m]
 
 
+@numba.njit(cache=True)
+def plan_path(
+    start: np.ndarray,
+    goal: np.ndarray,
+    circles: np.ndarray,
+    bounds: np.ndarray,
+    settings: np.ndarray,
+    cache: np.ndarray,
+    counts: np.ndarray,
+    pool: np.ndarray,
+    nodes: np.ndarray,
+    parents: np.ndarray,
+    path: np.ndarray,
+    free_goal: np.ndarray,
+) -> tuple[int, int, bool, bool, bool]:
+    """One whole ERRT plan (``circles`` already inflated): straight line when clear, else
+    grow a tree, shortcut it and refresh the waypoint cache.
+
+    ``settings`` is ``[p_goal, p_waypoint, step, max_iterations]``; ``counts`` holds
+    ``[cached waypoints, next unused row of pool]`` and is advanced; ``pool`` is a store of
+    uniform random numbers (rows of 4) with room for ``max_iterations`` + ``len(cache)`` rows
+    past the cursor. Writes the path to ``path`` and the goal planned to to ``free_goal``;
+    returns (path length, tree nodes, reached, straight, escaped).
+    """
+    points = np.empty((2, 2))
+    escaped, straight = prepare(start, goal, circles, bounds, points)
+    free_goal[0] = points[0, 0]
+    free_goal[1] = points[0, 1]
+    path[0, 0] = start[0]
+    path[0, 1] = start[1]
+    first = 1 if escaped else 0  # the last point of the path's fixed head
+    if escaped:
+        path[1, 0] = points[1, 0]
+        path[1, 1] = points[1, 1]
+    if straight:
+        path[first + 1, 0] = points[0, 0]
+        path[first + 1, 1] = points[0, 1]
+        return first + 2, 0, True, True, escaped
+    cursor = counts[1]
+    n, goal_node, best, used = grow_tree(
+        points[1], points[0], circles, bounds, cache[: counts[0]],
+        pool[cursor : cursor + int(settings[3])], settings[0], settings[1], settings[2],
+        nodes, parents,
+    )
+    cursor += used
+    end = goal_node if goal_node >= 0 else best
+    length = 0
+    i = end
+    while i >= 0:
+        length += 1
+        i = parents[i]
+    raw = np.empty((first + length, 2))  # the head (start before escaping) and the tree path
+    raw[0, 0] = start[0]
+    raw[0, 1] = start[1]
+    i = end
+    for k in range(first + length - 1, first - 1, -1):
+        raw[k, 0] = nodes[i, 0]
+        raw[k, 1] = nodes[i, 1]
+        i = parents[i]
+    keep = shortcut(raw, circles, bounds, first)
+    m = keep.shape[0]
+    for k in range(m):
+        path[k, 0] = raw[keep[k], 0]
+        path[k, 1] = raw[keep[k], 1]
+    if goal_node >= 0:
+        size = cache.shape[0]
+        for k in range(first + 1, m - 1):  # the waypoints between the head and the goal
+            if counts[0] < size:
+                slot = counts[0]
+                counts[0] += 1
+            else:
+                slot = min(int(pool[cursor, 0] * size), size - 1)
+                cursor += 1
+            cache[slot, 0] = path[k, 0]
+            cache[slot, 1] = path[k, 1]
+    counts[1] = cursor
+    return m, n, goal_node >= 0, False, escaped
+
+
 # -- navigator ---------------------------------------------------------------------------------
 
 
-def _finite(name: str, value: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
+_NO_CIRCLES = np.zeros((0, 3))
+_NO_CIRCLES.flags.writeable = False
+
+
+def _point(name: str, value: np.ndarray) -> np.ndarray:
     array = np.asarray(value, dtype=float)
-    if array.shape != shape or not np.isfinite(array).all():
-        raise ValueError(f"{name} must be finite with shape {shape}, got {value!r}")
+    if array.shape != (2,) or not math.isfinite(array[0] + array[1]):
+        raise ValueError(f"{name} must be two finite numbers, got {value!r}")
     return array
 
 
@@ -260,44 +409,56 @@ class Navigator:
         if hx <= 0 or hy <= 0:
             raise ValueError(f"a robot of radius {robot_radius} m does not fit in the field")
         self.bounds = np.array([-hx, hx, -hy, hy])
-        self._cache = np.zeros((self.config.cache_size, 2))
-        self._cache_count = 0
-        self._nodes = np.empty((self.config.max_nodes, 2))
-        self._parents = np.empty(self.config.max_nodes, dtype=np.int64)
+        self.pad = self.robot_radius + self.config.clearance
+        cfg = self.config
+        self.settings = np.array([cfg.p_goal, cfg.p_waypoint, cfg.step, cfg.max_iterations],
+                                 dtype=float)
+        self.counts = np.zeros(2, dtype=np.int64)  # cached waypoints, pool cursor
+        self.cache_store = np.zeros((cfg.cache_size, 2))
+        self.nodes = np.empty((cfg.max_nodes, 2))
+        self.parents = np.empty(cfg.max_nodes, dtype=np.int64)
+        self.path = np.empty((cfg.max_nodes + 2, 2))
+        self.pool = np.empty((0, 4))
+
+    def reset(self, rng: np.random.Generator) -> None:
+        """Forget earlier plans and draw from ``rng`` from now on (a new trial)."""
+        self._rng = rng
+        self.counts[:] = 0
+        self.pool = np.empty((0, 4))
+
+    def refill(self) -> None:
+        """Make sure the pool of uniform numbers holds enough for one more plan.
+
+        Plans take their random numbers from this pool, drawn from the navigator's Generator
+        in large batches, so that a compiled caller needs no Generator of its own.
+        """
+        cfg = self.config
+        if self.counts[1] + cfg.max_iterations + cfg.cache_size > len(self.pool):
+            self.pool = self._rng.random((2 * (cfg.max_iterations + cfg.cache_size), 4))
+            self.counts[1] = 0
 
     @property
     def cache(self) -> np.ndarray:
         """The waypoints remembered from earlier plans, (n, 2) m."""
-        return self._cache[: self._cache_count].copy()
+        return self.cache_store[: self.counts[0]].copy()
 
     def clear_cache(self) -> None:
         """Forget earlier plans (a new trial, say)."""
-        self._cache_count = 0
+        self.counts[0] = 0
 
     def inflate(self, circles: np.ndarray) -> np.ndarray:
         """Obstacle circles ``[x, y, radius]`` grown by this robot's radius and the clearance."""
-        c = np.array(circles, dtype=float).reshape(-1, 3)
-        if not np.isfinite(c).all() or (c[:, 2] < 0).any():
+        c = np.asarray(circles, dtype=float).reshape(-1, 3)
+        out = np.empty_like(c)
+        if not inflate(c, self.pad, out):
             raise ValueError(f"obstacles must be finite [x, y, radius>=0] rows, got {circles!r}")
-        c[:, 2] += self.robot_radius + self.config.clearance
-        return c
+        return out
 
     def free_point(self, xy: np.ndarray, inflated: np.ndarray) -> np.ndarray:
         """Nearest point to ``xy`` that is free (pushed into the field, out of circles)."""
-        p = np.asarray(xy, dtype=float).copy()
-        b = self.bounds
-        for _ in range(8):
-            p[0] = min(max(p[0], b[0]), b[1])
-            p[1] = min(max(p[1], b[2]), b[3])
-            if point_free(p[0], p[1], inflated, b):
-                return p
-            for cx, cy, r in inflated:
-                d = p - (cx, cy)
-                dist = float(np.hypot(*d))
-                if dist < r:
-                    away = d / dist if dist > 1e-9 else np.array([1.0, 0.0])
-                    p = np.array([cx, cy]) + away * (r * (1 + 1e-6) + 1e-6)
-        return p
+        out = np.empty(2)
+        free_point(float(xy[0]), float(xy[1]), inflated, self.bounds, out)
+        return out
 
     def plan(
         self, start: np.ndarray, goal: np.ndarray, obstacles: np.ndarray | None = None
@@ -307,67 +468,27 @@ class Navigator:
         A goal outside the field is an error; one within a robot radius of a wall or inside
         an obstacle is moved to the nearest free point. A start in collision is escaped.
         """
-        start = _finite("start", start, (2,))
-        goal = _finite("goal", goal, (2,))
+        start = _point("start", start)
+        goal = _point("goal", goal)
         if not self.field.contains(goal):
             raise ValueError(
                 f"goal {goal.tolist()} lies outside the field "
                 f"(|x| <= {self.field.half_length}, |y| <= {self.field.half_width})"
             )
-        circles = self.inflate(np.zeros((0, 3)) if obstacles is None else obstacles)
-        b = self.bounds
-        goal = self.free_point(goal, circles)
-        escaped = not point_free(start[0], start[1], circles, b)
-        head = [start]
-        origin = start
-        if escaped:
-            origin = self.free_point(start, circles)
-            head.append(origin)
-        if segment_free(origin[0], origin[1], goal[0], goal[1], circles, b) and point_free(
-            goal[0], goal[1], circles, b
-        ):
-            return Plan(np.array(head + [goal]), True, goal, straight=True, escaped=escaped)
-        cfg = self.config
-        uniforms = self._rng.random((cfg.max_iterations, 4))
-        n, goal_node, best = grow_tree(
-            origin,
-            goal,
-            circles,
-            b,
-            self._cache[: self._cache_count],
-            uniforms,
-            cfg.p_goal,
-            cfg.p_waypoint,
-            cfg.step,
-            self._nodes,
-            self._parents,
+        circles = self.inflate(_NO_CIRCLES if obstacles is None else obstacles)
+        self.refill()
+        free_goal = np.empty(2)
+        m, n, reached, straight, escaped = plan_path(
+            start, goal, circles, self.bounds, self.settings, self.cache_store, self.counts,
+            self.pool, self.nodes, self.parents, self.path, free_goal,
         )
-        end = goal_node if goal_node >= 0 else best
-        chain = []
-        i = end
-        while i >= 0:
-            chain.append(i)
-            i = self._parents[i]
-        raw = np.vstack([np.array(head[:-1]).reshape(-1, 2), self._nodes[chain[::-1]]])
-        first = len(head) - 1
-        path = raw[shortcut(raw, circles, b, first)]
-        if goal_node >= 0:
-            self._remember(path[first + 1 : -1])
-        return Plan(
-            path,
-            goal_node >= 0,
-            goal,
-            self._nodes[:n].copy(),
-            self._parents[:n].copy(),
-            escaped=escaped,
-        )
+        return self.plan_made(m, n, reached, straight, escaped, free_goal)
 
-    def _remember(self, waypoints: np.ndarray) -> None:
-        """Refresh the cache with a path's waypoints, replacing random entries once full."""
-        size = self.config.cache_size
-        for w in waypoints:
-            if self._cache_count < size:
-                self._cache[self._cache_count] = w
-                self._cache_count += 1
-            else:
-                self._cache[self._rng.integers(size)] = w
+    def plan_made(
+        self, m: int, n: int, reached: bool, straight: bool, escaped: bool, free_goal: np.ndarray
+    ) -> Plan:
+        """The :class:`Plan` that :func:`plan_path` left in this navigator's buffers."""
+        if straight:
+            return Plan(self.path[:m].copy(), True, free_goal, straight=True, escaped=escaped)
+        return Plan(self.path[:m].copy(), reached, free_goal, self.nodes[:n].copy(),
+                    self.parents[:n].copy(), escaped=escaped)

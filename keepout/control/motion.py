@@ -17,6 +17,7 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+import numba
 import numpy as np
 from ruckig import InputParameter, Result, Ruckig, Synchronization, Trajectory
 
@@ -44,6 +45,12 @@ class MotionLimits:
             holonomic=kind.holonomic,
         )
 
+    def numbers(self) -> np.ndarray:
+        """``[speed, acceleration, angular_speed, angular_acceleration, holonomic]`` for the
+        kernels."""
+        return np.array([self.speed, self.acceleration, self.angular_speed,
+                         self.angular_acceleration, float(self.holonomic)])
+
     def __post_init__(self) -> None:
         for name in ("speed", "acceleration", "angular_speed", "angular_acceleration"):
             value = getattr(self, name)
@@ -68,9 +75,129 @@ class MotionConfig:
     aim_distance: float = 0.06
     allow_reverse: bool = True
 
+    def numbers(self) -> np.ndarray:
+        """``[lookahead, arrival_tolerance, aim_distance, allow_reverse]`` for the kernels."""
+        return np.array([self.lookahead, self.arrival_tolerance, self.aim_distance,
+                         float(self.allow_reverse)])
 
-def _wrap(angle: float) -> float:
+
+@numba.njit(cache=True)
+def wrap(angle: float) -> float:
+    """An angle wrapped to [-pi, pi), rad."""
     return (angle + math.pi) % (2 * math.pi) - math.pi
+
+
+# -- kernels: the controller's arithmetic around its two ruckig calls ------------------------
+# ``limits`` is MotionLimits.numbers() and ``settings`` MotionConfig.numbers(); the compiled
+# agent frame calls these inside its own kernels, the controller calls them one by one.
+
+
+@numba.njit(cache=True)
+def xy_request(
+    px: float, py: float, vx: float, vy: float, gx: float, gy: float, tvx: float, tvy: float,
+    limits: np.ndarray, settings: np.ndarray, request: np.ndarray,
+) -> bool:
+    """The per-axis trapezoid problem from the state to ``(gx, gy)``: writes ruckig's inputs
+    ``[px, py, vx, vy, gx, gy, tvx, tvy, vmax_x, vmax_y, amax_x, amax_y]`` to ``request``;
+    False when the robot has arrived and should simply stop.
+
+    Speed and acceleration limits are shared between the axes in proportion to the
+    direction of travel, so the recombined vector respects the robot's limits: each axis
+    gets the share its part of the motion needs (exact for a straight run); when the
+    velocity points elsewhere, the axes that must brake keep their authority.
+    """
+    speed_limit, acceleration = limits[0], limits[1]
+    dx, dy = gx - px, gy - py
+    dist = math.hypot(dx, dy)
+    speed = math.hypot(vx, vy)
+    if (dist < settings[1] and tvx == 0.0 and tvy == 0.0
+            and speed < acceleration * settings[0]):
+        return False
+    ux, uy = (dx / dist, dy / dist) if dist > 1e-9 else (0.0, 0.0)
+    hx, hy = (vx / speed, vy / speed) if speed > 1e-6 else (0.0, 0.0)
+    sx = max(abs(ux), abs(hx), 0.1)
+    sy = max(abs(uy), abs(hy), 0.1)
+    cx, cy = speed_limit * sx, speed_limit * sy
+    request[0], request[1], request[2], request[3] = px, py, vx, vy
+    request[4], request[5] = gx, gy
+    request[6] = min(max(tvx, -cx), cx)
+    request[7] = min(max(tvy, -cy), cy)
+    request[8], request[9] = cx, cy
+    request[10], request[11] = acceleration * sx, acceleration * sy
+    return True
+
+
+@numba.njit(cache=True)
+def xy_limit(
+    vx: float, vy: float, ox: float, oy: float, limits: np.ndarray, settings: np.ndarray
+) -> tuple[float, float]:
+    """The recombined profile velocity ``(ox, oy)`` held to the rated acceleration (from the
+    current ``(vx, vy)``, over one lookahead) and the rated speed."""
+    speed_limit, acceleration = limits[0], limits[1]
+    ex, ey = ox - vx, oy - vy
+    most = acceleration * settings[0]
+    norm = math.hypot(ex, ey)
+    if norm > most:
+        ox, oy = vx + ex * most / norm, vy + ey * most / norm
+    norm = math.hypot(ox, oy)
+    if norm > speed_limit:
+        ox, oy = ox * speed_limit / norm, oy * speed_limit / norm
+    return ox, oy
+
+
+@numba.njit(cache=True)
+def turn_goal(
+    px: float, py: float, theta: float, gx: float, gy: float, fx: float, fy: float,
+    heading: float, final: bool, limits: np.ndarray, settings: np.ndarray,
+) -> float:
+    """The orientation the angular trapezoid aims at, unwrapped next to ``theta`` (rad).
+
+    ``heading`` is the one wanted on arrival (NaN: none). An omni robot turns to it or keeps
+    ``theta``. A diff robot farther than ``aim_distance`` from its target, or passing a
+    waypoint, faces along the wanted velocity ``(fx, fy)`` -- backwards when that is the
+    shorter turn and allowed; nearer, it turns to ``heading`` or holds still.
+    """
+    if limits[4] != 0.0:
+        aim = theta if math.isnan(heading) else heading
+    elif math.hypot(gx - px, gy - py) > settings[2] or not final:
+        if math.hypot(fx, fy) > 1e-3:
+            aim = math.atan2(fy, fx)
+        else:
+            aim = math.atan2(gy - py, gx - px)
+        if settings[3] != 0.0 and abs(wrap(aim - theta)) > math.pi / 2:
+            aim = wrap(aim + math.pi)
+    elif not math.isnan(heading):
+        aim = heading
+    else:
+        aim = theta
+    return theta + wrap(aim - theta)
+
+
+@numba.njit(cache=True)
+def body_velocity(
+    theta: float, fx: float, fy: float, w: float, limits: np.ndarray, settings: np.ndarray,
+    body: np.ndarray,
+) -> None:
+    """Robot-frame ``[vx, vy, omega]`` for field velocity ``(fx, fy)`` and turn rate ``w``.
+
+    Omni: the field velocity rotated at the mid-frame heading (the command acts while the
+    robot turns). Diff: only the part along the heading can be produced, and when the wanted
+    direction is far from it the robot waits for the turn rather than sliding off course.
+    """
+    if limits[4] != 0.0:
+        mid = theta + 0.5 * w * settings[0]
+        cm, sm = math.cos(mid), math.sin(mid)
+        body[0] = cm * fx + sm * fy
+        body[1] = -sm * fx + cm * fy
+        body[2] = w
+        return
+    forward = math.cos(theta) * fx + math.sin(theta) * fy
+    misalignment = abs(wrap(math.atan2(fy, fx) - theta)) if math.hypot(fx, fy) > 1e-3 else 0.0
+    if min(misalignment, math.pi - misalignment) > math.radians(60):
+        forward *= 0.25
+    body[0] = forward
+    body[1] = 0.0
+    body[2] = w
 
 
 class MotionController:
@@ -79,14 +206,22 @@ class MotionController:
     def __init__(self, limits: MotionLimits, config: MotionConfig | None = None) -> None:
         self.limits = limits
         self.config = config if config is not None else MotionConfig()
+        self.limit_numbers = limits.numbers()
+        self.setting_numbers = self.config.numbers()
+        self._request = np.empty(12)
         self._otg_xy = Ruckig(2)
         self._in_xy = InputParameter(2)
         self._in_xy.synchronization = Synchronization.Phase
+        self._in_xy.current_acceleration = [0.0, 0.0]
+        self._in_xy.target_acceleration = [0.0, 0.0]
         self._traj_xy = Trajectory(2)
         self._otg_th = Ruckig(1)
         self._in_th = InputParameter(1)
         self._in_th.max_velocity = [limits.angular_speed]
         self._in_th.max_acceleration = [limits.angular_acceleration]
+        self._in_th.current_acceleration = [0.0]
+        self._in_th.target_velocity = [0.0]
+        self._in_th.target_acceleration = [0.0]
         self._traj_th = Trajectory(1)
 
     def field_velocity(
@@ -96,78 +231,61 @@ class MotionController:
         target: np.ndarray,
         target_velocity: np.ndarray | None = None,
     ) -> np.ndarray:
-        """Field-frame velocity one lookahead along the trapezoid from the state to ``target``.
-
-        Speed and acceleration limits are shared between the axes in proportion to the
-        direction of travel, so the recombined vector respects the robot's limits.
-        """
-        lim = self.limits
-        px, py = float(position[0]), float(position[1])
-        vx, vy = float(velocity[0]), float(velocity[1])
-        gx, gy = float(target[0]), float(target[1])
+        """Field-frame velocity one lookahead along the trapezoid from the state to ``target``,
+        passing it at ``target_velocity`` (default: stopping there)."""
         tvx, tvy = (0.0, 0.0) if target_velocity is None else map(float, target_velocity)
-        dx, dy = gx - px, gy - py
-        dist = math.hypot(dx, dy)
-        speed = math.hypot(vx, vy)
-        lookahead = self.config.lookahead
-        if (
-            dist < self.config.arrival_tolerance
-            and tvx == 0.0
-            and tvy == 0.0
-            and speed < lim.acceleration * lookahead
-        ):
-            return np.zeros(2)
-        ux, uy = (dx / dist, dy / dist) if dist > 1e-9 else (0.0, 0.0)
-        hx, hy = (vx / speed, vy / speed) if speed > 1e-6 else (0.0, 0.0)
-        # each axis gets the share of the limits its part of the motion needs: exact for a
-        # straight run; when the velocity points elsewhere, the axes that must brake keep
-        # their authority and the recombined vector is capped below
-        sx = max(abs(ux), abs(hx), 0.1)
-        sy = max(abs(uy), abs(hy), 0.1)
-        cx, cy = lim.speed * sx, lim.speed * sy
+        return np.array(self._field_velocity(
+            float(position[0]), float(position[1]), float(velocity[0]), float(velocity[1]),
+            float(target[0]), float(target[1]), tvx, tvy,
+        ))
+
+    def _field_velocity(
+        self, px: float, py: float, vx: float, vy: float, gx: float, gy: float,
+        tvx: float, tvy: float,
+    ) -> tuple[float, float]:
+        request = self._request
+        if not xy_request(px, py, vx, vy, gx, gy, tvx, tvy, self.limit_numbers,
+                          self.setting_numbers, request):
+            return 0.0, 0.0
+        ox, oy = self.solve_xy(request)
+        return xy_limit(vx, vy, ox, oy, self.limit_numbers, self.setting_numbers)
+
+    def solve_xy(self, request: np.ndarray) -> tuple[float, float]:
+        """ruckig's time-optimal trapezoids for an :func:`xy_request`; the velocity one
+        lookahead along them."""
+        px, py, vx, vy, gx, gy, tvx, tvy, cx, cy, ax, ay = request[:12].tolist()
         inp = self._in_xy
         inp.current_position = [px, py]
         inp.current_velocity = [vx, vy]
-        inp.current_acceleration = [0.0, 0.0]
         inp.target_position = [gx, gy]
-        inp.target_velocity = [min(max(tvx, -cx), cx), min(max(tvy, -cy), cy)]
-        inp.target_acceleration = [0.0, 0.0]
+        inp.target_velocity = [tvx, tvy]
         inp.max_velocity = [cx, cy]
-        inp.max_acceleration = [lim.acceleration * sx, lim.acceleration * sy]
+        inp.max_acceleration = [ax, ay]
         result = self._otg_xy.calculate(inp, self._traj_xy)
-        if result not in (Result.Working, Result.Finished):
+        if result is not Result.Working and result is not Result.Finished:
             raise ValueError(
                 f"ruckig could not plan from {[px, py]} {[vx, vy]} to {[gx, gy]}: {result}"
             )
-        _, vel, _ = self._traj_xy.at_time(min(lookahead, self._traj_xy.duration))
-        ox, oy = vel
-        # the recombined vector: at most the rated acceleration and speed
-        ex, ey = ox - vx, oy - vy
-        most = lim.acceleration * lookahead
-        norm = math.hypot(ex, ey)
-        if norm > most:
-            ox, oy = vx + ex * most / norm, vy + ey * most / norm
-        norm = math.hypot(ox, oy)
-        if norm > lim.speed:
-            ox, oy = ox * lim.speed / norm, oy * lim.speed / norm
-        return np.array([ox, oy])
+        _, velocity, _ = self._traj_xy.at_time(min(self.config.lookahead, self._traj_xy.duration))
+        return velocity[0], velocity[1]
 
     def turn_rate(self, theta: float, omega: float, heading: float) -> float:
         """Turn rate one lookahead along the angular trapezoid from ``theta`` to ``heading``."""
-        lim = self.limits
+        return self.solve_turn(theta, omega, theta + wrap(heading - theta))
+
+    def solve_turn(self, theta: float, omega: float, goal: float) -> float:
+        """ruckig's angular trapezoid from ``theta`` turning at ``omega`` to rest at ``goal``
+        (already unwrapped next to ``theta``); the turn rate one lookahead along it."""
+        most = self.limits.angular_speed
         inp = self._in_th
         inp.current_position = [theta]
-        inp.current_velocity = [float(np.clip(omega, -lim.angular_speed, lim.angular_speed))]
-        inp.current_acceleration = [0.0]
-        inp.target_position = [theta + _wrap(heading - theta)]
-        inp.target_velocity = [0.0]
-        inp.target_acceleration = [0.0]
+        inp.current_velocity = [min(max(omega, -most), most)]
+        inp.target_position = [goal]
         result = self._otg_th.calculate(inp, self._traj_th)
-        if result not in (Result.Working, Result.Finished):
-            raise ValueError(f"ruckig could not turn from {theta} to {heading}: {result}")
-        t = min(self.config.lookahead, self._traj_th.duration)
-        _, vel, _ = self._traj_th.at_time(t)
-        return float(vel[0])
+        if result is not Result.Working and result is not Result.Finished:
+            raise ValueError(f"ruckig could not turn from {theta} to {goal}: {result}")
+        _, velocity, _ = self._traj_th.at_time(min(self.config.lookahead, self._traj_th.duration))
+        return velocity[0]
 
     def command(
         self,
@@ -184,61 +302,48 @@ class MotionController:
         robot's heading follows its motion); ``final`` says the target is the end of the path,
         not a waypoint to pass.
         """
-        s = np.asarray(state, dtype=float)
-        if s.shape != (6,) or not np.isfinite(s).all():
-            raise ValueError(f"state must be 6 finite numbers, got {s!r}")
-        goal = np.asarray(target, dtype=float)
-        if goal.shape != (2,) or not np.isfinite(goal).all():
-            raise ValueError(f"target must be 2 finite numbers, got {goal!r}")
-        theta, omega = float(s[2]), float(s[5])
-        v_field = self.field_velocity(s[:2], s[3:5], goal, target_velocity)
-        c, sn = math.cos(theta), math.sin(theta)
-        if self.limits.holonomic:
-            w = self.turn_rate(theta, omega, theta if heading is None else heading)
-            # the command acts while the robot turns: aim it at the mid-frame heading
-            mid = theta + 0.5 * w * self.config.lookahead
-            cm, sm = math.cos(mid), math.sin(mid)
-            return np.array(
-                [cm * v_field[0] + sm * v_field[1], -sm * v_field[0] + cm * v_field[1], w]
-            )
-        return self._diff_command(s, goal, v_field, heading, final, c, sn)
-
-    def _diff_command(
-        self,
-        s: np.ndarray,
-        goal: np.ndarray,
-        v_field: np.ndarray,
-        heading: float | None,
-        final: bool,
-        c: float,
-        sn: float,
-    ) -> np.ndarray:
-        theta, omega = float(s[2]), float(s[5])
-        dist = float(np.hypot(*(goal - s[:2])))
-        forward = c * v_field[0] + sn * v_field[1]
-        speed = float(np.hypot(*v_field))
-        if dist > self.config.aim_distance or not final:
-            if speed > 1e-3:
-                aim = math.atan2(v_field[1], v_field[0])
-            else:
-                aim = math.atan2(goal[1] - s[1], goal[0] - s[0])
-            if self.config.allow_reverse and abs(_wrap(aim - theta)) > math.pi / 2:
-                aim = _wrap(aim + math.pi)
-            w = self.turn_rate(theta, omega, aim)
-        elif heading is not None:
-            w = self.turn_rate(theta, omega, heading)
-        else:
-            w = self.turn_rate(theta, omega, theta)
-        # only the part of the wanted velocity along the heading can be produced; when facing
-        # far from it, wait for the turn rather than sliding off course
-        misalignment = (
-            abs(_wrap(math.atan2(v_field[1], v_field[0]) - theta)) if speed > 1e-3 else 0.0
-        )
-        if min(misalignment, math.pi - misalignment) > math.radians(60):
-            forward *= 0.25
-        return np.array([forward, 0.0, w])
+        px, py, theta, vx, vy, omega = _finite_floats("state", state, 6)
+        gx, gy = _finite_floats("target", target, 2)
+        tvx, tvy = (0.0, 0.0) if target_velocity is None else map(float, target_velocity)
+        fx, fy = self._field_velocity(px, py, vx, vy, gx, gy, tvx, tvy)
+        lim, cfg = self.limit_numbers, self.setting_numbers
+        wanted = math.nan if heading is None else float(heading)
+        goal = turn_goal(px, py, theta, gx, gy, fx, fy, wanted, final, lim, cfg)
+        w = self.solve_turn(theta, omega, goal)
+        body = np.empty(3)
+        body_velocity(theta, fx, fy, w, lim, cfg, body)
+        return body
 
 
-def wheel_command(kind: RobotKind, body_velocity: np.ndarray) -> np.ndarray:
-    """Wheel speeds (rad/s) for a body velocity, scaled down together to the motor limit."""
-    return kind.saturate(kind.body_to_wheels(body_velocity))
+def _finite_floats(name: str, value: np.ndarray, n: int) -> list[float]:
+    """``value`` as ``n`` Python floats; a ValueError names it when the shape or a number
+    is wrong."""
+    array = np.asarray(value, dtype=float)
+    if array.shape != (n,):
+        raise ValueError(f"{name} must be {n} finite numbers, got {value!r}")
+    floats = array.tolist()
+    if not all(map(math.isfinite, floats)):
+        raise ValueError(f"{name} must be {n} finite numbers, got {value!r}")
+    return floats
+
+
+@numba.njit(cache=True)
+def drive_wheels(
+    body: np.ndarray, wheel_matrix: np.ndarray, wheel_pinv: np.ndarray, max_speed: float,
+    wheels: np.ndarray, executed: np.ndarray,
+) -> None:
+    """Wheel speeds for a body velocity, scaled down together to the motor limit, and the
+    body velocity those wheels produce (what the tracker's response model replays)."""
+    peak = 0.0
+    for i in range(wheel_matrix.shape[0]):
+        wheels[i] = (wheel_matrix[i, 0] * body[0] + wheel_matrix[i, 1] * body[1]
+                     + wheel_matrix[i, 2] * body[2])
+        peak = max(peak, abs(wheels[i]))
+    if peak > max_speed:
+        for i in range(wheels.shape[0]):
+            wheels[i] *= max_speed / peak
+    for j in range(3):
+        total = 0.0
+        for i in range(wheels.shape[0]):
+            total += wheel_pinv[j, i] * wheels[i]
+        executed[j] = total

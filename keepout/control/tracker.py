@@ -11,10 +11,16 @@ it has sent, so its filter predicts with them (through :class:`ResponseModel`), 
 when the next command lands. An *opponent*'s commands are unknown: its estimate can only be
 extrapolated at constant velocity (:meth:`Tracker.extrapolate`), which lags a sudden change
 of direction by about speed x latency -- what lets a robot fake its opponent.
+
+Speed: every agent tracks every robot every frame, so the robots' filters share stacked
+arrays (each filterpy filter's ``x`` and ``P`` are views of one row) and one compiled call
+folds a whole camera frame into all of them. ``fast=False`` steps each filter with
+filterpy's own ``predict`` and ``update`` instead: the reference the tests compare with.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Protocol
 
@@ -22,12 +28,14 @@ import numba
 import numpy as np
 from filterpy.kalman import KalmanFilter
 
-from keepout.control.response import ResponseModel
+from keepout.control.response import ResponseModel, advance
 
 if TYPE_CHECKING:
     from keepout.sim.robots import RobotKind
 
 _TIME_EPS = 1e-9
+_POSE_AXES = 3  # x, y, theta
+_ANGLE_AXIS = 2
 
 
 class ObservationLike(Protocol):
@@ -88,119 +96,222 @@ class Estimate:
         return self.state[half : half + 2]
 
 
-def _transition(dt: float, n_axes: int) -> np.ndarray:
-    """Constant-velocity transition for ``n_axes`` positions followed by their rates."""
-    f = np.eye(2 * n_axes)
-    f[:n_axes, n_axes:] = dt * np.eye(n_axes)
-    return f
-
-
-def _process_noise(dt: float, sigmas: np.ndarray) -> np.ndarray:
-    """Discrete white-acceleration noise, one standard deviation per axis."""
-    n = len(sigmas)
-    var = np.asarray(sigmas, dtype=float) ** 2
-    q = np.zeros((2 * n, 2 * n))
-    idx = np.arange(n)
-    q[idx, idx] = var * dt**4 / 4
-    q[idx, idx + n] = q[idx + n, idx] = var * dt**3 / 2
-    q[idx + n, idx + n] = var * dt**2
-    return q
+# -- kernels ---------------------------------------------------------------------------------
 
 
 @numba.njit(cache=True)
-def predict_update(
+def constant_velocity(dt: float, sigmas: np.ndarray, f: np.ndarray, q: np.ndarray) -> None:
+    """Fill ``F`` (constant velocity over ``dt``) and ``Q`` (discrete white acceleration, one
+    standard deviation per axis) for positions followed by their rates."""
+    n = sigmas.shape[0]
+    f[:, :] = 0.0
+    q[:, :] = 0.0
+    for i in range(2 * n):
+        f[i, i] = 1.0
+    for i in range(n):
+        var = sigmas[i] * sigmas[i]
+        f[i, i + n] = dt
+        q[i, i] = var * dt**4 / 4.0
+        q[i, i + n] = q[i + n, i] = var * dt**3 / 2.0
+        q[i + n, i + n] = var * dt * dt
+
+
+@numba.njit(cache=True)
+def spd_inverse(s: np.ndarray) -> np.ndarray:
+    """Inverse of a small symmetric positive-definite matrix by Gauss-Jordan elimination
+    (no pivoting needed: the pivots of an SPD matrix stay positive)."""
+    m = s.shape[0]
+    a = s.copy()
+    inv = np.eye(m)
+    for c in range(m):
+        pivot = a[c, c]
+        for j in range(m):
+            a[c, j] /= pivot
+            inv[c, j] /= pivot
+        for i in range(m):
+            if i != c:
+                factor = a[i, c]
+                for j in range(m):
+                    a[i, j] -= factor * a[c, j]
+                    inv[i, j] -= factor * inv[c, j]
+    return inv
+
+
+@numba.njit(cache=True)
+def leading_product(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``a[:, :m] @ b`` for a small (m, m) ``b``, as plain loops (no BLAS call per product)."""
+    m = b.shape[0]
+    out = np.zeros((a.shape[0], m))
+    for i in range(a.shape[0]):
+        for j in range(m):
+            total = 0.0
+            for c in range(m):
+                total += a[i, c] * b[c, j]
+            out[i, j] = total
+    return out
+
+
+@numba.njit(cache=True)
+def kalman_step(
     x: np.ndarray,
     p: np.ndarray,
-    f: np.ndarray,
-    q: np.ndarray,
-    u: np.ndarray,
-    h: np.ndarray,
+    dt: float,
+    sigmas: np.ndarray,
     r: np.ndarray,
     z: np.ndarray,
+    prior: np.ndarray,
+    use_prior: bool,
+    angle_axis: int,
 ) -> None:
-    """One Kalman predict (``x = F x + u``) and update with ``z``, in place on ``x`` (n, 1)
-    and ``P``; the same algebra as filterpy's ``predict(u, B=I)`` then ``update`` (Joseph
-    form), compiled because it runs for every robot an agent tracks, every frame."""
-    n = x.shape[0]
-    xp = f @ x + u
-    pp = f @ p @ f.T + q
-    y = z - h @ xp
-    pht = pp @ h.T
-    s = h @ pht + r
-    k = pht @ np.linalg.inv(s)
-    i_kh = np.eye(n) - k @ h
-    x[:, :] = xp + k @ y
-    p[:, :] = i_kh @ pp @ i_kh.T + k @ r @ k.T
+    """One predict and update, in place on ``x`` (2m,) and ``P`` (2m, 2m): the algebra of
+    filterpy's ``predict(u, B=I)`` then ``update`` (Joseph form), written out for a
+    constant-velocity ``F`` and an ``H`` that measures the m positions, because it runs for
+    every robot an agent tracks, every frame.
 
-
-class _Track:
-    """One filterpy filter, the time it stands at, and its noise model.
-
-    With ``fast`` the filter's ``x`` and ``P`` are advanced by :func:`predict_update`;
-    otherwise by filterpy's own ``predict`` and ``update`` (the reference).
+    The predicted mean is ``prior`` when ``use_prior`` (the own robot's replayed commands),
+    else constant velocity. The measured angle (axis ``angle_axis``, -1 for none) is unwrapped
+    to the prediction, so a heading is tracked continuously across the +-pi seam.
     """
+    m = z.shape[0]
+    n = 2 * m
+    f = np.empty((n, n))
+    q = np.empty((n, n))
+    constant_velocity(dt, sigmas, f, q)
+    xp = np.empty(n)
+    for i in range(n):
+        xp[i] = prior[i] if use_prior else x[i] + (dt * x[i + m] if i < m else 0.0)
+    # P F^T, then F (P F^T) + Q, using F = I + dt (positions <- rates)
+    pf = p.copy()
+    for i in range(n):
+        for j in range(m):
+            pf[i, j] += dt * p[i, j + m]
+    pp = pf.copy()
+    for i in range(m):
+        for j in range(n):
+            pp[i, j] += dt * pf[i + m, j]
+    pp += q
+    # innovation covariance S = H pp H^T + R, and its inverse
+    k = leading_product(pp, spd_inverse(pp[:m, :m] + r))  # the gain, (n, m)
+    y = np.empty(m)
+    for i in range(m):
+        y[i] = z[i] - xp[i]
+    if angle_axis >= 0:
+        y[angle_axis] = (y[angle_axis] + np.pi) % (2 * np.pi) - np.pi
+    for i in range(n):
+        total = xp[i]
+        for j in range(m):
+            total += k[i, j] * y[j]
+        x[i] = total
+    # Joseph form: (I - K H) pp (I - K H)^T + K R K^T
+    a = pp.copy()
+    for i in range(n):
+        for j in range(n):
+            total = 0.0
+            for c in range(m):
+                total += k[i, c] * pp[c, j]
+            a[i, j] -= total
+    kr = leading_product(k, r)
+    for i in range(n):
+        for j in range(n):
+            total = a[i, j]
+            for c in range(m):
+                total += -a[i, c] * k[j, c] + kr[i, c] * k[j, c]
+            p[i, j] = total
 
-    def __init__(
-        self,
-        z: np.ndarray,
-        time: float,
-        sigmas: np.ndarray,
-        r: np.ndarray,
-        speed_std: float,
-        angle_axis: int | None,
-        fast: bool = True,
-    ) -> None:
-        n = len(z)
-        self.kf = KalmanFilter(dim_x=2 * n, dim_z=n)
-        self.kf.H = np.hstack([np.eye(n), np.zeros((n, n))])
-        self.kf.R = np.diag(r**2)
-        self.kf.x = np.concatenate([z, np.zeros(n)]).reshape(-1, 1)
-        self.kf.P = np.diag(np.concatenate([r**2, np.full(n, speed_std**2)]))
-        self.n = n
-        self.sigmas = sigmas
-        self.angle_axis = angle_axis
-        self.time = time
-        self.fast = fast
-        self._zero_u = np.zeros((2 * n, 1))
-        self._matrices: dict[float, tuple[np.ndarray, np.ndarray]] = {}
 
-    def matrices(self, dt: float) -> tuple[np.ndarray, np.ndarray]:
-        """F and Q for a step of ``dt`` s (cached: steps are almost always whole frames)."""
-        key = round(dt, 9)
-        found = self._matrices.get(key)
-        if found is None:
-            found = (_transition(dt, self.n), _process_noise(dt, self.sigmas))
-            if len(self._matrices) < 16:
-                self._matrices[key] = found
-        return found
+@numba.njit(cache=True)
+def observe_robots(
+    xs: np.ndarray,
+    ps: np.ndarray,
+    times: np.ndarray,
+    sigmas: np.ndarray,
+    r: np.ndarray,
+    poses: np.ndarray,
+    rows: np.ndarray,
+    t: float,
+    own_row: int,
+    command_times: np.ndarray,
+    commands: np.ndarray,
+    response: np.ndarray,
+) -> None:
+    """Fold one frame's poses into the robots' filters: pose ``k`` goes to row ``rows[k]``
+    (-1: no filter yet). A non-finite pose is a missed detection. The own robot's prior is
+    its replayed commands; ``response`` holds the :class:`ResponseModel` numbers."""
+    prior = np.empty(xs.shape[1])
+    for k in range(poses.shape[0]):
+        i = rows[k]
+        if i < 0:
+            continue
+        z = poses[k]
+        if not (np.isfinite(z[0]) and np.isfinite(z[1]) and np.isfinite(z[2])):
+            continue
+        use_prior = i == own_row
+        if use_prior:
+            advance(xs[i], times[i], t, command_times, commands, response[0], response[1],
+                    response[2], response[3], prior)
+        kalman_step(xs[i], ps[i], t - times[i], sigmas[i], r, z, prior, use_prior, _ANGLE_AXIS)
+        times[i] = t
 
-    def step(self, dt: float, z: np.ndarray, prior: np.ndarray | None = None) -> None:
-        """Advance by ``dt`` and fold in measurement ``z``; ``prior`` (when known) replaces
-        the constant-velocity prediction of the mean."""
-        kf = self.kf
-        f, q = self.matrices(dt)
-        z = np.array(z, dtype=float).reshape(-1, 1)
-        u = self._zero_u if prior is None else prior.reshape(-1, 1) - f @ kf.x
-        if self.angle_axis is not None:
-            a = self.angle_axis
-            predicted = f[a] @ kf.x[:, 0] + u[a, 0]
-            z[a, 0] = predicted + (z[a, 0] - predicted + np.pi) % (2 * np.pi) - np.pi
-        if self.fast:
-            predict_update(kf.x, kf.P, f, q, u, kf.H, kf.R, z)
-        else:
-            kf.predict(u=u, B=np.eye(2 * self.n), F=f, Q=q)
-            kf.update(z)
 
-    def estimate(self) -> Estimate:
-        return Estimate(self.time, self.kf.x[:, 0].copy(), self.kf.P.copy())
+@numba.njit(cache=True)
+def extrapolate_into(
+    x: np.ndarray, p: np.ndarray, dt: float, sigmas: np.ndarray, state: np.ndarray,
+    covariance: np.ndarray,
+) -> None:
+    """Constant-velocity extrapolation by ``dt``: ``F x`` and ``F P F^T + Q``."""
+    n = x.shape[0]
+    f = np.empty((n, n))
+    q = np.empty((n, n))
+    constant_velocity(dt, sigmas, f, q)
+    state[:] = f @ x
+    covariance[:, :] = f @ p @ f.T + q
 
-    def extrapolate(self, time: float) -> Estimate:
-        """Constant-velocity extrapolation to ``time``; the filter itself is left untouched."""
-        dt = time - self.time
-        if dt <= _TIME_EPS:
-            return self.estimate()
-        f, q = self.matrices(dt)
-        return Estimate(time, f @ self.kf.x[:, 0], f @ self.kf.P @ f.T + q)
+
+@numba.njit(cache=True)
+def forget_commands(times: np.ndarray, commands: np.ndarray, n: int, time: float) -> int:
+    """Drop the commands superseded before ``time`` (keep the one in effect then, and later
+    ones) from the first ``n``, in place; returns how many remain."""
+    keep_from = 0
+    for i in range(1, n):
+        if times[i] > time + _TIME_EPS:
+            break
+        keep_from = i
+    if keep_from:
+        for i in range(n - keep_from):
+            times[i] = times[i + keep_from]
+            commands[i, :] = commands[i + keep_from, :]
+    return n - keep_from
+
+
+# -- filters -----------------------------------------------------------------------------------
+
+
+def _new_filter(z: np.ndarray, r: np.ndarray, speed_std: float) -> KalmanFilter:
+    n = len(z)
+    kf = KalmanFilter(dim_x=2 * n, dim_z=n)
+    kf.H = np.hstack([np.eye(n), np.zeros((n, n))])
+    kf.R = np.diag(r**2)
+    kf.x = np.concatenate([z, np.zeros(n)]).reshape(-1, 1)
+    kf.P = np.diag(np.concatenate([r**2, np.full(n, speed_std**2)]))
+    return kf
+
+
+def _reference_step(
+    kf: KalmanFilter, dt: float, sigmas: np.ndarray, z: np.ndarray, prior: np.ndarray | None,
+    angle_axis: int,
+) -> None:
+    """filterpy's own predict and update: what :func:`kalman_step` compiles."""
+    n = len(sigmas)
+    f, q = np.empty((2 * n, 2 * n)), np.empty((2 * n, 2 * n))
+    constant_velocity.py_func(dt, sigmas, f, q)
+    z = np.array(z, dtype=float).reshape(-1, 1)
+    u = np.zeros((2 * n, 1)) if prior is None else prior.reshape(-1, 1) - f @ kf.x
+    if angle_axis >= 0:
+        a = angle_axis
+        predicted = f[a] @ kf.x[:, 0] + u[a, 0]
+        z[a, 0] = predicted + (z[a, 0] - predicted + np.pi) % (2 * np.pi) - np.pi
+    kf.predict(u=u, B=np.eye(2 * n), F=f, Q=q)
+    kf.update(z)
 
 
 class Tracker:
@@ -208,6 +319,15 @@ class Tracker:
 
     Feed it every observation that arrives (:meth:`observe`) and every command the agent
     sends (:meth:`record_command`, the body velocity the wheels were told to produce).
+    ``filters[name]`` is each robot's filterpy ``KalmanFilter``.
+
+    The stacked arrays behind the filters are public for the compiled agent frame, which
+    reads them directly: ``means`` (rows, 6), ``covariances`` (rows, 6, 6), ``times`` (the
+    capture time each row stands at, s), ``process_sigmas`` (rows, 3), ``own_row``,
+    ``opponent_rows``; the commands in flight are ``command_times[:n_commands]`` (when each
+    takes effect, s) and ``commands[:n_commands]`` (body velocities); ``response_numbers``
+    is the response model as ``[acceleration, angular_acceleration, time_constant,
+    max_substep]``.
     """
 
     def __init__(
@@ -219,7 +339,7 @@ class Tracker:
         response: ResponseModel | None = None,
         fast: bool = True,
     ) -> None:
-        """``fast`` runs the filters through the compiled kernel; False uses filterpy's own
+        """``fast`` folds frames in with the compiled kernels; False uses filterpy's own
         predict and update (the reference, slower by about 15 us a filter)."""
         if not np.isfinite(command_latency) or command_latency < 0:
             raise ValueError(f"command_latency must be finite and >= 0, got {command_latency!r}")
@@ -231,24 +351,62 @@ class Tracker:
         self.fast = fast
         c = self.config
         self._pose_r = np.array([c.position_noise, c.position_noise, c.angle_noise])
-        self._tracks: dict[str, _Track] = {}
-        self._ball: _Track | None = None
-        self._command_times: list[float] = []  # when each command takes effect, s
-        self._commands: list[np.ndarray] = []  # body velocities [vx, vy, omega]
+        self._pose_cov = np.diag(self._pose_r**2)
+        self.response_numbers = np.array([
+            self.response.acceleration, self.response.angular_acceleration,
+            self.response.time_constant, self.response.max_substep,
+        ])
+        self.filters: dict[str, KalmanFilter] = {}
+        self.opponent_rows = np.zeros(0, dtype=np.int64)
+        self._row: dict[str, int] = {}
+        self.own_row = -1
+        self.means = np.zeros((4, 2 * _POSE_AXES))  # stacked filter means, one row a robot
+        self.covariances = np.zeros((4, 2 * _POSE_AXES, 2 * _POSE_AXES))
+        self.times = np.zeros(4)  # the capture time each filter stands at, s
+        self.process_sigmas = np.zeros((4, _POSE_AXES))  # process noise per robot
+        self._rows_by_names: dict[tuple[str, ...], np.ndarray] = {}
+        self._spare_filters: list[KalmanFilter] = []
+        self._initial_covariance = np.diag(
+            np.concatenate([self._pose_r**2, np.full(_POSE_AXES, c.initial_speed_std**2)])
+        )
+        self._ball: KalmanFilter | None = None
+        self._ball_time = 0.0
+        self._ball_sigmas = np.full(2, c.ball_acceleration_noise)
+        self.command_times = np.zeros(16)  # when each command takes effect, s
+        self.commands = np.zeros((16, 3))  # body velocities [vx, vy, omega]
+        self.n_commands = 0
         self.last_observation_time: float | None = None
         # The last own prediction: the task asks for it at a decision, the agent again for
         # the same instant when it plans; nothing it depends on changes in between.
         self._own_prediction: Estimate | None = None
+
+    def reset(self) -> None:
+        """Forget every robot, the ball and the commands (a new trial), as if new."""
+        self._spare_filters.extend(self.filters.values())
+        self.filters = {}
+        self._row = {}
+        self.own_row = -1
+        self.opponent_rows = np.zeros(0, dtype=np.int64)
+        self._rows_by_names = {}
+        self._ball = None
+        self.n_commands = 0
+        self.last_observation_time = None
+        self._own_prediction = None
 
     # -- input ---------------------------------------------------------------------------
 
     def record_command(self, time: float, body_velocity: np.ndarray) -> None:
         """Remember a command sent at ``time``; it will act ``command_latency`` later."""
         v = np.asarray(body_velocity, dtype=float)
-        if v.shape != (3,) or not np.isfinite(v).all() or not np.isfinite(time):
+        if v.shape != (3,) or not math.isfinite(v[0] + v[1] + v[2] + time):
             raise ValueError(f"command must be 3 finite numbers at a finite time, got {v!r}")
-        self._command_times.append(float(time) + self.command_latency)
-        self._commands.append(v)
+        n = self.n_commands
+        if n == len(self.command_times):
+            self.command_times = np.concatenate([self.command_times, np.zeros(n)])
+            self.commands = np.concatenate([self.commands, np.zeros((n, 3))])
+        self.command_times[n] = time + self.command_latency
+        self.commands[n] = v
+        self.n_commands = n + 1
         self._own_prediction = None
 
     def observe(self, observation: ObservationLike) -> None:
@@ -257,40 +415,20 @@ class Tracker:
         if self.last_observation_time is not None and t <= self.last_observation_time:
             return
         poses = np.asarray(observation.poses, dtype=float)
-        for name, pose in zip(observation.names, poses, strict=True):
-            if not np.isfinite(pose).all():
-                continue  # a corrupt detection is a missed one
-            track = self._tracks.get(name)
-            if track is None:
-                own = name == self.own
-                sigmas = self._sigmas(own)
-                self._tracks[name] = _Track(
-                    pose, t, sigmas, self._pose_r, self.config.initial_speed_std, 2, self.fast
-                )
-                continue
-            prior = None
-            if name == self.own:
-                prior = self._replay(track.kf.x[:, 0], track.time, t)
-            track.step(t - track.time, pose, prior)
-            track.time = t
-        ball = observation.ball
-        if ball is not None and np.isfinite(ball).all():
-            if self._ball is None:
-                c = self.config
-                self._ball = _Track(
-                    np.asarray(ball, dtype=float),
-                    t,
-                    np.full(2, c.ball_acceleration_noise),
-                    np.full(2, c.position_noise),
-                    c.initial_speed_std,
-                    None,
-                    self.fast,
-                )
-            else:
-                self._ball.step(t - self._ball.time, ball)
-                self._ball.time = t
+        rows = self._rows_by_names.get(observation.names)
+        if rows is None:
+            rows = self._admit(observation.names, poses, t)
+        n = self.n_commands
+        if self.fast:
+            observe_robots(self.means, self.covariances, self.times, self.process_sigmas,
+                           self._pose_cov, poses, rows, t, self.own_row, self.command_times[:n],
+                           self.commands[:n], self.response_numbers)
+        else:
+            self._reference_observe(poses, rows, t)
+        if observation.ball is not None:
+            self._observe_ball(np.asarray(observation.ball, dtype=float), t)
         self.last_observation_time = t
-        self._forget_commands(t)
+        self.n_commands = forget_commands(self.command_times, self.commands, n, t)
         self._own_prediction = None
 
     # -- output --------------------------------------------------------------------------
@@ -298,68 +436,170 @@ class Tracker:
     @property
     def names(self) -> tuple[str, ...]:
         """Robots seen so far."""
-        return tuple(self._tracks)
+        return tuple(self._row)
 
     @property
     def opponents(self) -> tuple[str, ...]:
-        return tuple(n for n in self._tracks if n != self.own)
+        return tuple(n for n in self._row if n != self.own)
 
     def has(self, name: str) -> bool:
-        return name in self._tracks
+        return name in self._row
 
     def estimate(self, name: str) -> Estimate:
         """Latent (filtered) estimate at the capture time of the last frame that showed it."""
-        return self._track(name).estimate()
+        i = self._track(name)
+        return Estimate(float(self.times[i]), self.means[i].copy(), self.covariances[i].copy())
 
     def extrapolate(self, name: str, time: float) -> Estimate:
         """Constant-velocity extrapolation of a robot to ``time``: all one knows of an opponent."""
-        return self._track(name).extrapolate(time)
+        i = self._track(name)
+        dt = time - self.times[i]
+        if dt <= _TIME_EPS:
+            return self.estimate(name)
+        state, covariance = np.empty(6), np.empty((6, 6))
+        extrapolate_into(self.means[i], self.covariances[i], dt, self.process_sigmas[i], state,
+                         covariance)
+        return Estimate(time, state, covariance)
+
+    def extrapolated_state(self, name: str, time: float) -> np.ndarray:
+        """The mean of :meth:`extrapolate` alone, for callers that need no covariance."""
+        i = self._track(name)
+        x = self.means[i]
+        dt = time - self.times[i]
+        if dt <= _TIME_EPS:
+            return x.copy()
+        out = x.copy()
+        out[:3] += dt * x[3:]
+        return out
 
     def predict_own(self, time: float) -> Estimate:
         """Own robot at ``time``, replaying the commands sent but not yet executed."""
         cached = self._own_prediction
         if cached is not None and cached.time == time:
             return cached
-        track = self._track(self.own)
-        state = self._replay(track.kf.x[:, 0], track.time, time)
-        latent = track.extrapolate(time)  # covariance: the model's error grows like this
-        self._own_prediction = Estimate(max(time, track.time), state, latent.covariance)
-        return self._own_prediction
+        i = self._track(self.own)
+        start = float(self.times[i])
+        x = self.means[i]
+        if time <= start + _TIME_EPS:
+            prediction = Estimate(start, x.copy(), self.covariances[i].copy())
+        else:
+            state, covariance = np.empty(6), np.empty((6, 6))
+            # covariance: the model's error grows like a constant-velocity extrapolation's
+            extrapolate_into(x, self.covariances[i], time - start, self.process_sigmas[i], state,
+                             covariance)
+            n = self.n_commands
+            r = self.response_numbers
+            advance(x, start, time, self.command_times[:n], self.commands[:n],
+                    r[0], r[1], r[2], r[3], state)
+            prediction = Estimate(time, state, covariance)
+        self._own_prediction = prediction
+        return prediction
 
     def ball(self, time: float | None = None) -> Estimate | None:
         """The ball's latent estimate, extrapolated to ``time`` when given; None if unseen."""
-        if self._ball is None:
+        kf = self._ball
+        if kf is None:
             return None
-        return self._ball.estimate() if time is None else self._ball.extrapolate(time)
+        x, p = kf.x[:, 0], kf.P
+        dt = 0.0 if time is None else time - self._ball_time
+        if dt <= _TIME_EPS:
+            return Estimate(self._ball_time, x.copy(), p.copy())
+        state, covariance = np.empty(4), np.empty((4, 4))
+        extrapolate_into(x, p, dt, self._ball_sigmas, state, covariance)
+        return Estimate(time, state, covariance)
 
     # -- internals -----------------------------------------------------------------------
 
-    def _sigmas(self, own: bool) -> np.ndarray:
-        c = self.config
-        if own:
-            return np.array([c.own_acceleration_noise] * 2 + [c.own_angular_noise])
-        return np.array([c.opponent_acceleration_noise] * 2 + [c.opponent_angular_noise])
+    def _admit(self, names: tuple[str, ...], poses: np.ndarray, t: float) -> np.ndarray:
+        """Start a filter for each robot seen (finitely) for the first time; the rows of
+        ``names``, -1 for robots still without one (their first pose starts it now)."""
+        rows = np.full(len(names), -1, dtype=np.int64)
+        for k, (name, pose) in enumerate(zip(names, poses, strict=True)):
+            if name in self._row:
+                rows[k] = self._row[name]
+            elif np.isfinite(pose).all():
+                self._start_filter(name, pose, t)
+        if all(name in self._row for name in names):  # from now on this frame layout is known
+            self._rows_by_names[tuple(names)] = np.array([self._row[n] for n in names])
+        return rows
 
-    def _track(self, name: str) -> _Track:
-        track = self._tracks.get(name)
-        if track is None:
-            seen = ", ".join(self._tracks) or "none yet"
+    def _start_filter(self, name: str, pose: np.ndarray, t: float) -> None:
+        i = len(self._row)
+        if i == len(self.times):
+            self._grow()
+        if self._spare_filters:  # filterpy filters are slow to build: reuse a reset's
+            kf = self._spare_filters.pop()
+        else:
+            kf = _new_filter(pose, self._pose_r, self.config.initial_speed_std)
+        self.means[i, :_POSE_AXES], self.means[i, _POSE_AXES:] = pose, 0.0
+        self.covariances[i] = self._initial_covariance
+        self.times[i] = t
+        c = self.config
+        own = name == self.own
+        self.process_sigmas[i] = (
+            [c.own_acceleration_noise] * 2 + [c.own_angular_noise] if own
+            else [c.opponent_acceleration_noise] * 2 + [c.opponent_angular_noise]
+        )
+        self._row[name] = i
+        self.filters[name] = kf
+        if own:
+            self.own_row = i
+        else:
+            self.opponent_rows = np.append(self.opponent_rows, i)
+        self._point_filter(name)
+
+    def _point_filter(self, name: str) -> None:
+        """Make the filterpy filter's ``x`` and ``P`` views of its rows of the stacked arrays."""
+        i = self._row[name]
+        self.filters[name].x = self.means[i, :, None]
+        self.filters[name].P = self.covariances[i]
+
+    def _grow(self) -> None:
+        def doubled(a: np.ndarray) -> np.ndarray:
+            return np.concatenate([a, np.zeros_like(a)])
+
+        self.means, self.covariances = doubled(self.means), doubled(self.covariances)
+        self.times, self.process_sigmas = doubled(self.times), doubled(self.process_sigmas)
+        for name in self._row:
+            self._point_filter(name)
+
+    def _reference_observe(self, poses: np.ndarray, rows: np.ndarray, t: float) -> None:
+        for name, i in self._row.items():
+            hits = np.flatnonzero(rows == i)
+            if not len(hits) or not np.isfinite(poses[hits[0]]).all():
+                continue
+            kf = self.filters[name]
+            prior = None
+            if i == self.own_row:
+                prior = self._replay(self.means[i], float(self.times[i]), t)
+            _reference_step(kf, t - self.times[i], self.process_sigmas[i], poses[hits[0]], prior,
+                            _ANGLE_AXIS)
+            self.means[i], self.covariances[i], self.times[i] = kf.x[:, 0], kf.P, t
+            self._point_filter(name)
+
+    def _observe_ball(self, ball: np.ndarray, t: float) -> None:
+        if not np.isfinite(ball).all():
+            return  # a corrupt detection is a missed one
+        c = self.config
+        if self._ball is None:
+            self._ball = _new_filter(ball, np.full(2, c.position_noise), c.initial_speed_std)
+        elif self.fast:
+            kf = self._ball
+            x = kf.x[:, 0].copy()
+            kalman_step(x, kf.P, t - self._ball_time, self._ball_sigmas, kf.R, ball, x, False, -1)
+            kf.x = x[:, None]
+        else:
+            _reference_step(self._ball, t - self._ball_time, self._ball_sigmas, ball, None, -1)
+        self._ball_time = t
+
+    def _track(self, name: str) -> int:
+        i = self._row.get(name)
+        if i is None:
+            seen = ", ".join(self._row) or "none yet"
             raise ValueError(f"robot {name!r} has not been observed (seen: {seen})")
-        return track
+        return i
 
     def _replay(self, state: np.ndarray, start: float, end: float) -> np.ndarray:
-        if end <= start + _TIME_EPS:
-            return np.array(state, dtype=float)
-        commands = np.array(self._commands) if self._commands else np.zeros((0, 3))
-        return self.response.replay(state, start, end, np.array(self._command_times), commands)
-
-    def _forget_commands(self, time: float) -> None:
-        """Drop commands superseded before ``time``: keep the one in effect then and later."""
-        times = self._command_times
-        keep_from = 0
-        for i in range(1, len(times)):
-            if times[i] <= time + _TIME_EPS:
-                keep_from = i
-        if keep_from:
-            del self._command_times[:keep_from]
-            del self._commands[:keep_from]
+        n = self.n_commands
+        return self.response.replay(state, start, end, self.command_times[:n],
+                                    self.commands[:n])

@@ -4,12 +4,14 @@ loses a frame. Randomness comes only from the Generator it is handed.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, slots=True)
 class Observation:
     """One camera frame as the vision system reports it.
 
@@ -37,6 +39,18 @@ def wrap_angle(theta: np.ndarray | float) -> np.ndarray | float:
     return np.pi - np.mod(np.pi - theta, 2 * np.pi)
 
 
+@numba.njit(cache=True)
+def add_noise(true_poses: np.ndarray, noise: np.ndarray, sigma: np.ndarray) -> np.ndarray:
+    """``true_poses + noise * sigma`` with the angles wrapped to (-pi, pi], as
+    :func:`wrap_angle` does (compiled: the camera runs every frame)."""
+    out = np.empty_like(true_poses)
+    for i in range(true_poses.shape[0]):
+        for j in range(3):
+            out[i, j] = true_poses[i, j] + noise[i, j] * sigma[j]
+        out[i, 2] = math.pi - (math.pi - out[i, 2]) % (2 * math.pi)
+    return out
+
+
 class Camera:
     """Noise and frame loss of the overhead vision system."""
 
@@ -61,8 +75,7 @@ class Camera:
         rng = self.rng
         if self.drop_probability > 0.0 and rng.random() < self.drop_probability:
             return None
-        poses = true_poses + rng.normal(size=true_poses.shape) * self._sigma
-        poses[:, 2] = wrap_angle(poses[:, 2])
+        poses = add_noise(true_poses, rng.normal(size=true_poses.shape), self._sigma)
         ball = None
         if true_ball is not None:
             ball = true_ball + rng.normal(size=2) * self._ball_sigma

@@ -45,7 +45,8 @@ class RobotKind:
         return np.column_stack([d[:, 0], d[:, 1], lever]) / self.wheel_radius
 
     @functools.cached_property
-    def _wheel_pinv(self) -> np.ndarray:
+    def wheel_pinv(self) -> np.ndarray:
+        """Least-squares inverse of :attr:`wheel_matrix`: body velocity from wheel speeds."""
         return np.linalg.pinv(self.wheel_matrix)
 
     @property
@@ -66,7 +67,7 @@ class RobotKind:
 
     def wheels_to_body(self, wheel_speeds: np.ndarray) -> np.ndarray:
         """Body velocity the wheels produce when they do not slip (least squares)."""
-        return self._wheel_pinv @ np.asarray(wheel_speeds, dtype=float)
+        return self.wheel_pinv @ np.asarray(wheel_speeds, dtype=float)
 
     def saturate(self, wheel_speeds: np.ndarray) -> np.ndarray:
         """Scale wheel speeds down uniformly so none exceeds the motor limit (keeps direction)."""

@@ -9,9 +9,11 @@ the world's seed.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 
 import mujoco
+import numba
 import numpy as np
 from dm_control import mjcf
 
@@ -47,6 +49,17 @@ def default_poses(names: Sequence[str]) -> dict[str, tuple[float, float, float]]
         angle = 2 * np.pi * i / len(names)
         poses[name] = (0.8 * np.cos(angle), 0.8 * np.sin(angle), float(wrap_angle(angle + np.pi)))
     return poses
+
+
+@numba.njit(cache=True)
+def gather_poses(qpos: np.ndarray, index: np.ndarray) -> np.ndarray:
+    """``qpos[index]`` as (n, 3) poses with the angles wrapped to (-pi, pi]."""
+    out = np.empty((index.shape[0], 3))
+    for i in range(index.shape[0]):
+        for j in range(3):
+            out[i, j] = qpos[index[i, j]]
+        out[i, 2] = math.pi - (math.pi - out[i, 2]) % (2 * math.pi)
+    return out
 
 
 class World:
@@ -218,9 +231,9 @@ class World:
     def send(self, commands: Mapping[str, np.ndarray]) -> None:
         """Queue wheel speeds (rad/s) per robot; each takes effect ``command_latency`` later."""
         for name, wheels in commands.items():
-            kind = self.kind(name)
+            kind = self._kinds.get(name) or self.kind(name)
             wheels = np.asarray(wheels, dtype=float)
-            if wheels.shape != (kind.n_wheels,) or not np.all(np.isfinite(wheels)):
+            if wheels.shape != (kind.n_wheels,) or not all(map(math.isfinite, wheels.tolist())):
                 raise ValueError(
                     f"command for {name!r} ({kind.name}) must be {kind.n_wheels} finite wheel "
                     f"speeds in rad/s, got {wheels!r}"
@@ -258,9 +271,7 @@ class World:
     # -- ground truth ---------------------------------------------------------------------
     def true_poses(self) -> np.ndarray:
         """(n, 3) true ``[x, y, theta]`` of every robot, in ``robot_names`` order."""
-        poses = self.data.qpos[self._qpos_idx]
-        poses[:, 2] = wrap_angle(poses[:, 2])
-        return poses
+        return gather_poses(self.data.qpos, self._qpos_idx)
 
     def true_pose(self, name: str) -> np.ndarray:
         return self.true_poses()[self._row[self._check_name(name)]]

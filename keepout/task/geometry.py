@@ -9,6 +9,10 @@ velocities). The actions are points on the line through the centre along ``p``.
 
 from __future__ import annotations
 
+import functools
+import math
+
+import numba
 import numpy as np
 
 from keepout.learning.tiles import TileCoder, TilingGroup
@@ -20,37 +24,50 @@ _MIN_DISTANCE = 1e-6  # m: below this the attacker's bearing is undefined
 
 def radial_frame(attacker_xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
     """Unit vectors ``u`` (centre -> attacker), ``p`` (``u`` turned +90°) and the distance."""
-    distance = float(np.hypot(attacker_xy[0], attacker_xy[1]))
+    ux, uy, distance = _radial(float(attacker_xy[0]), float(attacker_xy[1]))
+    return np.array([ux, uy]), np.array([-uy, ux]), distance
+
+
+def _radial(x: float, y: float) -> tuple[float, float, float]:
+    distance = math.hypot(x, y)
     if distance < _MIN_DISTANCE:
-        u = np.array([1.0, 0.0])
-    else:
-        u = np.asarray(attacker_xy, dtype=float) / distance
-    return u, np.array([-u[1], u[0]]), distance
+        return 1.0, 0.0, distance
+    return x / distance, y / distance, distance
 
 
 def state_features(attacker: np.ndarray, defender: np.ndarray) -> np.ndarray:
     """The 7-D state from ``[x, y, vx, vy]`` of attacker and defender (one agent's view):
     ``[r, d_u, d_p, va_u, va_p, vd_u, vd_p]``."""
-    u, p, r = radial_frame(attacker[:2])
-    basis = np.stack([u, p])  # rows project onto u and p
-    d = basis @ defender[:2]
-    va = basis @ attacker[2:4]
-    vd = basis @ defender[2:4]
-    return np.array([r, d[0], d[1], va[0], va[1], vd[0], vd[1]])
+    ax, ay, vax, vay = attacker[:4].tolist()
+    dx, dy, vdx, vdy = defender[:4].tolist()
+    ux, uy, r = _radial(ax, ay)
+    return np.array([
+        r, ux * dx + uy * dy, ux * dy - uy * dx,
+        ux * vax + uy * vay, ux * vay - uy * vax,
+        ux * vdx + uy * vdy, ux * vdy - uy * vdx,
+    ])
 
 
 def action_points(attacker_xy: np.ndarray, config: KeepoutConfig) -> np.ndarray:
     """(n_actions, 2) points evenly spaced on the line through the centre perpendicular to
     the attacker-centre line, of length ``line_factor`` x the attacker's distance."""
-    _, p, r = radial_frame(attacker_xy)
-    half = config.line_factor * r / 2
-    offsets = np.linspace(-half, half, config.n_actions)
-    return offsets[:, None] * p[None, :]
+    ux, uy, r = _radial(float(attacker_xy[0]), float(attacker_xy[1]))
+    offsets = unit_offsets(config.n_actions) * (config.line_factor * r)
+    return np.outer(offsets, (-uy, ux))
 
 
-def defender_targets(attacker_xy: np.ndarray, points: np.ndarray) -> np.ndarray:
+@functools.cache
+def unit_offsets(n_actions: int) -> np.ndarray:
+    """Where the actions sit along a line of unit length centred on the circle."""
+    offsets = np.linspace(-0.5, 0.5, n_actions)
+    offsets.flags.writeable = False
+    return offsets
+
+
+def defender_target(attacker_xy: np.ndarray, point: np.ndarray) -> tuple[float, float]:
     """The defender drives to the point bisecting the attacker and its chosen action point."""
-    return (np.asarray(attacker_xy, dtype=float)[None, :] + points) / 2
+    return ((float(attacker_xy[0]) + float(point[0])) / 2,
+            (float(attacker_xy[1]) + float(point[1])) / 2)
 
 
 def make_tile_coder(config: KeepoutConfig) -> TileCoder:
@@ -60,9 +77,12 @@ def make_tile_coder(config: KeepoutConfig) -> TileCoder:
     return TileCoder([TilingGroup(tuple(range(8)), widths, config.tilings)], config.table_size)
 
 
+@functools.cache
 def action_coordinates(n_actions: int) -> np.ndarray:
     """Each action's place along the line, 0 .. 1 (the line's length is one tile)."""
-    return np.linspace(0.0, 1.0, n_actions)
+    coordinates = np.linspace(0.0, 1.0, n_actions)
+    coordinates.flags.writeable = False
+    return coordinates
 
 
 def state_action_points(state: np.ndarray, n_actions: int) -> np.ndarray:
@@ -71,3 +91,38 @@ def state_action_points(state: np.ndarray, n_actions: int) -> np.ndarray:
     tiled[:, :STATE_DIMS] = state
     tiled[:, STATE_DIMS] = action_coordinates(n_actions)
     return tiled
+
+
+@numba.njit(cache=True)
+def decision_geometry(
+    attacker: np.ndarray,
+    defender: np.ndarray,
+    line_factor: float,
+    unit_offsets: np.ndarray,
+    coordinates: np.ndarray,
+    state: np.ndarray,
+    points: np.ndarray,
+    tiled: np.ndarray,
+) -> None:
+    """:func:`state_features`, :func:`action_points` and :func:`state_action_points` of one
+    decision in one compiled call (each side decides ten times a second): writes the 7-D
+    ``state``, the (n_actions, 2) action ``points`` and the (n_actions, 8) ``tiled`` input.
+    ``unit_offsets`` and ``coordinates`` are ``unit_offsets(n)`` and
+    ``action_coordinates(n)``."""
+    ax, ay = attacker[0], attacker[1]
+    r = math.hypot(ax, ay)
+    ux, uy = (ax / r, ay / r) if r >= _MIN_DISTANCE else (1.0, 0.0)
+    dx, dy, vdx, vdy = defender[0], defender[1], defender[2], defender[3]
+    vax, vay = attacker[2], attacker[3]
+    state[0] = r
+    state[1], state[2] = ux * dx + uy * dy, ux * dy - uy * dx
+    state[3], state[4] = ux * vax + uy * vay, ux * vay - uy * vax
+    state[5], state[6] = ux * vdx + uy * vdy, ux * vdy - uy * vdx
+    length = line_factor * r
+    for k in range(unit_offsets.shape[0]):
+        offset = unit_offsets[k] * length
+        points[k, 0] = offset * -uy
+        points[k, 1] = offset * ux
+        for j in range(STATE_DIMS):
+            tiled[k, j] = state[j]
+        tiled[k, STATE_DIMS] = coordinates[k]

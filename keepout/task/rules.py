@@ -6,6 +6,7 @@ The referee sees the true state, not either agent's view.
 from __future__ import annotations
 
 import enum
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -47,11 +48,11 @@ def judge(
     touching robots end the trial when the defender is nearer the centre than the attacker
     (it stands between the attacker and the circle).
     """
-    attacker_distance = float(np.hypot(attacker_xy[0], attacker_xy[1]))
+    attacker_distance = math.hypot(attacker_xy[0], attacker_xy[1])
     if attacker_distance <= config.circle_radius:
         return Outcome.SCORED
     if config.collision_rule and touching:
-        if float(np.hypot(defender_xy[0], defender_xy[1])) < attacker_distance:
+        if math.hypot(defender_xy[0], defender_xy[1]) < attacker_distance:
             return Outcome.COLLISION
     if time >= config.time_limit - 1e-9:
         return Outcome.TIMEOUT

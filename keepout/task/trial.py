@@ -20,16 +20,19 @@ from keepout.learning.policy import Decision
 from keepout.sim import World, WorldConfig
 from keepout.task.config import KeepoutConfig
 from keepout.task.geometry import (
-    action_points,
-    defender_targets,
+    STATE_DIMS,
+    action_coordinates,
+    decision_geometry,
+    defender_target,
     make_tile_coder,
-    state_action_points,
-    state_features,
+    unit_offsets,
 )
 from keepout.task.rules import PAYOFFS, Outcome, discounted_return, judge
 
 ATTACKER, DEFENDER = "attacker", "defender"
 SIDES = (ATTACKER, DEFENDER)
+_BOTH = frozenset(SIDES)
+_XY_VELOCITY = np.array([0, 1, 3, 4])  # [x, y, vx, vy] of a tracked [x, y, theta, vx, vy, omega]
 
 
 @dataclass
@@ -37,6 +40,7 @@ class SideView:
     """What one side knows and chose at its latest decision (for recordings and logs)."""
 
     state: np.ndarray | None = None  # the 7-D features
+    inputs: np.ndarray | None = None  # (n_actions, 8) the features with each action appended
     attacker: np.ndarray | None = None  # the attacker's position in this view, m
     tiles: np.ndarray | None = None  # (n_actions, tilings) active tiles at the last decision
     points: np.ndarray | None = None  # (n_actions, 2) action points in this view, m
@@ -81,8 +85,9 @@ def max_start_distance(world: World) -> float:
 
 
 class KeepoutMatch:
-    """A reusable arena for keepout trials: the world and the tile coder stay, the agents
-    (trackers, waypoint caches) are new each trial."""
+    """A reusable arena for keepout trials: the world, the tile coder and the two robots'
+    control agents stay; each trial resets the agents (trackers, waypoint caches) to new.
+    One trial at a time: a trial in progress owns the world and the agents."""
 
     def __init__(self, config: KeepoutConfig | None = None,
                  world_config: WorldConfig | None = None) -> None:
@@ -98,6 +103,11 @@ class KeepoutMatch:
                 f"(at most {max_start_distance(self.world):.3f} m)"
             )
         self.coder = make_tile_coder(self.config)
+        world = self.world
+        self.agents = {
+            side: RobotAgent(side, world.kind(side), world.config, world.field)
+            for side in SIDES
+        }
         self.frames_per_decision = max(1, round(self.config.decision_period / self.world.frame_dt))
 
     def begin(self, seed: int | list[int]) -> Trial:
@@ -124,10 +134,10 @@ class KeepoutMatch:
             for side in SIDES:
                 if trial.decision_due(side):
                     view = trial.views[side]
-                    state = trial.state(side)
-                    tiles = self.coder.tiles(state_action_points(state, self.config.n_actions))
+                    trial.state(side)
+                    tiles = self.coder.tiles(view.inputs)
                     trial.decision_taken(side)
-                    if view.tiles is not None and np.array_equal(tiles, view.tiles):
+                    if view.tiles is not None and (tiles == view.tiles).all():
                         continue  # the features have not changed: keep going
                     action = players[side].act(tiles, trial.player_rngs[side])
                     trial.choose(side, action, getattr(players[side], "last_decision", None))
@@ -154,20 +164,18 @@ class Trial:
         start_seed, camera_seed, *side_seeds = sequence.spawn(2 + 2 * len(SIDES))
         self.bearing = float(np.random.default_rng(start_seed).uniform(-np.pi, np.pi))
         self._observations = world.reset(start_poses(self.bearing, config), seed=camera_seed)
-        self.agents: dict[str, RobotAgent] = {}
+        self.agents = match.agents
         self.player_rngs: dict[str, np.random.Generator] = {}
         for i, side in enumerate(SIDES):
-            self.agents[side] = RobotAgent(
-                side, world.kind(side), world.config, world.field,
-                np.random.default_rng(side_seeds[2 * i]),
-            )
+            self.agents[side].reset(np.random.default_rng(side_seeds[2 * i]))
             self.player_rngs[side] = np.random.default_rng(side_seeds[2 * i + 1])
         self.views = {side: SideView() for side in SIDES}
         self.frame_dt = world.frame_dt
         self.outcome: Outcome | None = None
         self._since_decision = dict.fromkeys(SIDES, match.frames_per_decision)
+        self._ready: set[str] = set()  # sides whose trackers have seen both robots
         margin = max(world.kind(side).radius for side in SIDES) + 0.01  # off the walls, m
-        self._target_limit = np.array([world.field.half_length, world.field.half_width]) - margin
+        self._target_limit = (world.field.half_length - margin, world.field.half_width - margin)
 
     @property
     def time(self) -> float:
@@ -182,11 +190,16 @@ class Trial:
 
     def ready(self, side: str) -> bool:
         """Whether ``side``'s tracker has seen both robots (it can form a state)."""
+        if side in self._ready:
+            return True
         tracker = self.agents[side].tracker
-        return all(tracker.has(s) for s in SIDES)
+        if all(tracker.has(s) for s in SIDES):
+            self._ready.add(side)
+            return True
+        return False
 
     def decision_due(self, side: str) -> bool:
-        return self.ready(side) and self._since_decision[side] >= self.match.frames_per_decision
+        return self._since_decision[side] >= self.match.frames_per_decision and self.ready(side)
 
     def decision_taken(self, side: str) -> None:
         """Restart ``side``'s decision clock (whether or not it changed its action)."""
@@ -197,17 +210,21 @@ class Trial:
         its next command lands: its own robot predicted, the opponent extrapolated."""
         agent = self.agents[side]
         land = self.world.time + agent.command_latency
-        own = agent.tracker.predict_own(land).state[[0, 1, 3, 4]]
+        own = agent.tracker.predict_own(land).state[_XY_VELOCITY]
         other = DEFENDER if side == ATTACKER else ATTACKER
-        opponent = agent.tracker.extrapolate(other, land).state[[0, 1, 3, 4]]
+        opponent = agent.tracker.extrapolated_state(other, land)[_XY_VELOCITY]
         return (own, opponent) if side == ATTACKER else (opponent, own)
 
     def state(self, side: str) -> np.ndarray:
         """The 7-D state features in ``side``'s own view."""
         view = self.views[side]
         attacker, defender = self.view(side)
-        view.state = state_features(attacker, defender)
-        view.points = action_points(attacker[:2], self.config)
+        n = self.config.n_actions
+        view.state = np.empty(STATE_DIMS)
+        view.points = np.empty((n, 2))
+        view.inputs = np.empty((n, STATE_DIMS + 1))
+        decision_geometry(attacker, defender, self.config.line_factor, unit_offsets(n),
+                          action_coordinates(n), view.state, view.points, view.inputs)
         view.attacker = attacker[:2]
         return view.state
 
@@ -219,10 +236,11 @@ class Trial:
             self.state(side)
         if not 0 <= action < self.config.n_actions:
             raise ValueError(f"action must lie in 0..{self.config.n_actions - 1}, got {action!r}")
-        point = view.points[action]
+        x, y = view.points[action].tolist()
         if side == DEFENDER:
-            point = defender_targets(view.attacker, point[None, :])[0]
-        target = np.clip(point, -self._target_limit, self._target_limit)
+            x, y = defender_target(view.attacker, (x, y))
+        limit_x, limit_y = self._target_limit
+        target = np.array([min(max(x, -limit_x), limit_x), min(max(y, -limit_y), limit_y)])
         self.agents[side].set_target(target)
         view.action, view.target = int(action), target
         view.probabilities = None if decision is None else decision.probabilities
@@ -234,12 +252,14 @@ class Trial:
         """Both agents plan and command; the world runs one frame; the referee judges."""
         world = self.world
         time = world.time
-        commands = {side: agent.step((), time) for side, agent in self.agents.items()}
-        for side in SIDES:
-            self._since_decision[side] += 1
+        agents, since = self.agents, self._since_decision
+        commands = {ATTACKER: agents[ATTACKER].step((), time),
+                    DEFENDER: agents[DEFENDER].step((), time)}
+        since[ATTACKER] += 1
+        since[DEFENDER] += 1
         self._observations = world.step_frame(commands)
         poses = world.true_poses()
-        touching = frozenset(SIDES) in world.contacts()
+        touching = _BOTH in world.contacts()
         self.outcome = judge(poses[0, :2], poses[1, :2], touching, world.time, self.config)
         return self.outcome
 

@@ -54,6 +54,71 @@ def test_two_agents_swap_sides_through_dropped_frames():
     assert a.estimate("b").time <= world.time
 
 
+def test_compiled_frame_matches_reference_frame():
+    """The compiled frame and the object-by-object reference frame, fed the same camera
+    frames, send the same wheel speeds and keep the same plans, waypoint caches and
+    predictions -- an omni and a diff robot crossing each other, with an extra obstacle,
+    targets changed on the way and a spell with no target."""
+    world, observations, cfg = _world(drop=0.1)
+    pairs = {
+        n: [Agent(n, world.kind(n), cfg, world.field, np.random.default_rng(i), fast=f)
+            for f in (True, False)]
+        for i, n in enumerate(world.robot_names)
+    }
+    for agents in pairs.values():
+        for agent in agents:
+            agent.set_obstacles([[0.0, 0.4, 0.1]])
+    targets = {"a": [(1.0, 0.3), (0.2, -0.5), None], "b": [(-1.0, -0.3), (0.0, 0.6), None]}
+    trees = 0
+    for frame in range(150):
+        if frame % 50 == 0:
+            for n, agents in pairs.items():
+                for agent in agents:
+                    agent.set_target(targets[n][frame // 50], heading=0.5 if n == "a" else None)
+        commands = {}
+        for n, (fast, reference) in pairs.items():
+            wheels = commands[n] = fast.step(observations, world.time)
+            np.testing.assert_allclose(wheels, reference.step(observations, world.time),
+                                       rtol=1e-9, atol=1e-9)
+            if fast.predicted is None:
+                assert reference.predicted is None
+                continue
+            np.testing.assert_allclose(fast.predicted, reference.predicted, atol=1e-12)
+            if fast.plan is None:
+                assert reference.plan is None
+            else:
+                np.testing.assert_allclose(fast.plan.path, reference.plan.path, atol=1e-12)
+                assert fast.plan.straight == reference.plan.straight
+                trees += not fast.plan.straight
+            np.testing.assert_array_equal(fast.navigator.cache, reference.navigator.cache)
+        observations = world.step_frame(commands)
+    assert trees > 5  # the comparison covered tree plans, not only straight lines
+
+
+def test_a_reset_agent_behaves_as_a_new_one():
+    """Reusing an agent across trials (as keepout does) gives exactly a new agent's run."""
+
+    def run(agent, frames=60):
+        world, observations, _ = _world()
+        agent.set_target((0.9, 0.2))
+        sent = []
+        for _ in range(frames):
+            wheels = agent.step(observations, world.time)
+            sent.append(wheels)
+            observations = world.step_frame({"a": wheels})
+        return np.array(sent), agent.navigator.cache
+
+    world, _, cfg = _world()
+    used = Agent("a", world.kind("a"), cfg, world.field, np.random.default_rng(8))
+    used.set_obstacles([[0.2, 0.2, 0.1]])
+    run(used)
+    used.reset(np.random.default_rng(3))
+    fresh = Agent("a", world.kind("a"), cfg, world.field, np.random.default_rng(3))
+    (sent_used, cache_used), (sent_fresh, cache_fresh) = run(used), run(fresh)
+    np.testing.assert_array_equal(sent_used, sent_fresh)
+    np.testing.assert_array_equal(cache_used, cache_fresh)
+
+
 def test_before_any_observation_it_sends_zero():
     world, observations, cfg = _world()
     agent = Agent("a", world.kind("a"), cfg, world.field, 0)

@@ -7,7 +7,14 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from keepout.control.errt import ERRTConfig, Navigator, grow_tree, segment_free, shortcut
+from keepout.control.errt import (
+    ERRTConfig,
+    Navigator,
+    grow_tree,
+    plan_path,
+    segment_free,
+    shortcut,
+)
 from keepout.sim.config import FieldGeometry
 
 FIELD = FieldGeometry()
@@ -117,17 +124,47 @@ def test_compiled_kernels_match_reference():
         out = []
         for fn in (grow_tree, grow_tree.py_func):
             nodes, parents = np.zeros((200, 2)), np.zeros(200, dtype=np.int64)
-            n, g, b = fn(
+            n, g, b, used = fn(
                 start, goal, circles, bounds, cache, uniforms, 0.1, 0.5, 0.15, nodes, parents
             )
-            out.append((n, g, b, nodes[:n].copy(), parents[:n].copy()))
-        assert out[0][:3] == out[1][:3]
-        np.testing.assert_array_equal(out[0][3], out[1][3])
+            out.append((n, g, b, used, nodes[:n].copy(), parents[:n].copy()))
+        assert out[0][:4] == out[1][:4]
         np.testing.assert_array_equal(out[0][4], out[1][4])
-        path = out[0][3]
+        np.testing.assert_array_equal(out[0][5], out[1][5])
+        path = out[0][4]
         np.testing.assert_array_equal(
             shortcut(path, circles, bounds, 0), shortcut.py_func(path, circles, bounds, 0)
         )
+
+
+def test_compiled_plan_matches_reference():
+    """The whole plan (escape, straight line, tree, shortcut, cache refresh) compiled and as
+    plain Python agree exactly, and draw the same numbers from the pool."""
+    rng = np.random.default_rng(11)
+    bounds = np.array([-1.3, 1.3, -1.05, 1.05])
+    settings = np.array([0.1, 0.6, 0.15, 300.0])
+    pool = rng.random((2000, 4))
+    cache = [rng.uniform(-1, 1, (8, 2))]
+    cache.append(cache[0].copy())
+    counts = [np.array([3, 0]), np.array([3, 0])]
+    for _ in range(40):
+        circles = np.column_stack([rng.uniform(-1, 1, (5, 2)), rng.uniform(0.05, 0.3, 5)])
+        start, goal = rng.uniform(-1.2, 1.2, 2), rng.uniform(-1.2, 1.2, 2)
+        results = []
+        for k, fn in enumerate((plan_path, plan_path.py_func)):
+            counts[k][1] = 0
+            nodes, parents = np.zeros((200, 2)), np.zeros(200, dtype=np.int64)
+            path, free_goal = np.zeros((202, 2)), np.zeros(2)
+            m, n, *flags = fn(start, goal, circles, bounds, settings, cache[k], counts[k],
+                              pool, nodes, parents, path, free_goal)
+            results.append((m, n, flags, path[:m].copy(), free_goal, counts[k].copy()))
+        fast, plain = results
+        assert fast[:3] == plain[:3]
+        np.testing.assert_array_equal(fast[3], plain[3])
+        np.testing.assert_array_equal(fast[4], plain[4])
+        np.testing.assert_array_equal(fast[5], plain[5])
+        np.testing.assert_array_equal(cache[0], cache[1])
+    assert counts[0][0] == 8  # the cache filled up and was refreshed
 
 
 def test_bad_input_and_recovery():

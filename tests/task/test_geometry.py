@@ -5,11 +5,14 @@ import pytest
 
 from keepout.task.config import KeepoutConfig
 from keepout.task.geometry import (
+    action_coordinates,
     action_points,
-    defender_targets,
+    decision_geometry,
+    defender_target,
     make_tile_coder,
     state_action_points,
     state_features,
+    unit_offsets,
 )
 
 
@@ -50,8 +53,8 @@ def test_action_points_span_three_attacker_distances_across_the_centre():
 
 def test_defender_drives_to_the_bisecting_point():
     attacker = np.array([0.0, 1.0])
-    points = np.array([[0.0, 0.0], [-1.5, 0.0]])
-    assert np.allclose(defender_targets(attacker, points), [[0.0, 0.5], [-0.75, 0.5]])
+    assert np.allclose(defender_target(attacker, (0.0, 0.0)), (0.0, 0.5))
+    assert np.allclose(defender_target(attacker, (-1.5, 0.0)), (-0.75, 0.5))
 
 
 def test_tiles_share_most_between_neighbouring_actions_and_separate_the_far_ends():
@@ -88,3 +91,18 @@ def test_config_round_trips_and_rejects_unknown_settings():
     assert KeepoutConfig.from_dict(config.to_dict()) == config
     with pytest.raises(ValueError, match="unknown keepout settings: radius"):
         KeepoutConfig.from_dict({"radius": 0.3})
+
+
+def test_compiled_decision_geometry_matches_the_functions():
+    config = KeepoutConfig()
+    rng = np.random.default_rng(4)
+    n = config.n_actions
+    for attacker, defender in [(rng.normal(size=4), rng.normal(size=4)) for _ in range(50)] + [
+        (np.zeros(4), np.ones(4))  # attacker on the centre: the bearing is undefined
+    ]:
+        state, points, tiled = np.empty(7), np.empty((n, 2)), np.empty((n, 8))
+        decision_geometry(attacker, defender, config.line_factor, unit_offsets(n),
+                          action_coordinates(n), state, points, tiled)
+        np.testing.assert_allclose(state, state_features(attacker, defender), atol=1e-12)
+        np.testing.assert_allclose(points, action_points(attacker[:2], config), atol=1e-12)
+        np.testing.assert_allclose(tiled, state_action_points(state, n), atol=1e-12)
