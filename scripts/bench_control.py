@@ -6,11 +6,11 @@ Measures, in one process:
   * own prediction through the latency (``predict_own``);
   * motion control: one ``MotionController.command`` call (omni and diff);
   * ERRT: one ``Navigator.plan`` with the straight line clear and with a robot in the way;
-  * 1 v 1 (omni v diff, 100 ms latency, noise): simulated seconds per wall second of raw
-    physics (``mj_step`` only), of the world (``step_frame`` with commands), and of the full
-    loop (both robots run ``Agent.step`` every frame, targets switching sides every 2 s),
-    interleaved so that all three see the same machine load; then a profile of where the
-    loop's time goes.
+  * 1 v 1 (omni v diff, 100 ms latency, noise): simulated seconds per wall second of the
+    full loop (both robots run ``Agent.step`` every frame, targets switching sides every
+    2 s), then of raw physics (``mj_step`` only) and of the world layer (``step_frame``)
+    replaying the same motions, one after the other in each repeat so that all three see
+    the same machine load; then a profile of where the loop's time goes.
 Usage: ``python scripts/bench_control.py [--seconds 30] [--repeats 3]``.
 """
 
@@ -105,13 +105,18 @@ def make_world() -> World:
     )
 
 
-def agent_loop(world: World, frames: int, seed: int) -> float:
+def agent_loop(
+    world: World, frames: int, seed: int
+) -> tuple[float, list[dict[str, np.ndarray]], list[np.ndarray]]:
+    """Both robots run the full agent loop; returns the wall time, the wheel commands sent
+    each frame and the motors' set-points after each frame (for the replays)."""
     agents = {
         n: Agent(n, world.kind(n), world.config, world.field, np.random.default_rng(seed + i))
         for i, n in enumerate(world.robot_names)
     }
     observations = world.reset(poses=POSES)
     switch = round(2.0 / world.frame_dt)
+    sent, controls = [], []
     start = time.perf_counter()
     for frame in range(frames):
         if frame % switch == 0:
@@ -119,24 +124,27 @@ def agent_loop(world: World, frames: int, seed: int) -> float:
                 a.set_target(TARGETS[n][(frame // switch) % 2])
         commands = {n: a.step(observations, world.time) for n, a in agents.items()}
         observations = world.step_frame(commands)
-    return time.perf_counter() - start
+        sent.append(commands)
+        controls.append(world.data.ctrl.copy())
+    return time.perf_counter() - start, sent, controls
 
 
-def world_only(world: World, frames: int) -> float:
+def world_only(world: World, sent: list[dict[str, np.ndarray]]) -> float:
+    """The world layer (delay lines, camera) replaying the loop's wheel commands."""
     world.reset(poses=POSES)
-    kind = {n: world.kind(n) for n in world.robot_names}
-    commands = {n: kind[n].body_to_wheels([0.5, 0.0, 0.0]) for n in world.robot_names}
     start = time.perf_counter()
-    for _ in range(frames):
+    for commands in sent:
         world.step_frame(commands)
     return time.perf_counter() - start
 
 
-def raw_physics(world: World, frames: int) -> float:
+def raw_physics(world: World, controls: list[np.ndarray]) -> float:
+    """MuJoCo alone replaying the loop's motions: set-points written to ``ctrl``, then step."""
     world.reset(poses=POSES)
     model, data, steps = world.model, world.data, world.config.steps_per_frame
     start = time.perf_counter()
-    for _ in range(frames):
+    for ctrl in controls:
+        data.ctrl[:] = ctrl
         mujoco.mj_step(model, data, nstep=steps)
     return time.perf_counter() - start
 
@@ -157,9 +165,10 @@ def main() -> None:
     agent_loop(world, 30, 0)  # load the compiled kernels
     raw, full, loop = [], [], []
     for r in range(args.repeats):
-        raw.append(args.seconds / raw_physics(world, frames))
-        full.append(args.seconds / world_only(world, frames))
-        loop.append(args.seconds / agent_loop(world, frames, r))
+        wall, sent, controls = agent_loop(world, frames, r)
+        loop.append(args.seconds / wall)
+        raw.append(args.seconds / raw_physics(world, controls))
+        full.append(args.seconds / world_only(world, sent))
     raw_s, world_s, loop_s = (float(np.median(x)) for x in (raw, full, loop))
     print(f"\n1 v 1, {args.seconds:.0f} simulated s, median of {args.repeats} (sim s per wall s):")
     print(

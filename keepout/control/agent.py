@@ -49,7 +49,7 @@ if TYPE_CHECKING:
 # slots of Agent._goal, the target as the kernels read it
 _HAS_TARGET, _TX, _TY, _HEADING, _HOLD = range(5)
 # slots of Agent._request past ruckig's twelve xy inputs: the leg the frame drives
-_WX, _WY, _LEG_HEADING, _FINAL = range(12, 16)
+_WX, _WY, _LEG_HEADING, _FINAL, _TURN_GOAL = range(12, 17)
 _TIME_EPS = 1e-9
 
 
@@ -96,14 +96,16 @@ def prepare_frame(
     opponent_radii: np.ndarray,
     command_times: np.ndarray,
     commands: np.ndarray,
-    response: np.ndarray,
+    n_commands: int,
     extra: np.ndarray,
+    pool: np.ndarray,
+    predicted: np.ndarray,
+    response: np.ndarray,
     pad: float,
     bounds: np.ndarray,
     settings: np.ndarray,
     cache: np.ndarray,
     counts: np.ndarray,
-    pool: np.ndarray,
     nodes: np.ndarray,
     parents: np.ndarray,
     path: np.ndarray,
@@ -111,15 +113,17 @@ def prepare_frame(
     goal: np.ndarray,
     limits: np.ndarray,
     motion: np.ndarray,
-    predicted: np.ndarray,
     plan_info: np.ndarray,
     request: np.ndarray,
 ) -> bool:
     """Everything of a frame up to the xy trapezoid: the own robot predicted to ``land``, the
     opponents extrapolated to it and inflated with the extra circles, the ERRT plan (into
     the navigator's buffers, ``plan_info`` = [length, nodes, reached, straight, escaped]),
-    its first leg, and ruckig's inputs for it (``request``). False: the robot has arrived
-    and stops without a solve. What :meth:`Agent._reference_step` does call by call."""
+    its first leg, and ruckig's inputs for it (``request``); for an omni robot also the
+    orientation to turn to. False: the robot has arrived and stops without a solve. What
+    :meth:`Agent._reference_step` does call by call. The arguments after ``predicted``
+    never change identity (:attr:`Agent._frame_constants`)."""
+    command_times, commands = command_times[:n_commands], commands[:n_commands]
     start = times[own_row]
     if land <= start + _TIME_EPS:
         predicted[:] = means[own_row]
@@ -161,34 +165,45 @@ def prepare_frame(
             heading = wanted if final else math.nan
     request[_WX], request[_WY] = wx, wy
     request[_LEG_HEADING], request[_FINAL] = heading, 1.0 if final else 0.0
+    if limits[4] != 0.0:  # omni: the turn does not depend on the xy solve
+        request[_TURN_GOAL] = turn_goal(px, py, theta, wx, wy, 0.0, 0.0, heading, final, limits,
+                                        motion)
     return xy_request(px, py, vx, vy, wx, wy, tvx, tvy, limits, motion, request)
+
+
+@numba.njit(cache=True)
+def field_velocity(
+    predicted: np.ndarray, solved: bool, ox: float, oy: float, limits: np.ndarray,
+    motion: np.ndarray,
+) -> tuple[float, float]:
+    """The xy solve's velocity (``ox, oy``) held to the limits; zero when stopping."""
+    if not solved:
+        return 0.0, 0.0
+    return xy_limit(predicted[3], predicted[4], ox, oy, limits, motion)
 
 
 @numba.njit(cache=True)
 def aim_frame(
     predicted: np.ndarray, request: np.ndarray, solved: bool, ox: float, oy: float,
     limits: np.ndarray, motion: np.ndarray,
-) -> tuple[float, float, float]:
-    """After the xy solve (``ox, oy``; ``solved`` False: stopping): the field velocity held
-    to the limits, and the orientation the angular trapezoid aims at."""
-    fx, fy = 0.0, 0.0
-    if solved:
-        fx, fy = xy_limit(predicted[3], predicted[4], ox, oy, limits, motion)
-    goal = turn_goal(predicted[0], predicted[1], predicted[2], request[_WX], request[_WY],
+) -> float:
+    """A diff robot's orientation to turn to, which follows the xy solve."""
+    fx, fy = field_velocity(predicted, solved, ox, oy, limits, motion)
+    return turn_goal(predicted[0], predicted[1], predicted[2], request[_WX], request[_WY],
                      fx, fy, request[_LEG_HEADING], request[_FINAL] != 0.0, limits, motion)
-    return fx, fy, goal
 
 
 @numba.njit(cache=True)
 def finish_frame(
-    theta: float, fx: float, fy: float, w: float, limits: np.ndarray, motion: np.ndarray,
-    wheel_matrix: np.ndarray, wheel_pinv: np.ndarray, max_wheel_speed: float,
-    wheels: np.ndarray, executed: np.ndarray,
+    predicted: np.ndarray, solved: bool, ox: float, oy: float, w: float, limits: np.ndarray,
+    motion: np.ndarray, wheel_matrix: np.ndarray, wheel_pinv: np.ndarray,
+    max_wheel_speed: float, wheels: np.ndarray, executed: np.ndarray,
 ) -> None:
-    """The body command for field velocity ``(fx, fy)`` and turn rate ``w``, as saturated
-    wheel speeds and the body velocity they produce."""
+    """The body command for the xy solve and turn rate ``w``, as saturated wheel speeds and
+    the body velocity they produce."""
+    fx, fy = field_velocity(predicted, solved, ox, oy, limits, motion)
     body = np.empty(3)
-    body_velocity(theta, fx, fy, w, limits, motion, body)
+    body_velocity(predicted[2], fx, fy, w, limits, motion, body)
     drive_wheels(body, wheel_matrix, wheel_pinv, max_wheel_speed, wheels, executed)
 
 
@@ -245,7 +260,7 @@ class Agent:
         self.command = np.zeros(3)
         self._plan: Plan | None = None
         self._goal = np.array([0.0, 0.0, 0.0, math.nan, math.nan])  # see _HAS_TARGET ...
-        self._request = np.empty(16)
+        self._request = np.empty(17)
         self._plan_info = np.zeros(5, dtype=np.int64)
         self._planned = False  # the compiled frame left a plan in the navigator's buffers
         self._free_goal = np.empty(2)
@@ -253,6 +268,13 @@ class Agent:
         self._wheel_matrix = np.ascontiguousarray(kind.wheel_matrix)
         self._wheel_pinv = np.ascontiguousarray(kind.wheel_pinv)
         self._max_wheel_speed = float(kind.max_wheel_speed)
+        self._holonomic = kind.holonomic
+        nav, motion = self.navigator, self.motion
+        self._frame_constants = (  # prepare_frame's arguments that never change identity
+            self.tracker.response_numbers, nav.pad, nav.bounds, nav.settings, nav.cache_store,
+            nav.counts, nav.nodes, nav.parents, nav.path, self._free_goal, self._goal,
+            motion.limit_numbers, motion.setting_numbers, self._plan_info, self._request,
+        )
 
     def reset(self, rng: np.random.Generator | int | None = None) -> None:
         """Start afresh (a new trial): nothing tracked, planned, sent or aimed at, no extra
@@ -351,28 +373,29 @@ class Agent:
             )
         nav.refill()
         predicted = np.empty(6)
-        n = tracker.n_commands
-        lim, cfg, request = motion.limit_numbers, motion.setting_numbers, self._request
+        request = self._request
         solved = prepare_frame(
             time + self.command_latency, tracker.means, tracker.times, tracker.own_row,
-            tracker.opponent_rows, self._opponent_radii, tracker.command_times[:n],
-            tracker.commands[:n], tracker.response_numbers, self.obstacles, nav.pad,
-            nav.bounds, nav.settings, nav.cache_store, nav.counts, nav.pool, nav.nodes,
-            nav.parents, nav.path, self._free_goal, self._goal, lim, cfg, predicted,
-            self._plan_info, request,
+            tracker.opponent_rows, self._opponent_radii, tracker.command_times,
+            tracker.commands, tracker.n_commands, self.obstacles, nav.pool, predicted,
+            *self._frame_constants,
         )
         self.predicted = predicted
         self._planned = self.target is not None
         if not self._planned:
             self._plan = None
         ox, oy = motion.solve_xy(request) if solved else (0.0, 0.0)
-        fx, fy, turn_to = aim_frame(predicted, request, solved, ox, oy, lim, cfg)
+        lim, cfg = motion.limit_numbers, motion.setting_numbers
+        if self._holonomic:
+            turn_to = request[_TURN_GOAL]
+        else:
+            turn_to = aim_frame(predicted, request, solved, ox, oy, lim, cfg)
         w = motion.solve_turn(predicted[2], predicted[5], turn_to)
         wheels, executed = np.empty(len(self._wheel_matrix)), np.empty(3)
-        finish_frame(predicted[2], fx, fy, w, lim, cfg, self._wheel_matrix, self._wheel_pinv,
-                     self._max_wheel_speed, wheels, executed)
+        finish_frame(predicted, solved, ox, oy, w, lim, cfg, self._wheel_matrix,
+                     self._wheel_pinv, self._max_wheel_speed, wheels, executed)
         self.command = executed
-        self.tracker.record_command(time, executed)
+        tracker.record_command(time, executed)
         return wheels
 
     def _reference_step(self, time: float) -> np.ndarray:

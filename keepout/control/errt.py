@@ -419,12 +419,14 @@ class Navigator:
         self.parents = np.empty(cfg.max_nodes, dtype=np.int64)
         self.path = np.empty((cfg.max_nodes + 2, 2))
         self.pool = np.empty((0, 4))
+        self._last_safe_cursor = -1  # a plan needs a refill once the cursor passes this
 
     def reset(self, rng: np.random.Generator) -> None:
         """Forget earlier plans and draw from ``rng`` from now on (a new trial)."""
         self._rng = rng
         self.counts[:] = 0
         self.pool = np.empty((0, 4))
+        self._last_safe_cursor = -1
 
     def refill(self) -> None:
         """Make sure the pool of uniform numbers holds enough for one more plan.
@@ -432,10 +434,11 @@ class Navigator:
         Plans take their random numbers from this pool, drawn from the navigator's Generator
         in large batches, so that a compiled caller needs no Generator of its own.
         """
-        cfg = self.config
-        if self.counts[1] + cfg.max_iterations + cfg.cache_size > len(self.pool):
-            self.pool = self._rng.random((2 * (cfg.max_iterations + cfg.cache_size), 4))
+        if self.counts[1] > self._last_safe_cursor:
+            need = self.config.max_iterations + self.config.cache_size
+            self.pool = self._rng.random((2 * need, 4))
             self.counts[1] = 0
+            self._last_safe_cursor = need  # from here on one more plan might not fit
 
     @property
     def cache(self) -> np.ndarray:

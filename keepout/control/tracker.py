@@ -232,12 +232,16 @@ def observe_robots(
     own_row: int,
     command_times: np.ndarray,
     commands: np.ndarray,
+    n_commands: int,
     response: np.ndarray,
-) -> None:
-    """Fold one frame's poses into the robots' filters: pose ``k`` goes to row ``rows[k]``
-    (-1: no filter yet). A non-finite pose is a missed detection. The own robot's prior is
-    its replayed commands; ``response`` holds the :class:`ResponseModel` numbers."""
+) -> int:
+    """Fold one frame's poses, captured at ``t``, into the robots' filters: pose ``k`` goes
+    to row ``rows[k]`` (-1: no filter yet). A non-finite pose is a missed detection. The own
+    robot's prior is its replayed commands (the first ``n_commands``); ``response`` holds
+    the :class:`ResponseModel` numbers. Then forgets the commands superseded before ``t``
+    (:func:`forget_commands`) and returns how many remain."""
     prior = np.empty(xs.shape[1])
+    in_flight_times, in_flight = command_times[:n_commands], commands[:n_commands]
     for k in range(poses.shape[0]):
         i = rows[k]
         if i < 0:
@@ -247,10 +251,11 @@ def observe_robots(
             continue
         use_prior = i == own_row
         if use_prior:
-            advance(xs[i], times[i], t, command_times, commands, response[0], response[1],
+            advance(xs[i], times[i], t, in_flight_times, in_flight, response[0], response[1],
                     response[2], response[3], prior)
         kalman_step(xs[i], ps[i], t - times[i], sigmas[i], r, z, prior, use_prior, _ANGLE_AXIS)
         times[i] = t
+    return forget_commands(command_times, commands, n_commands, t)
 
 
 @numba.njit(cache=True)
@@ -356,6 +361,7 @@ class Tracker:
             self.response.acceleration, self.response.angular_acceleration,
             self.response.time_constant, self.response.max_substep,
         ])
+        self._response_floats = tuple(self.response_numbers.tolist())
         self.filters: dict[str, KalmanFilter] = {}
         self.opponent_rows = np.zeros(0, dtype=np.int64)
         self._row: dict[str, int] = {}
@@ -398,7 +404,10 @@ class Tracker:
     def record_command(self, time: float, body_velocity: np.ndarray) -> None:
         """Remember a command sent at ``time``; it will act ``command_latency`` later."""
         v = np.asarray(body_velocity, dtype=float)
-        if v.shape != (3,) or not math.isfinite(v[0] + v[1] + v[2] + time):
+        if v.shape != (3,):
+            raise ValueError(f"command must be 3 finite numbers at a finite time, got {v!r}")
+        vx, vy, w = v.tolist()
+        if not math.isfinite(vx + vy + w + time):
             raise ValueError(f"command must be 3 finite numbers at a finite time, got {v!r}")
         n = self.n_commands
         if n == len(self.command_times):
@@ -418,17 +427,19 @@ class Tracker:
         rows = self._rows_by_names.get(observation.names)
         if rows is None:
             rows = self._admit(observation.names, poses, t)
-        n = self.n_commands
         if self.fast:
-            observe_robots(self.means, self.covariances, self.times, self.process_sigmas,
-                           self._pose_cov, poses, rows, t, self.own_row, self.command_times[:n],
-                           self.commands[:n], self.response_numbers)
+            self.n_commands = observe_robots(
+                self.means, self.covariances, self.times, self.process_sigmas, self._pose_cov,
+                poses, rows, t, self.own_row, self.command_times, self.commands,
+                self.n_commands, self.response_numbers,
+            )
         else:
             self._reference_observe(poses, rows, t)
+            self.n_commands = forget_commands(self.command_times, self.commands,
+                                              self.n_commands, t)
         if observation.ball is not None:
             self._observe_ball(np.asarray(observation.ball, dtype=float), t)
         self.last_observation_time = t
-        self.n_commands = forget_commands(self.command_times, self.commands, n, t)
         self._own_prediction = None
 
     # -- output --------------------------------------------------------------------------
@@ -464,13 +475,11 @@ class Tracker:
     def extrapolated_state(self, name: str, time: float) -> np.ndarray:
         """The mean of :meth:`extrapolate` alone, for callers that need no covariance."""
         i = self._track(name)
-        x = self.means[i]
+        x, y, theta, vx, vy, omega = self.means[i].tolist()
         dt = time - self.times[i]
         if dt <= _TIME_EPS:
-            return x.copy()
-        out = x.copy()
-        out[:3] += dt * x[3:]
-        return out
+            dt = 0.0
+        return np.array([x + dt * vx, y + dt * vy, theta + dt * omega, vx, vy, omega])
 
     def predict_own(self, time: float) -> Estimate:
         """Own robot at ``time``, replaying the commands sent but not yet executed."""
@@ -494,6 +503,18 @@ class Tracker:
             prediction = Estimate(time, state, covariance)
         self._own_prediction = prediction
         return prediction
+
+    def predicted_own_state(self, time: float) -> np.ndarray:
+        """The mean of :meth:`predict_own` alone, for callers that need no covariance."""
+        i = self._track(self.own)
+        start = self.times[i]
+        if time <= start + _TIME_EPS:
+            return self.means[i].copy()
+        out = np.empty(6)
+        n = self.n_commands
+        advance(self.means[i], start, time, self.command_times[:n], self.commands[:n],
+                *self._response_floats, out)
+        return out
 
     def ball(self, time: float | None = None) -> Estimate | None:
         """The ball's latent estimate, extrapolated to ``time`` when given; None if unseen."""

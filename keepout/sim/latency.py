@@ -28,6 +28,10 @@ class DelayLine(Generic[T]):
         """Step at which the oldest waiting item falls due, or None when empty."""
         return self._queue[0][0] if self._queue else None
 
+    def due(self, step: int) -> bool:
+        """Whether any item falls due at or before ``step``."""
+        return bool(self._queue) and self._queue[0][0] <= step
+
     def pop_due(self, step: int) -> Iterator[T]:
         """Yield, oldest first, every item due at or before ``step``."""
         queue = self._queue

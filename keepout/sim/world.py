@@ -97,6 +97,7 @@ class World:
         if duplicates:
             raise ValueError(f"duplicate robot names: {', '.join(duplicates)}")
         self.robot_names: tuple[str, ...] = tuple(names)
+        self._default_poses = default_poses(self.robot_names)
         self._row = {name: row for row, name in enumerate(names)}
         self._kinds: dict[str, RobotKind] = {name: robot_kind(kind) for name, kind in robots}
         self.has_ball = ball
@@ -139,6 +140,11 @@ class World:
             )
             for name in self.robot_names
         }
+        # the motors of one robot are consecutive actuators: a slice writes them fastest
+        self._wheel_slices = {
+            name: slice(int(ids[0]), int(ids[-1]) + 1) if np.all(np.diff(ids) == 1) else ids
+            for name, ids in self._wheel_ids.items()
+        }
         if self.has_ball:
             joint = model.joint("ball/ball_free/")  # free joint on the attachment frame
             self._ball_qpos = int(joint.qposadr[0])
@@ -158,10 +164,10 @@ class World:
         unknown = sorted(set(poses) - set(self.robot_names))
         if unknown:
             raise ValueError(f"poses given for unknown robots: {', '.join(unknown)}")
-        full = {**default_poses(self.robot_names), **poses}
+        full = {**self._default_poses, **poses}
         full = {name: np.asarray(pose, dtype=float) for name, pose in full.items()}
         for name, pose in full.items():
-            if pose.shape != (3,) or not np.all(np.isfinite(pose)):
+            if pose.shape != (3,) or not all(map(math.isfinite, pose.tolist())):
                 raise ValueError(f"pose of {name!r} must be three finite numbers [x, y, theta]")
             if not self.field.contains(pose, margin=self._kinds[name].radius):
                 raise ValueError(
@@ -172,7 +178,7 @@ class World:
         names = list(full)
         for i, a in enumerate(names):
             for b in names[i + 1 :]:
-                gap = np.hypot(*(full[a][:2] - full[b][:2]))
+                gap = math.hypot(full[a][0] - full[b][0], full[a][1] - full[b][1])
                 if gap < self._kinds[a].radius + self._kinds[b].radius:
                     raise ValueError(f"robots {a!r} and {b!r} overlap ({gap:.3f} m apart)")
         return full
@@ -241,9 +247,11 @@ class World:
             self._commands.push(self.step_count, (name, wheels))
 
     def _apply_due_commands(self) -> None:
-        ctrl = self.data.ctrl
-        for name, wheels in self._commands.pop_due(self.step_count):
-            ctrl[self._wheel_ids[name]] = wheels
+        commands = self._commands
+        if commands.due(self.step_count):
+            ctrl = self.data.ctrl
+            for name, wheels in commands.pop_due(self.step_count):
+                ctrl[self._wheel_slices[name]] = wheels
 
     def advance(self, n_steps: int) -> None:
         """Run the physics ``n_steps`` steps, switching commands at the steps they fall due."""

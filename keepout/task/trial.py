@@ -210,7 +210,7 @@ class Trial:
         its next command lands: its own robot predicted, the opponent extrapolated."""
         agent = self.agents[side]
         land = self.world.time + agent.command_latency
-        own = agent.tracker.predict_own(land).state[_XY_VELOCITY]
+        own = agent.tracker.predicted_own_state(land)[_XY_VELOCITY]
         other = DEFENDER if side == ATTACKER else ATTACKER
         opponent = agent.tracker.extrapolated_state(other, land)[_XY_VELOCITY]
         return (own, opponent) if side == ATTACKER else (opponent, own)
@@ -258,9 +258,9 @@ class Trial:
         since[ATTACKER] += 1
         since[DEFENDER] += 1
         self._observations = world.step_frame(commands)
-        poses = world.true_poses()
+        poses = world.true_poses().tolist()
         touching = _BOTH in world.contacts()
-        self.outcome = judge(poses[0, :2], poses[1, :2], touching, world.time, self.config)
+        self.outcome = judge(poses[0], poses[1], touching, world.time, self.config)
         return self.outcome
 
     def result(self) -> TrialResult:

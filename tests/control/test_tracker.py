@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from keepout.control.response import ResponseModel, advance
-from keepout.control.tracker import Tracker, TrackerConfig
+from keepout.control.tracker import Tracker, TrackerConfig, spd_inverse
 from keepout.sim import World, WorldConfig
 from keepout.sim.robots import robot_kind
 
@@ -191,3 +191,19 @@ def test_own_prediction_is_reused_only_until_a_command_or_frame_changes_it():
     assert commanded is not first and commanded.state[0] > first.state[0]
     tracker.observe(Frame(1 / 30, 0.01))
     assert tracker.predict_own(0.1) is not commanded
+
+
+def test_state_only_shortcuts_match_the_estimates():
+    """``predicted_own_state`` and ``extrapolated_state`` (the hot paths, no covariance) are
+    the means of ``predict_own`` and ``extrapolate``; the compiled SPD inverse is exact."""
+    _, _, tracker = _run(lambda t: (0.7, -0.3, 1.0), WorldConfig(), 30)
+    t = tracker.last_observation_time + 0.1
+    np.testing.assert_allclose(tracker.predicted_own_state(t), tracker.predict_own(t).state,
+                               atol=1e-12)
+    np.testing.assert_allclose(tracker.extrapolated_state("other", t),
+                               tracker.extrapolate("other", t).state, atol=1e-12)
+    rng = np.random.default_rng(0)
+    for m in (2, 3):
+        a = rng.normal(size=(m, m))
+        s = a @ a.T + m * np.eye(m)
+        np.testing.assert_allclose(spd_inverse(s), np.linalg.inv(s), atol=1e-12)

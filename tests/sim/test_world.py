@@ -258,3 +258,21 @@ def test_reset_returns_to_the_poses_the_world_was_built_with():
     assert np.allclose(world.true_pose("a"), [0.4, -0.3, 1.0])
     assert np.allclose(world.true_ball(), [-0.2, 0.1])
     assert world.time == 0.0 and np.allclose(world.wheel_commands("a"), 0.0)
+
+
+def test_compiled_pose_kernels_match_numpy():
+    """The camera's noise-and-wrap and the world's pose gather agree with plain numpy."""
+    from keepout.sim.camera import add_noise, wrap_angle
+    from keepout.sim.world import gather_poses
+
+    rng = np.random.default_rng(2)
+    poses = rng.uniform(-7, 7, (4, 3))
+    noise, sigma = rng.normal(size=(4, 3)), np.array([0.002, 0.002, 0.02])
+    expected = poses + noise * sigma
+    expected[:, 2] = wrap_angle(expected[:, 2])
+    np.testing.assert_allclose(add_noise(poses, noise, sigma), expected, atol=1e-12)
+    qpos = rng.uniform(-7, 7, 12)
+    index = np.array([[0, 1, 2], [7, 8, 9]])
+    gathered = qpos[index]
+    gathered[:, 2] = wrap_angle(gathered[:, 2])
+    np.testing.assert_allclose(gather_poses(qpos, index), gathered, atol=1e-12)
