@@ -1,25 +1,36 @@
-"""Benchmark the learning core: GraWoLF step cost and goofspiel games per second.
+"""Benchmark the learning core: GraWoLF step cost, tile coding, acting, goofspiel games/s.
 
-    python scripts/bench_learning.py [--steps 20000] [--games 1000]
+    python scripts/bench_learning.py [--steps 20000] [--games 500]
 
 One "step" is one decision of the keepout learner: ``act`` on 7 actions x 16 active tiles
 (which learns from the previous step) plus the ``observe`` that reports its reward and
 duration — the whole per-decision cost in the robot loop, excluding tile coding, which is
-timed separately. Reports the best of five repeats, in microseconds.
+timed separately. The step and the tile coder are timed twice: compiled (the default) and
+with the numpy reference they are tested against. Reports the best of five repeats, in
+microseconds; on a machine shared with other work, expect run-to-run spread.
 """
 
 from __future__ import annotations
 
 import argparse
 import time
+from collections.abc import Callable
 
 import numpy as np
 
-from keepout.learning import GraWoLF, TileCoder, TilingGroup, goofspiel_config, keepout_config
+from keepout.learning import (
+    GibbsPolicy,
+    GraWoLF,
+    TileCoder,
+    TilingGroup,
+    UniformPolicy,
+    goofspiel_config,
+    keepout_config,
+)
 from keepout.learning.games.goofspiel import goofspiel_coder, play_agents
 
 
-def best_of(repeats: int, fn) -> float:
+def best_of(repeats: int, fn: Callable[[], object]) -> float:
     times = []
     for _ in range(repeats):
         start = time.perf_counter()
@@ -28,8 +39,8 @@ def best_of(repeats: int, fn) -> float:
     return min(times)
 
 
-def bench_step(steps: int, table_size: int) -> float:
-    learner = GraWoLF(keepout_config(table_size))
+def bench_step(steps: int, table_size: int, fast: bool) -> float:
+    learner = GraWoLF(keepout_config(table_size), fast=fast)
     rng = np.random.default_rng(0)
     features = [rng.integers(0, table_size, size=(7, 16)) for _ in range(256)]
 
@@ -46,11 +57,25 @@ def bench_step(steps: int, table_size: int) -> float:
     return best_of(5, run) / steps * 1e6
 
 
-def bench_tiles(calls: int) -> float:
+def bench_tiles(calls: int, fast: bool) -> float:
     coder = TileCoder([TilingGroup(tuple(range(8)), (0.8,) * 4 + (1.6,) * 3 + (3.0,), 16)],
                       2**20)
     points = np.random.default_rng(0).normal(size=(7, 8))
-    return best_of(5, lambda: [coder.tiles(points) for _ in range(calls)]) / calls * 1e6
+    tiles = coder.tiles if fast else coder.tiles_reference
+    tiles(points)  # warm up
+    return best_of(5, lambda: [tiles(points) for _ in range(calls)]) / calls * 1e6
+
+
+def bench_act(calls: int, table_size: int, policy: GibbsPolicy | UniformPolicy) -> float:
+    rng = np.random.default_rng(0)
+    features = [rng.integers(0, table_size, size=(7, 16)) for _ in range(256)]
+
+    def run() -> None:
+        for i in range(calls):
+            policy.act(features[i % 256], rng)
+
+    run()  # warm up
+    return best_of(5, run) / calls * 1e6
 
 
 def bench_goofspiel(n: int, games: int) -> float:
@@ -68,9 +93,17 @@ def main() -> None:
     parser.add_argument("--games", type=int, default=500)
     parser.add_argument("--table-size", type=int, default=2**20)
     args = parser.parse_args()
+    steps, table = args.steps, args.table_size
     print(f"GraWoLF step (7 actions x 16 tiles, lambda 0.5): "
-          f"{bench_step(args.steps, args.table_size):.1f} us")
-    print(f"tile coding (7 points x 8 dims, 16 tilings): {bench_tiles(args.steps // 4):.1f} us")
+          f"{bench_step(steps, table, True):.1f} us compiled, "
+          f"{bench_step(steps // 4, table, False):.1f} us numpy reference")
+    print(f"tile coding (7 points x 8 dims, 16 tilings): "
+          f"{bench_tiles(steps, True):.1f} us compiled, "
+          f"{bench_tiles(steps // 4, False):.1f} us numpy reference")
+    theta = np.random.default_rng(1).normal(size=table)
+    print(f"act, 7 actions x 16 tiles: "
+          f"{bench_act(steps, table, GibbsPolicy(theta, 0.05)):.1f} us frozen Gibbs policy, "
+          f"{bench_act(steps, table, UniformPolicy()):.1f} us uniform policy")
     for n in (4, 8, 13):
         print(f"goofspiel n={n:2d} self-play (both learning, tiles included): "
               f"{bench_goofspiel(n, args.games):.0f} games/s")

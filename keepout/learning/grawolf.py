@@ -21,6 +21,12 @@ Everything is sparse: traces are kept as (indices, coefficient) rows, and the av
 ``theta_bar`` over the whole table is updated lazily — an index's average is brought up to
 date only when it is read or its ``theta`` changes, using the running sum of
 ``log(1 - beta)`` — so a step costs O(actions x active tiles), not O(table size).
+
+**Speed**: a learner decides every tenth of a second of every simulated robot, so by default
+(``fast=True``) a step is one compiled call of :func:`_step_kernel`, with the trace held in
+preallocated arrays. ``fast=False`` runs the original numpy step, kept as the reference the
+tests compare the kernel with; both take the same random draws, so they choose the same
+actions and agree to round-off.
 """
 
 from __future__ import annotations
@@ -28,8 +34,10 @@ from __future__ import annotations
 import enum
 import math
 import os
+import sys
 from dataclasses import dataclass, field, replace
 
+import numba
 import numpy as np
 
 from keepout.learning.persistence import load_checkpoint, require_arrays, save_checkpoint
@@ -38,6 +46,7 @@ from keepout.learning.policy import (
     GibbsPolicy,
     as_features,
     entropy,
+    gibbs,
     sample_epsilon_greedy,
     softmax,
 )
@@ -45,11 +54,135 @@ from keepout.learning.schedules import Hyperbolic, constant
 
 CHECKPOINT_FORMAT = "keepout.grawolf"
 _LOG_FLOOR = -745.0  # log(1 - beta) for beta = 1: exp of it is 0 in float64
+_LOG_TINY = math.log(sys.float_info.min)  # exp below this is subnormal, ~10x slower on x86
+_TRACE_CAPACITY = 1024  # initial trace entries of the fast path; grown when a step needs more
+_NO_FEATURES = np.zeros((0, 0), dtype=np.intp)  # the fast step's s' when s is terminal
 
 
 def _row_sums(x: np.ndarray) -> np.ndarray:
     """Sum over the active tiles of each action (``phi_sa · v`` for every a)."""
     return np.add.reduce(x, axis=1)
+
+
+@numba.njit(cache=True)
+def _softmax(logits: np.ndarray) -> np.ndarray:
+    """:func:`softmax`, compiled.
+
+    Defined here rather than shared with policy.py: numba's on-disk cache of a kernel does
+    not notice edits to the compiled functions it calls from other files.
+    """
+    z = np.exp(logits - logits.max())
+    return z / z.sum()
+
+
+@numba.njit(cache=True)
+def _check(features: np.ndarray, action: int, table_size: int) -> None:
+    """Raise for an action or index the step would read out of bounds (numba checks none)."""
+    if action < 0 or action >= features.shape[0]:
+        raise IndexError("action outside the features' rows")
+    for i in features.flat:
+        if i < 0 or i >= table_size:
+            raise IndexError("feature index outside the parameter table")
+
+
+@numba.njit(cache=True)
+def _rate(schedule: np.ndarray, t: int) -> float:
+    """:meth:`Hyperbolic.__call__` of a ``(numerator, base, per)`` row, compiled."""
+    return schedule[0] / (schedule[1] + t / schedule[2])
+
+
+@numba.njit(cache=True)
+def _step_kernel(table: np.ndarray, trace_idx: np.ndarray, trace_coef: np.ndarray,
+                 n_trace: int, log_keep: float, t: int, schedules: np.ndarray, gamma: float,
+                 lam: float, tolerance: float, wolf_test: bool, always_winning: bool,
+                 features: np.ndarray, action: int, next_features: np.ndarray,
+                 next_action: int, bootstrap: bool, reward: float, dt: float,
+                 time: float) -> tuple[int, float, float, bool, float, float]:
+    """:meth:`GraWoLF._step_reference` on the table in place, as one compiled call.
+
+    Returns ``(trace length, log_keep, td, winning, delta, alpha)``. The trace holds one
+    entry per index of every traced row, with that row's coefficient, oldest first: the
+    reference's ``np.add.at`` over it is this loop in the same order, and dropping a row is
+    dropping its entries. ``schedules`` rows are alpha, delta_w, delta_l and beta as
+    ``(numerator, base, per)``; ``wolf_test`` is False for Fast and Slow, whose outcome is
+    ``always_winning``.
+    """
+    n_actions, m = features.shape
+    _check(features, action, table.shape[0])
+    discount = gamma ** dt
+    target = reward
+    if bootstrap:
+        _check(next_features, next_action, table.shape[0])
+        q_next = 0.0
+        for i in next_features[next_action]:
+            q_next += table[i, 0]
+        target += discount * q_next
+    q_sa = 0.0
+    for i in features[action]:
+        q_sa += table[i, 0]
+    td = target - q_sa
+    # Critic: accumulate, step, then decay the trace by the time this action took.
+    trace_idx[n_trace:n_trace + m] = features[action]
+    trace_coef[n_trace:n_trace + m] = 1.0
+    n_trace += m
+    alpha = _rate(schedules[0], t) / m
+    critic_step = alpha * td
+    decay = lam * discount
+    keep = bootstrap and decay != 0.0  # else the trace ends here
+    kept = 0
+    for k in range(n_trace):  # step, then decay, dropping rows that fall to the tolerance
+        table[trace_idx[k], 0] += critic_step * trace_coef[k]
+        c = trace_coef[k] * decay
+        if keep and c > tolerance:
+            trace_idx[kept], trace_coef[kept] = trace_idx[k], c
+            kept += 1
+    n_trace = kept
+    # Actor: WoLF-chosen step along Eq. 6.4, with the updated critic.
+    weight = np.empty((n_actions, m))  # of theta_bar as of its stamp, in the average now
+    for a in range(n_actions):
+        for j in range(m):
+            weight[a, j] = log_keep - table[features[a, j], 3]
+    for a in range(n_actions):  # a loop of exp alone runs fastest
+        for j in range(m):
+            lag = weight[a, j]  # a subnormal weight is lost against theta, and slow: use 0
+            weight[a, j] = math.exp(lag) if lag > _LOG_TINY else 0.0
+    q, logits, bar_logits = np.empty(n_actions), np.empty(n_actions), np.empty(n_actions)
+    bar = np.empty((n_actions, m))
+    for a in range(n_actions):
+        q_a = logit = bar_logit = 0.0
+        for j in range(m):
+            i = features[a, j]
+            theta = table[i, 1]
+            bar[a, j] = theta + (table[i, 2] - theta) * weight[a, j]
+            q_a += table[i, 0]
+            logit += theta
+            bar_logit += bar[a, j]
+        q[a], logits[a], bar_logits[a] = q_a, logit, bar_logit
+    pi = _softmax(logits)
+    v = 0.0
+    for a in range(n_actions):
+        v += pi[a] * q[a]
+    winning = always_winning
+    if wolf_test:
+        pi_bar = _softmax(bar_logits)
+        v_bar = 0.0
+        for a in range(n_actions):
+            v_bar += pi_bar[a] * q[a]
+        winning = v > v_bar
+    delta = _rate(schedules[1] if winning else schedules[2], t) / m
+    scale = gamma ** time * delta
+    for a in range(n_actions):  # theta_bar brought up to date before theta moves
+        for j in range(m):
+            table[features[a, j], 2] = bar[a, j]
+            table[features[a, j], 3] = log_keep
+    for a in range(n_actions):
+        actor_step = scale * pi[a] * (q[a] - v)
+        for j in range(m):
+            table[features[a, j], 1] += actor_step
+    # Average parameters: theta_bar <- (1 - beta) theta_bar + beta theta, lazily.
+    beta = _rate(schedules[3], t)
+    log_keep += math.log1p(-beta) if beta < 1.0 else _LOG_FLOOR
+    return n_trace, log_keep, td, winning, delta, alpha
 
 
 class Variant(enum.Enum):
@@ -198,10 +331,18 @@ class GraWoLF:
 
     ``observe`` accumulates ``reward`` discounted by the time already spent in the action
     (``gamma ** elapsed``) and adds ``dt`` (seconds, or moves) to the action's duration.
+    ``fast=False`` selects the numpy reference step instead of the compiled one (for tests
+    and benchmarks; fixed for the learner's life, since the two keep their traces apart).
     """
 
-    def __init__(self, config: GraWoLFConfig) -> None:
+    def __init__(self, config: GraWoLFConfig, fast: bool = True) -> None:
         self.config = config
+        self._fast = fast
+        # What the kernel reads of the (frozen) configuration, converted once.
+        self._schedules = np.array([[r.numerator, r.base, r.per] for r in
+                                    (config.alpha, config.delta_w, config.delta_l, config.beta)])
+        self._wolf_test = config.variant is Variant.WOLF
+        self._always_winning = config.variant is Variant.SLOW
         n = config.table_size
         # One row per table entry holding w, theta, theta_bar and its stamp, so that one
         # gather of the active rows fetches all four from the same cache line: the step is
@@ -215,9 +356,12 @@ class GraWoLF:
         self.updates = 0
         self.winning_updates = 0
         self.last_decision: Decision | None = None
-        self.last_update: Update | None = None
+        self._last_step: tuple[float, bool, float, float] | None = None  # see last_update
         self.extra: dict = {}  # the ``extra`` header of the checkpoint this was loaded from
-        self._trace: list[tuple[np.ndarray, float]] = []
+        self._trace: list[tuple[np.ndarray, float]] = []  # the reference's (row, coefficient)
+        self._trace_idx = np.empty(_TRACE_CAPACITY, dtype=np.intp)  # the fast path's entries
+        self._trace_coef = np.empty(_TRACE_CAPACITY)
+        self._trace_len = 0
         self._clear_episode()
 
     # ----------------------------------------------------------------- policy and values
@@ -246,6 +390,11 @@ class GraWoLF:
     def stats(self) -> LearnerStats:
         return LearnerStats(self.updates, self.winning_updates)
 
+    @property
+    def last_update(self) -> Update | None:
+        """The latest learning step; built when read, as few steps are ever logged."""
+        return None if self._last_step is None else Update(*self._last_step)
+
     # ----------------------------------------------------------------- episode interface
     def begin_episode(self) -> None:
         """Start a trial: clear traces, the trial clock and any unfinished step."""
@@ -258,17 +407,21 @@ class GraWoLF:
         the chosen action as Sarsa's a'.
         """
         f = as_features(features)
-        pi = softmax(_row_sums(self.theta[f]))
+        if self._fast:
+            pi, h = gibbs(self.theta, f)
+        else:
+            pi = softmax(_row_sums(self.theta[f]))
+            h = entropy(pi)
         action, explored = sample_epsilon_greedy(pi, self.config.epsilon, rng)
         if self._features is not None:
             if self._pending_dt <= 0.0:
                 raise ValueError("act() called again before observe() reported a duration")
-            self.learn(self._features, self._action, self._pending_reward, self._pending_dt,
-                       f, action, self._time)
+            self._learn(self._features, self._action, self._pending_reward, self._pending_dt,
+                        f, action, self._time)
             self._time += self._pending_dt
         self._features, self._action = f, action
         self._pending_reward, self._pending_dt = 0.0, 0.0
-        self.last_decision = Decision(action, pi, entropy(pi), explored)
+        self.last_decision = Decision(action, pi, h, explored)
         return action
 
     def observe(self, reward: float, dt: float, done: bool = False) -> None:
@@ -280,12 +433,13 @@ class GraWoLF:
         self._pending_reward += self.config.gamma ** self._pending_dt * float(reward)
         self._pending_dt += float(dt)
         if done:
-            self.learn(self._features, self._action, self._pending_reward, self._pending_dt,
-                       None, None, self._time)
+            self._learn(self._features, self._action, self._pending_reward, self._pending_dt,
+                        None, None, self._time)
             self._clear_episode()
 
     def _clear_episode(self) -> None:
         self._trace.clear()
+        self._trace_len = 0
         self._features: np.ndarray | None = None
         self._action = -1
         self._pending_reward = 0.0
@@ -301,17 +455,52 @@ class GraWoLF:
         ``time`` is the trial time at s (the t of gamma^t in Eq. 6.4). The episode interface
         calls this; it is public so that reference tests and batch drivers can too.
         """
+        next_f = None if next_features is None else as_features(next_features)
+        self._learn(as_features(features), action, float(reward), float(dt), next_f,
+                    next_action, float(time))
+        return self.last_update
+
+    def _learn(self, f: np.ndarray, action: int, reward: float, dt: float,
+               next_f: np.ndarray | None, next_action: int | None, time: float) -> None:
+        """:meth:`learn` on features already checked by :func:`as_features`, floats as floats."""
+        step = self._step_fast if self._fast else self._step_reference
+        td, winning, delta, alpha = step(f, action, reward, dt, next_f, next_action, time)
+        self.updates += 1
+        self.winning_updates += int(winning)
+        self._last_step = (td, winning, delta, alpha)
+
+    def _step_fast(self, f: np.ndarray, action: int, reward: float, dt: float,
+                   next_f: np.ndarray | None, next_action: int | None,
+                   time: float) -> tuple[float, bool, float, float]:
+        """One :func:`_step_kernel` call; returns (td, winning, delta, alpha)."""
         cfg = self.config
-        f = as_features(features)
+        needed = self._trace_len + f.shape[1]
+        if needed > self._trace_idx.size:  # grown here: the kernel never reallocates
+            extra = max(needed, 2 * self._trace_idx.size) - self._trace_idx.size
+            self._trace_idx = np.concatenate([self._trace_idx, np.empty(extra, np.intp)])
+            self._trace_coef = np.concatenate([self._trace_coef, np.empty(extra)])
+        bootstrap = next_f is not None
+        self._trace_len, self._log_keep, td, winning, delta, alpha = _step_kernel(
+            self._table, self._trace_idx, self._trace_coef, self._trace_len, self._log_keep,
+            self.updates, self._schedules, cfg.gamma, cfg.lam, cfg.trace_tolerance,
+            self._wolf_test, self._always_winning, f, action,
+            next_f if bootstrap else _NO_FEATURES, next_action if bootstrap else 0, bootstrap,
+            reward, dt, time)
+        return td, winning, delta, alpha
+
+    def _step_reference(self, f: np.ndarray, action: int, reward: float, dt: float,
+                        next_f: np.ndarray | None, next_action: int | None,
+                        time: float) -> tuple[float, bool, float, float]:
+        """The step in numpy, the definition :func:`_step_kernel` is tested against."""
+        cfg = self.config
         m = f.shape[1]
         t = self.updates
         discount = cfg.gamma ** dt
         phi = f[action]
         q_sa = float(np.add.reduce(self.w[phi]))
         target = reward
-        if next_features is not None:
-            next_phi = as_features(next_features)[next_action]
-            target += discount * float(np.add.reduce(self.w[next_phi]))
+        if next_f is not None:
+            target += discount * float(np.add.reduce(self.w[next_f[next_action]]))
         td = target - q_sa
         # Critic: accumulate, step, then decay the trace by the time this action took.
         self._trace.append((phi, 1.0))
@@ -323,7 +512,7 @@ class GraWoLF:
             coef = np.repeat([c for _, c in self._trace], [row.size for row, _ in self._trace])
             np.add.at(self.w, idx, alpha * td * coef)
         decay = cfg.lam * discount
-        if next_features is None or decay == 0.0:
+        if next_f is None or decay == 0.0:
             self._trace.clear()
         else:
             self._trace = [(row, c * decay) for row, c in self._trace
@@ -349,10 +538,7 @@ class GraWoLF:
         # Average parameters: theta_bar <- (1 - beta) theta_bar + beta theta, lazily.
         beta = cfg.beta(t)
         self._log_keep += math.log1p(-beta) if beta < 1.0 else _LOG_FLOOR
-        self.updates += 1
-        self.winning_updates += int(winning)
-        self.last_update = Update(float(td), bool(winning), delta, alpha)
-        return self.last_update
+        return float(td), bool(winning), delta, alpha
 
     # ----------------------------------------------------------------- persistence
     def save(self, path: str | os.PathLike, extra: dict | None = None) -> None:

@@ -4,24 +4,39 @@ Features of one decision are an integer array ``(n_actions, n_active)``: row ``a
 table indices switched on for the state-action pair ``(s, a)`` (what :class:`TileCoder`
 returns for the points of every action). A repeated index counts twice, as in a count
 vector ``phi_sa``. The Gibbs policy is ``pi(s, a) ∝ exp(theta · phi_sa)`` (§6.2.1).
+
+Acting runs once per decision of every robot, so :func:`gibbs` is compiled with numba;
+:func:`softmax` and :func:`entropy` remain the numpy definitions it agrees with to round-off.
 """
 
 from __future__ import annotations
 
+import math
+from bisect import bisect_right
 from dataclasses import dataclass
+from itertools import accumulate
 from typing import Protocol
 
+import numba
 import numpy as np
+
+_INTP = np.dtype(np.intp)
 
 
 def as_features(features: np.ndarray) -> np.ndarray:
-    """Validate and convert one decision's features to an ``intp`` array (n_actions, n_active)."""
-    f = np.asarray(features)
+    """Validate and convert one decision's features to an ``intp`` array (n_actions, n_active).
+
+    Checks only what is cheap (type, shape, dtype): this runs at every decision, and the
+    compiled consumers check the index range themselves as they read.
+    """
+    f = features if type(features) is np.ndarray else np.asarray(features)
     if f.ndim != 2 or f.shape[0] < 1 or f.shape[1] < 1:
         raise ValueError(f"features must be (n_actions, n_active) indices, got shape {f.shape}")
-    if f.dtype.kind not in "iu":
-        raise ValueError("features must be integer table indices")
-    return f.astype(np.intp, copy=False)
+    if f.dtype != _INTP:
+        if f.dtype.kind not in "iu":
+            raise ValueError("features must be integer table indices")
+        f = f.astype(np.intp)
+    return f
 
 
 def softmax(logits: np.ndarray) -> np.ndarray:
@@ -36,20 +51,47 @@ def entropy(probabilities: np.ndarray) -> float:
     return float(-(p * np.log(p)).sum())
 
 
+@numba.njit(cache=True)
+def gibbs(theta: np.ndarray, features: np.ndarray) -> tuple[np.ndarray, float]:
+    """``softmax(theta[features].sum(axis=1))`` and its :func:`entropy`, in one compiled call.
+
+    Equal to the numpy forms up to round-off (sums run in order; numpy's exp and log may
+    differ in the last bit). Raises ``IndexError`` for an index outside ``theta``: numba
+    itself checks none.
+    """
+    n_actions, n_active = features.shape
+    logits = np.zeros(n_actions)
+    for a in range(n_actions):
+        for j in range(n_active):
+            i = features[a, j]
+            if i < 0 or i >= theta.size:
+                raise IndexError("feature index outside the parameter table")
+            logits[a] += theta[i]
+    pi = np.exp(logits - logits.max())
+    pi /= pi.sum()
+    h = 0.0
+    for p in pi:
+        if p > 0.0:
+            h -= p * math.log(p)
+    return pi, h
+
+
 def sample_epsilon_greedy(probabilities: np.ndarray, epsilon: float,
                           rng: np.random.Generator) -> tuple[int, bool]:
     """With probability epsilon a uniform action, else a draw from ``probabilities`` (§6.4.1).
 
-    Returns ``(action, explored)``. Exactly two uniform draws per call, so runs with the same
-    generator are reproducible whatever branch is taken.
+    Returns ``(action, explored)``. Exactly two uniform draws per call (the same two as
+    ``rng.random(2)``), so runs with the same generator are reproducible whatever branch is
+    taken. The draw is the first action whose running total of probability exceeds ``u``
+    times the whole total: ``searchsorted(cumsum(p), u * cumsum(p)[-1], side="right")``, on
+    a Python list, which for a handful of actions is several times cheaper than numpy.
     """
-    u_explore, u_pick = rng.random(2)
+    u_explore, u_pick = rng.random(), rng.random()
     n = probabilities.shape[0]
     if u_explore < epsilon:
         return min(int(u_pick * n), n - 1), True
-    action = int(np.searchsorted(np.cumsum(probabilities), u_pick * probabilities.sum(),
-                                 side="right"))
-    return min(action, n - 1), False
+    cumulative = list(accumulate(probabilities.tolist()))
+    return min(bisect_right(cumulative, u_pick * cumulative[-1]), n - 1), False
 
 
 @dataclass(frozen=True)
@@ -106,9 +148,9 @@ class GibbsPolicy:
         self.last_decision = None
 
     def act(self, features: np.ndarray, rng: np.random.Generator) -> int:
-        pi = self.probabilities(features)
+        pi, h = gibbs(self.theta, as_features(features))
         action, explored = sample_epsilon_greedy(pi, self.epsilon, rng)
-        self.last_decision = Decision(action, pi, entropy(pi), explored)
+        self.last_decision = Decision(action, pi, h, explored)
         return action
 
     def observe(self, reward: float, dt: float, done: bool = False) -> None:
@@ -127,8 +169,7 @@ class UniformPolicy:
     def act(self, features: np.ndarray, rng: np.random.Generator) -> int:
         n = as_features(features).shape[0]
         action = int(rng.integers(n))
-        pi = np.full(n, 1.0 / n)
-        self.last_decision = Decision(action, pi, float(np.log(n)), False)
+        self.last_decision = Decision(action, np.full(n, 1.0 / n), math.log(n), False)
         return action
 
     def observe(self, reward: float, dt: float, done: bool = False) -> None:

@@ -7,6 +7,10 @@ all along the diagonal. The hash is a multiply-add over the integer tile coordin
 constants drawn from splitmix64 of a seed, followed by the splitmix64 finalizer: pure
 integer arithmetic, so the same point gives the same tiles in every process, whatever
 Python's per-process hash seed.
+
+:meth:`TileCoder.tiles` runs at every decision of every robot, so it is a numba kernel;
+:meth:`TileCoder.tiles_reference` is the numpy original, which the tests hold the kernel to,
+index for index.
 """
 
 from __future__ import annotations
@@ -14,6 +18,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 _MASK64 = (1 << 64) - 1
@@ -39,6 +44,47 @@ def _finalize(h: np.ndarray) -> np.ndarray:
     h = (h ^ (h >> np.uint64(30))) * _M1
     h = (h ^ (h >> np.uint64(27))) * _M2
     return h ^ (h >> np.uint64(31))
+
+
+@numba.njit(cache=True)
+def _tiles_kernel(x: np.ndarray, ints: np.ndarray, floats: np.ndarray, words: np.ndarray,
+                  table_size: np.uint64) -> np.ndarray:
+    """:meth:`TileCoder.tiles_reference` for ``(n_points, n_dims)`` input, point by point.
+
+    Every group's plan is concatenated into one array per dtype (fewer arguments: each costs
+    time at every call): ``ints`` is ``[n_groups, dim_start, tiling_start, dims]``, group
+    ``g`` owning dimension entries ``dim_start[g]:dim_start[g + 1]`` and tilings
+    ``tiling_start[g]:tiling_start[g + 1]``; ``floats`` is ``[inv_widths, offsets]``, the
+    offsets of a group stored dimension-major so the loop over tilings runs along memory;
+    ``words`` is ``[multipliers, bases]``. The float operations and the wrapping uint64
+    arithmetic are the reference's, element by element, so the indices are identical.
+    """
+    n_groups = ints[0]
+    dim_start, tiling_start = ints[1:n_groups + 2], ints[n_groups + 2:2 * n_groups + 3]
+    dims = ints[2 * n_groups + 3:]
+    inv_widths, offsets = floats[:dims.size], floats[dims.size:]
+    multipliers, bases = words[:dims.size], words[dims.size:]
+    power_of_two = table_size & (table_size - np.uint64(1)) == 0  # then % is a mask
+    out = np.empty((x.shape[0], bases.size), dtype=np.int64)
+    h = np.empty(bases.size, dtype=np.uint64)
+    for p in range(x.shape[0]):
+        o = 0
+        for g in range(n_groups):
+            hg = h[tiling_start[g]:tiling_start[g + 1]]  # views from 0, so the loop vectorizes
+            hg[:] = bases[tiling_start[g]:tiling_start[g + 1]]
+            for j in range(dim_start[g], dim_start[g + 1]):
+                scaled = x[p, dims[j]] * inv_widths[j]
+                multiplier = multipliers[j]
+                row = offsets[o:o + hg.size]
+                for k in range(hg.size):
+                    hg[k] += np.uint64(np.int64(np.floor(scaled + row[k]))) * multiplier
+                o += hg.size
+        for k in range(bases.size):  # the splitmix64 finalizer of _finalize
+            z = (h[k] ^ (h[k] >> np.uint64(30))) * _M1
+            z = (z ^ (z >> np.uint64(27))) * _M2
+            z ^= z >> np.uint64(31)
+            out[p, k] = z & (table_size - np.uint64(1)) if power_of_two else z % table_size
+    return out
 
 
 @dataclass(frozen=True)
@@ -70,6 +116,7 @@ class TileCoder:
     ``tiles(x)`` accepts any leading batch shape, e.g. ``(n_actions, n_dims)`` for the
     features of every action of one state, and returns ``(..., n_active)`` int64 indices in
     ``[0, table_size)``. Every point has exactly ``n_active`` (= total tilings) indices.
+    :meth:`tiles_reference` computes the same indices with numpy alone.
     """
 
     def __init__(self, groups: Sequence[TilingGroup], table_size: int, seed: int = 0) -> None:
@@ -94,12 +141,29 @@ class TileCoder:
             bases = np.array([next(stream) for _ in range(t)], dtype=np.uint64)
             inv_widths = 1.0 / np.asarray(group.widths, dtype=np.float64)
             self._plans.append((np.asarray(group.dims), inv_widths, offsets, multipliers, bases))
+        # The same plans packed for the kernel (see _tiles_kernel for the layout; ``.T`` puts
+        # the offsets dimension-major and leaves the 1-D arrays as they are).
+        dims, inv_widths, offsets, multipliers, bases = (
+            np.concatenate([np.ravel(plan[i].T) for plan in self._plans]) for i in range(5))
+        dim_start = np.cumsum([0] + [len(g.dims) for g in self.groups])
+        tiling_start = np.cumsum([0] + [g.tilings for g in self.groups])
+        self._kernel_plan = (
+            np.concatenate([[len(self.groups)], dim_start, tiling_start, dims]).astype(np.int64),
+            np.concatenate([inv_widths, offsets]), np.concatenate([multipliers, bases]),
+            np.uint64(self.table_size),
+        )
 
     def tiles(self, x: np.ndarray | Sequence[float]) -> np.ndarray:
         """Active tile indices of the point(s) ``x`` (shape ``(..., n_dims)``)."""
-        x = np.asarray(x, dtype=np.float64)
-        if x.shape[-1:] != (self.n_dims,):
-            raise ValueError(f"expected points with {self.n_dims} dimensions, got {x.shape}")
+        x = self._points(x)
+        if x.ndim == 2:
+            return _tiles_kernel(x, *self._kernel_plan)
+        flat = _tiles_kernel(x.reshape(-1, self.n_dims), *self._kernel_plan)
+        return flat.reshape(x.shape[:-1] + (self.n_active,))
+
+    def tiles_reference(self, x: np.ndarray | Sequence[float]) -> np.ndarray:
+        """:meth:`tiles` in numpy alone: the definition the kernel is tested against."""
+        x = self._points(x)
         parts = []
         for dims, inv_widths, offsets, multipliers, bases in self._plans:
             scaled = x[..., dims] * inv_widths  # (..., d)
@@ -110,6 +174,13 @@ class TileCoder:
             parts.append(_finalize(mixed + bases))
         hashed = np.concatenate(parts, axis=-1)
         return (hashed % np.uint64(self.table_size)).astype(np.int64)
+
+    def _points(self, x: np.ndarray | Sequence[float]) -> np.ndarray:
+        """``x`` as float64 points, or ``ValueError`` if their dimension is not ``n_dims``."""
+        x = np.asarray(x, dtype=np.float64)
+        if x.shape[-1:] != (self.n_dims,):
+            raise ValueError(f"expected points with {self.n_dims} dimensions, got {x.shape}")
+        return x
 
     def to_dict(self) -> dict:
         """JSON-ready description, to store beside a learner's checkpoint."""

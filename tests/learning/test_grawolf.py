@@ -265,3 +265,91 @@ def test_presets_follow_the_appendix():
     assert (g.lam, g.alpha(10**6), g.delta_l(5), g.delta_w(5)) == (0.0, 0.2, 0.16, 0.008)
     assert g.beta(4) == pytest.approx(0.5) and g.table_size == 1_000_000
     assert challenger_config(k).variant is Variant.FAST
+
+
+def random_features(rng: np.random.Generator, table_size: int, m: int) -> np.ndarray:
+    """2-6 actions of m indices, some repeated within a row (np.add.at accumulates them)."""
+    f = rng.integers(0, table_size, size=(int(rng.integers(2, 7)), m))
+    repeated = rng.random(f.shape[0]) < 0.3
+    f[repeated, -1] = f[repeated, 0]
+    return f
+
+
+@pytest.mark.parametrize("cfg", [
+    keepout_config(256),
+    # The trace never decays, so it must grow; a small alpha keeps lambda = 1 stable.
+    config(table_size=1024, lam=1.0, gamma=1.0, alpha=constant(0.05)),
+    config(lam=0.7, variant=Variant.FAST, epsilon=0.2),
+    config(lam=0.3, variant=Variant.SLOW, alpha=Hyperbolic(0.3, 1.0, 50.0)),
+], ids=["keepout", "lam1", "fast", "slow"])
+def test_compiled_step_matches_the_numpy_reference(cfg):
+    m = 8 if cfg.lam == 1.0 else 4
+    fast, ref = GraWoLF(cfg), GraWoLF(cfg, fast=False)
+    rng_fast, rng_ref, scene = (np.random.default_rng(s) for s in (3, 3, 4))
+    for learner in (fast, ref):
+        learner.begin_episode()
+    for _ in range(400):
+        f = random_features(scene, cfg.table_size, m)
+        assert fast.act(f, rng_fast) == ref.act(f, rng_ref)
+        assert fast.last_decision.explored == ref.last_decision.explored
+        # Round-off only: exp and the order of sums differ in the last bits.
+        assert np.allclose(fast.last_decision.probabilities, ref.last_decision.probabilities,
+                           rtol=0.0, atol=1e-12)
+        assert fast.last_decision.entropy == pytest.approx(ref.last_decision.entropy, abs=1e-12)
+        for _ in range(int(scene.integers(1, 4))):
+            reward, dt = float(scene.normal()), float(scene.uniform(0.05, 1.0))
+            done = scene.random() < (0.002 if cfg.lam == 1.0 else 0.1)
+            fast.observe(reward, dt, done)
+            ref.observe(reward, dt, done)
+            if done:
+                break
+        if done:
+            fast.begin_episode()
+            ref.begin_episode()
+    assert fast.stats() == ref.stats() and fast.updates > 300
+    if cfg.variant is Variant.WOLF:  # both rates were used
+        assert 0 < fast.winning_updates < fast.updates
+    assert fast.last_update.winning == ref.last_update.winning
+    assert fast.last_update.td_error == pytest.approx(ref.last_update.td_error,
+                                                      rel=1e-10, abs=1e-12)
+    idx = np.arange(cfg.table_size)
+    assert np.abs(fast.w).max() > 0.01 and np.abs(fast.theta).max() > 0.01  # not vacuous
+    assert np.allclose(fast.w, ref.w, rtol=1e-10, atol=1e-12)
+    assert np.allclose(fast.theta, ref.theta, rtol=1e-10, atol=1e-12)
+    assert np.allclose(fast.average_theta(idx), ref.average_theta(idx), rtol=1e-10, atol=1e-12)
+    if cfg.lam == 1.0:
+        assert fast._trace_idx.size > 1024  # the trace outgrew its first capacity
+
+
+def test_compiled_step_matches_the_reference_through_learn():
+    cfg = config(table_size=40, lam=0.7, alpha=Hyperbolic(0.3, 1.0, 50.0),
+                 delta_l=Hyperbolic(0.6, 1.0, 30.0), delta_w=Hyperbolic(0.15, 1.0, 30.0))
+    fast, ref = GraWoLF(cfg), GraWoLF(cfg, fast=False)
+    rng = np.random.default_rng(12)
+    f, time = random_features(rng, 40, 3), 0.0
+    for _ in range(200):
+        a = int(rng.integers(f.shape[0]))
+        terminal = rng.random() < 0.15
+        f2 = None if terminal else random_features(rng, 40, 3)
+        a2 = None if terminal else int(rng.integers(f2.shape[0]))
+        dt, r = int(rng.integers(1, 3)), int(rng.integers(-1, 2))  # ints are accepted too
+        got, want = fast.learn(f, a, r, dt, f2, a2, time), ref.learn(f, a, r, dt, f2, a2, time)
+        assert (got.winning, got.delta, got.alpha) == (want.winning, want.delta, want.alpha)
+        assert got.td_error == pytest.approx(want.td_error, rel=1e-10, abs=1e-12)
+        f, time = (random_features(rng, 40, 3), 0.0) if terminal else (f2, time + dt)
+    assert np.allclose(fast.w, ref.w, rtol=1e-10, atol=1e-12)
+    assert np.allclose(fast.theta, ref.theta, rtol=1e-10, atol=1e-12)
+    idx = np.arange(40)
+    assert np.allclose(fast.average_theta(idx), ref.average_theta(idx), rtol=1e-10, atol=1e-12)
+
+
+@pytest.mark.parametrize("fast", [True, False])
+def test_indices_outside_the_table_raise(fast):
+    learner = GraWoLF(config(table_size=8), fast=fast)
+    rng = np.random.default_rng(0)
+    with pytest.raises(IndexError):
+        learner.act(np.array([[0], [8]]), rng)
+    with pytest.raises(IndexError):
+        learner.learn(np.array([[0], [1]]), 0, 1.0, 1.0, np.array([[9]]), 0, 0.0)
+    with pytest.raises(IndexError):
+        learner.learn(np.array([[0], [1]]), 2, 1.0, 1.0, None, None, 0.0)

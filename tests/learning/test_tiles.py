@@ -9,6 +9,8 @@ import sys
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from keepout.learning.tiles import TileCoder, TilingGroup
 
@@ -102,6 +104,7 @@ def test_golden_indices():
     # Regenerate only if the hash is changed on purpose (it invalidates every checkpoint).
     coder = TileCoder([TilingGroup((0, 1), (1.0, 0.5), 4)], table_size=1000, seed=3)
     assert coder.tiles([0.3, -1.2]).tolist() == [459, 568, 617, 628]
+    assert coder.tiles_reference([0.3, -1.2]).tolist() == [459, 568, 617, 628]
 
 
 def test_round_trip_through_dict():
@@ -116,4 +119,41 @@ def test_bad_input_raises():
     with pytest.raises(ValueError):
         coder.tiles(np.zeros(7))
     with pytest.raises(ValueError):
+        coder.tiles(np.zeros((7, 9)))
+    with pytest.raises(ValueError):
         TilingGroup((0, 1), (1.0,), 4)
+
+
+@st.composite
+def coders(draw) -> TileCoder:
+    n_dims = draw(st.integers(1, 6))
+    groups = []
+    for _ in range(draw(st.integers(1, 3))):
+        dims = draw(st.lists(st.integers(0, n_dims - 1), min_size=1, max_size=4, unique=True))
+        widths = draw(st.lists(st.floats(0.05, 20.0), min_size=len(dims), max_size=len(dims)))
+        groups.append(TilingGroup(tuple(dims), tuple(widths), draw(st.integers(1, 17))))
+    table = draw(st.one_of(st.integers(1, 2**40), st.integers(0, 40).map(lambda k: 2**k)))
+    return TileCoder(groups, table, draw(st.integers(0, 2**64 - 1)))
+
+
+@settings(max_examples=150, deadline=None)
+@given(coder=coders(), data=st.data())
+def test_kernel_matches_the_numpy_reference(coder, data):
+    # Negative and large coordinates (tile coordinates up to ~4e13, well inside int64).
+    values = st.one_of(st.floats(-5.0, 5.0), st.floats(-2e12, 2e12), st.integers(-50, 50))
+    n = data.draw(st.integers(0, 6))
+    x = np.array(data.draw(st.lists(values, min_size=n * coder.n_dims, max_size=n * coder.n_dims)),
+                 dtype=float).reshape(n, coder.n_dims)
+    assert np.array_equal(coder.tiles(x), coder.tiles_reference(x))
+    assert coder.tiles(x).dtype == np.int64 and coder.tiles(x).shape == (n, coder.n_active)
+
+
+def test_kernel_takes_any_batch_shape_and_layout():
+    coder = keepout_like()
+    x = np.random.default_rng(4).normal(scale=30.0, size=(3, 5, 16))[..., ::2]  # strided
+    for points in (x, x[0], x[0, 0], x[:, :0], x.tolist()):
+        want = coder.tiles_reference(points)
+        assert np.array_equal(coder.tiles(points), want)
+        assert coder.tiles(points).shape == want.shape
+    assert coder.tiles([[1, 2, 3, 4, 5, 6, 7, 8]]).tolist() == coder.tiles_reference(
+        np.arange(1.0, 9.0)[None]).tolist()  # integer input is converted
