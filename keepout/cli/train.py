@@ -16,6 +16,9 @@ def add_task_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--defender-kind", default="omni", help="omni or diff")
     parser.add_argument("--no-collision-rule", action="store_true",
                         help="let collisions happen without ending the trial")
+    parser.add_argument("--critic-start", choices=("lowest", "zero"), default="lowest",
+                        help="learners' critics start at their side's lowest reward (default) "
+                             "or at zero, as in the thesis (optimistic for the defender)")
     parser.add_argument("--latency", type=float, default=0.1, help="total latency, s")
     parser.add_argument("--seed", type=int, default=0)
 
@@ -24,7 +27,7 @@ def keepout_config(args: argparse.Namespace):
     from keepout.task.config import KeepoutConfig
 
     spec = {"attacker_kind": args.attacker_kind, "defender_kind": args.defender_kind,
-            "collision_rule": not args.no_collision_rule}
+            "collision_rule": not args.no_collision_rule, "critic_start": args.critic_start}
     if args.radius is not None:
         spec["circle_radius"] = args.radius
     return KeepoutConfig(**spec)

@@ -208,6 +208,9 @@ class GraWoLFConfig:
         epsilon: probability of a uniformly random action at each decision.
         variant: WoLF, Fast or Slow.
         trace_tolerance: trace rows whose coefficient falls to this or below are dropped.
+        initial_weight: the value every critic weight ``w`` starts at, so that each
+            ``Q_w(s, a)`` starts at ``initial_weight`` x the active tiles (the thesis: 0).
+            The actor's ``theta`` always starts at zero, the random policy.
     """
 
     table_size: int
@@ -220,6 +223,7 @@ class GraWoLFConfig:
     epsilon: float = 0.05
     variant: Variant = Variant.WOLF
     trace_tolerance: float = 1e-6
+    initial_weight: float = 0.0
 
     def __post_init__(self) -> None:
         if self.table_size < 1:
@@ -237,7 +241,7 @@ class GraWoLFConfig:
             "alpha": self.alpha.to_dict(), "delta_l": self.delta_l.to_dict(),
             "delta_w": self.delta_w.to_dict(), "beta": self.beta.to_dict(),
             "epsilon": self.epsilon, "variant": self.variant.value,
-            "trace_tolerance": self.trace_tolerance,
+            "trace_tolerance": self.trace_tolerance, "initial_weight": self.initial_weight,
         }
 
     @classmethod
@@ -249,16 +253,21 @@ class GraWoLFConfig:
             delta_w=Hyperbolic.from_dict(spec["delta_w"]),
             beta=Hyperbolic.from_dict(spec["beta"]), epsilon=float(spec["epsilon"]),
             variant=Variant(spec["variant"]), trace_tolerance=float(spec["trace_tolerance"]),
+            initial_weight=float(spec.get("initial_weight", 0.0)),
         )
 
 
-def keepout_config(table_size: int, variant: Variant = Variant.WOLF) -> GraWoLFConfig:
-    """Appendix A, keepout: gamma 0.8 per second, lambda 0.5, epsilon 0.05 (§6.4.1)."""
+def keepout_config(table_size: int, variant: Variant = Variant.WOLF,
+                   initial_weight: float = 0.0) -> GraWoLFConfig:
+    """Appendix A, keepout: gamma 0.8 per second, lambda 0.5, epsilon 0.05 (§6.4.1).
+
+    ``initial_weight``: see :class:`GraWoLFConfig` (keepout's players set it per side).
+    """
     return GraWoLFConfig(
         table_size=table_size, gamma=0.8, lam=0.5,
         alpha=Hyperbolic(0.1, 1.0, 200_000.0), delta_l=Hyperbolic(200.0, 1.0, 20_000.0),
         delta_w=Hyperbolic(10.0, 1.0, 20_000.0), beta=Hyperbolic(1.0, 1.0, 300.0),
-        epsilon=0.05, variant=variant,
+        epsilon=0.05, variant=variant, initial_weight=initial_weight,
     )
 
 
@@ -348,6 +357,7 @@ class GraWoLF:
         # gather of the active rows fetches all four from the same cache line: the step is
         # bound by random memory access into a large table, not by arithmetic.
         self._table = np.zeros((n, 4))
+        self._table[:, 0] = config.initial_weight
         self.w = self._table[:, 0]
         self.theta = self._table[:, 1]
         self._bar = self._table[:, 2]  # theta_bar as of the stamp below, per index

@@ -9,6 +9,7 @@ from keepout.sim.robots import robot_kind
 #: Default keepout-circle radius, m. The thesis leaves it open; fixed by measurement on the
 #: full stack (README, "Choosing the circle's radius"; ``scripts/measure_radius.py``).
 DEFAULT_CIRCLE_RADIUS = 0.35
+CRITIC_STARTS = ("lowest", "zero")
 
 
 @dataclass(frozen=True)
@@ -30,6 +31,10 @@ class KeepoutConfig:
     distance_tile: tile width of distance dimensions, m (0.8).
     velocity_tile: tile width of velocity dimensions, m/s (1.6).
     table_size: hashed tile table length.
+    critic_start: where each learner's critic starts: ``"lowest"`` (every Q at the lowest
+        reward its side can be paid: attacker 0, defender -1) or ``"zero"`` (every weight 0,
+        as the thesis has it; optimistic for the defender). The policy starts random either
+        way. README, "What learning does here".
     """
 
     circle_radius: float = DEFAULT_CIRCLE_RADIUS
@@ -46,6 +51,7 @@ class KeepoutConfig:
     distance_tile: float = 0.8
     velocity_tile: float = 1.6
     table_size: int = 2**18
+    critic_start: str = "lowest"
 
     def __post_init__(self) -> None:
         robot_kind(self.attacker_kind)
@@ -66,6 +72,9 @@ class KeepoutConfig:
             )
         if self.tilings < 1 or self.table_size < 1:
             raise ValueError("tilings and table_size must be positive")
+        if self.critic_start not in CRITIC_STARTS:
+            raise ValueError(f"critic_start must be one of {', '.join(CRITIC_STARTS)}, "
+                             f"got {self.critic_start!r}")
 
     def to_dict(self) -> dict:
         return asdict(self)

@@ -13,6 +13,7 @@ from keepout.learning import GraWoLF, UniformPolicy, Variant, challenger_config,
 from keepout.learning.policy import Agent as Player
 from keepout.task.config import KeepoutConfig
 from keepout.task.geometry import make_tile_coder
+from keepout.task.rules import PAYOFFS
 from keepout.task.scripted import Faker, FixedAction, ZigZag
 
 LEARNERS = {"wolf": Variant.WOLF, "fast": Variant.FAST, "slow": Variant.SLOW}
@@ -29,11 +30,32 @@ def is_learner(player: Player) -> bool:
     return isinstance(player, GraWoLF)
 
 
-def make_learner(name: str, config: KeepoutConfig) -> GraWoLF:
-    """A fresh GraWoLF learner (all weights zero: the random policy) for keepout."""
+def initial_critic_weight(side: str, config: KeepoutConfig) -> float:
+    """The weight every critic entry of ``side`` starts at (``config.critic_start``).
+
+    ``"lowest"``: every Q_w(s, a) starts at the lowest reward the side can be paid
+    (attacker 0, as in the thesis; defender -1). The thesis starts all weights at zero and
+    notes (§6.4.2, Challengers) that zero is pessimistic for the attacker, whose rewards are
+    non-negative, but optimistic for the defender, whose rewards are non-positive. Optimism
+    does not stay neutral here: the action dimension's wide tiles let the outer action
+    points share the fewest tiles, so they are updated least and stay the most optimistic,
+    and the defender's policy locks onto them (README, "What learning does here").
+    ``"zero"``: the thesis's start. The policy (theta) starts at zero, random, either way.
+    """
+    if config.critic_start == "zero":
+        return 0.0
+    lowest = min(getattr(payoff, side) for payoff in PAYOFFS.values())
+    return lowest / config.tilings
+
+
+def make_learner(name: str, config: KeepoutConfig, side: str) -> GraWoLF:
+    """A fresh GraWoLF learner for ``side`` of keepout: theta zero (the random policy),
+    the critic as :func:`initial_critic_weight` says."""
+    initial = initial_critic_weight(side, config)
     if name == "challenger":
-        return GraWoLF(challenger_config(keepout_config(config.table_size)))
-    return GraWoLF(keepout_config(config.table_size, LEARNERS[name]))
+        return GraWoLF(challenger_config(keepout_config(config.table_size,
+                                                        initial_weight=initial)))
+    return GraWoLF(keepout_config(config.table_size, LEARNERS[name], initial))
 
 
 def policy_header(side: str, config: KeepoutConfig) -> dict:
@@ -59,7 +81,7 @@ def make_player(spec: str, side: str, config: KeepoutConfig) -> Player:
     """``spec``: a learner (wolf, fast, slow, challenger), ``random``, a scripted player
     (straight, midpoint, zigzag, faker) or the path of a saved policy (frozen)."""
     if spec in LEARNERS or spec == "challenger":
-        return make_learner(spec, config)
+        return make_learner(spec, config, side)
     if spec == "random":
         return UniformPolicy()
     if spec in SCRIPTED:

@@ -48,15 +48,10 @@ def test_without_latency_a_pursuer_stops_a_zigzag_attacker_more_often():
 
 
 @pytest.mark.expensive
-@pytest.mark.xfail(strict=True, reason=(
-    "measured: with the appendix rates this defender (training seeds [1, k]) collapses onto "
-    "an outer action point within ~50 trials and is still there after 2,500 (attacker value "
-    "0.753 +/- 0.006 against 0.58 for a random defender); other seeds recover after ~800 "
-    "trials. README, 'What learning does here'"))
 def test_a_grawolf_defender_trained_against_random_lowers_the_attackers_value():
     config = KeepoutConfig()
     match = KeepoutMatch(config)
-    defender = make_learner("wolf", config)
+    defender = make_learner("wolf", config, "defender")
     random_attacker = make_player("random", "attacker", config)
     evaluate(match, {"attacker": random_attacker, "defender": defender}, trials=1000, seed=1)
     learnt = evaluate(match, {"attacker": random_attacker, "defender": defender.frozen()},
@@ -95,3 +90,4 @@ def significantly_lower(a, b) -> bool:
     """One-sided test at 95% that mean a < mean b, from their 95% half-widths."""
     se = math.hypot(a.half_width, b.half_width) / 1.96
     return b.mean - a.mean > 1.645 * se
+
