@@ -66,10 +66,9 @@ def test_grawolf_in_self_play_beats_the_random_policy():
     assert 0.0 < one.stats().winning_fraction < 1.0
 
 
-@pytest.mark.expensive
 def test_wolf_beats_fast_and_slow_against_challengers():
     # Reduced Fig 6.3 at n = 8 (at n = 4 the three variants lie within one standard error
-    # of each other on one seed; README, learning validation): two seeds, ~3 min.
+    # of each other on one seed; README, learning validation): two seeds, ~25 s.
     values = {v: np.mean([goofspiel_run(8, v, 10_000, 3_000, 1_000, s).vs_challenger
                           for s in range(2)]) for v in Variant}
     assert values[Variant.WOLF] > max(values[Variant.FAST], values[Variant.SLOW])

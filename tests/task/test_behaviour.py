@@ -2,8 +2,6 @@
 
 import math
 
-import pytest
-
 from keepout.sim import WorldConfig
 from keepout.task.config import KeepoutConfig
 from keepout.task.evaluate import evaluate
@@ -47,22 +45,22 @@ def test_without_latency_a_pursuer_stops_a_zigzag_attacker_more_often():
     assert two_proportion_z(counts[0.1], counts[0.0], n) > 1.645  # one-sided, 95%
 
 
-@pytest.mark.expensive
 def test_a_grawolf_defender_trained_against_random_lowers_the_attackers_value():
+    """A few hundred trials against the random attacker teach the defender to hold it below
+    what a random defender allows (the critic starting at the defender's lowest reward)."""
     config = KeepoutConfig()
     match = KeepoutMatch(config)
     defender = make_learner("wolf", config, "defender")
     random_attacker = make_player("random", "attacker", config)
-    evaluate(match, {"attacker": random_attacker, "defender": defender}, trials=1000, seed=1)
+    evaluate(match, {"attacker": random_attacker, "defender": defender}, trials=400, seed=1)
     learnt = evaluate(match, {"attacker": random_attacker, "defender": defender.frozen()},
-                      200, seed=2)
+                      300, seed=2)
     untrained = evaluate(match, {"attacker": random_attacker,
                                  "defender": make_player("random", "defender", config)},
-                         200, seed=2)
+                         300, seed=2)
     assert significantly_lower(learnt.value, untrained.value)
 
 
-@pytest.mark.expensive
 def test_self_play_improves_the_defender_far_more_than_the_attacker(tmp_path):
     """Figure 6.9's finding: after WoLF v. WoLF self-play the learnt defender holds a random
     attacker well below what a random defender allows (R v. LL < R v. R), while the learnt
