@@ -8,9 +8,10 @@ Measures, in one process:
   * ERRT: one ``Navigator.plan`` with the straight line clear and with a robot in the way;
   * 1 v 1 (omni v diff, 100 ms latency, noise): simulated seconds per wall second of the
     full loop (both robots run ``Agent.step`` every frame, targets switching sides every
-    2 s), then of raw physics (``mj_step`` only) and of the world layer (``step_frame``)
-    replaying the same motions, one after the other in each repeat so that all three see
-    the same machine load; then a profile of where the loop's time goes.
+    2 s) and of raw physics (``mj_step`` only) replaying the same motions, paired every 2
+    simulated seconds so that both see the same machine load, then of the world layer
+    (``step_frame``) replaying the loop's commands; then a profile of where the loop's time
+    goes.
 Usage: ``python scripts/bench_control.py [--seconds 30] [--repeats 3]``.
 """
 
@@ -106,27 +107,46 @@ def make_world() -> World:
 
 
 def agent_loop(
-    world: World, frames: int, seed: int
-) -> tuple[float, list[dict[str, np.ndarray]], list[np.ndarray]]:
-    """Both robots run the full agent loop; returns the wall time, the wheel commands sent
-    each frame and the motors' set-points after each frame (for the replays)."""
+    world: World, frames: int, seed: int, chunk: int = 60
+) -> tuple[float, float, list[dict[str, np.ndarray]]]:
+    """Both robots run the full agent loop for ``frames`` frames; after every ``chunk``
+    frames raw MuJoCo replays those frames' motions from the chunk's starting state, so
+    that each pair of timings sees the same machine load. Returns the loop's wall time, the
+    raw replays' wall time and the wheel commands sent each frame."""
     agents = {
         n: Agent(n, world.kind(n), world.config, world.field, np.random.default_rng(seed + i))
         for i, n in enumerate(world.robot_names)
     }
     observations = world.reset(poses=POSES)
+    model, data, steps = world.model, world.data, world.config.steps_per_frame
+    spec = mujoco.mjtState.mjSTATE_INTEGRATION
+    start_state = np.empty(mujoco.mj_stateSize(model, spec))
+    end_state = np.empty_like(start_state)
     switch = round(2.0 / world.frame_dt)
-    sent, controls = [], []
-    start = time.perf_counter()
-    for frame in range(frames):
-        if frame % switch == 0:
-            for n, a in agents.items():
-                a.set_target(TARGETS[n][(frame // switch) % 2])
-        commands = {n: a.step(observations, world.time) for n, a in agents.items()}
-        observations = world.step_frame(commands)
-        sent.append(commands)
-        controls.append(world.data.ctrl.copy())
-    return time.perf_counter() - start, sent, controls
+    sent = []
+    loop_wall = raw_wall = 0.0
+    for first in range(0, frames, chunk):
+        mujoco.mj_getState(model, data, start_state, spec)
+        controls = []
+        start = time.perf_counter()
+        for frame in range(first, min(first + chunk, frames)):
+            if frame % switch == 0:
+                for n, a in agents.items():
+                    a.set_target(TARGETS[n][(frame // switch) % 2])
+            commands = {n: a.step(observations, world.time) for n, a in agents.items()}
+            observations = world.step_frame(commands)
+            sent.append(commands)
+            controls.append(data.ctrl.copy())
+        loop_wall += time.perf_counter() - start
+        mujoco.mj_getState(model, data, end_state, spec)
+        mujoco.mj_setState(model, data, start_state, spec)
+        start = time.perf_counter()
+        for ctrl in controls:
+            data.ctrl[:] = ctrl
+            mujoco.mj_step(model, data, nstep=steps)
+        raw_wall += time.perf_counter() - start
+        mujoco.mj_setState(model, data, end_state, spec)
+    return loop_wall, raw_wall, sent
 
 
 def world_only(world: World, sent: list[dict[str, np.ndarray]]) -> float:
@@ -138,21 +158,10 @@ def world_only(world: World, sent: list[dict[str, np.ndarray]]) -> float:
     return time.perf_counter() - start
 
 
-def raw_physics(world: World, controls: list[np.ndarray]) -> float:
-    """MuJoCo alone replaying the loop's motions: set-points written to ``ctrl``, then step."""
-    world.reset(poses=POSES)
-    model, data, steps = world.model, world.data, world.config.steps_per_frame
-    start = time.perf_counter()
-    for ctrl in controls:
-        data.ctrl[:] = ctrl
-        mujoco.mj_step(model, data, nstep=steps)
-    return time.perf_counter() - start
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=30.0, help="simulated s per measurement")
-    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--calls", type=int, default=3000, help="calls per component timing")
     args = parser.parse_args()
     if hasattr(os, "sched_setaffinity"):
@@ -162,18 +171,19 @@ def main() -> None:
         print(f"{name:<30}{median:>12.1f}{p99:>12.1f}")
     world = make_world()
     frames = round(args.seconds / world.frame_dt)
-    agent_loop(world, 30, 0)  # load the compiled kernels
+    agent_loop(world, 60, 0)  # load the compiled kernels
     raw, full, loop = [], [], []
     for r in range(args.repeats):
-        wall, sent, controls = agent_loop(world, frames, r)
-        loop.append(args.seconds / wall)
-        raw.append(args.seconds / raw_physics(world, controls))
+        loop_wall, raw_wall, sent = agent_loop(world, frames, r)
+        loop.append(args.seconds / loop_wall)
+        raw.append(args.seconds / raw_wall)
         full.append(args.seconds / world_only(world, sent))
     raw_s, world_s, loop_s = (float(np.median(x)) for x in (raw, full, loop))
+    ratios = np.array(loop) / np.array(raw)  # each repeat against its own paired replays
     print(f"\n1 v 1, {args.seconds:.0f} simulated s, median of {args.repeats} (sim s per wall s):")
     print(
         f"  raw physics {raw_s:8.1f}   world {world_s:8.1f}   full agent loop {loop_s:8.1f}"
-        f"   loop / raw {loop_s / raw_s:.2f}"
+        f"   loop / raw {np.median(ratios):.2f} (repeats {ratios.min():.2f}-{ratios.max():.2f})"
     )
     profile = cProfile.Profile()
     profile.runcall(agent_loop, world, frames, 99)

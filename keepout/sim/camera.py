@@ -5,15 +5,15 @@ loses a frame. Randomness comes only from the Generator it is handed.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numba
 import numpy as np
 
 
-@dataclass(frozen=True, eq=False, slots=True)
-class Observation:
-    """One camera frame as the vision system reports it.
+class Observation(NamedTuple):
+    """One camera frame as the vision system reports it (a named tuple: one is made every
+    frame, and it builds in about half the time of a frozen dataclass).
 
     Attributes:
         time: when the frame was captured (simulated s), not when it arrived.

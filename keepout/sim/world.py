@@ -100,6 +100,7 @@ class World:
         self._default_poses = default_poses(self.robot_names)
         self._row = {name: row for row, name in enumerate(names)}
         self._kinds: dict[str, RobotKind] = {name: robot_kind(kind) for name, kind in robots}
+        self._n_wheels = {name: kind.n_wheels for name, kind in self._kinds.items()}
         self.has_ball = ball
 
         self.mjcf_model = build_model(robots, ball)
@@ -237,9 +238,12 @@ class World:
     def send(self, commands: Mapping[str, np.ndarray]) -> None:
         """Queue wheel speeds (rad/s) per robot; each takes effect ``command_latency`` later."""
         for name, wheels in commands.items():
-            kind = self._kinds.get(name) or self.kind(name)
+            n_wheels = self._n_wheels.get(name)
+            if n_wheels is None:
+                self._check_name(name)
             wheels = np.asarray(wheels, dtype=float)
-            if wheels.shape != (kind.n_wheels,) or not all(map(math.isfinite, wheels.tolist())):
+            if wheels.shape != (n_wheels,) or not all(map(math.isfinite, wheels.tolist())):
+                kind = self._kinds[name]
                 raise ValueError(
                     f"command for {name!r} ({kind.name}) must be {kind.n_wheels} finite wheel "
                     f"speeds in rad/s, got {wheels!r}"
