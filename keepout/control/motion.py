@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING
 
 import numba
 import numpy as np
-from ruckig import InputParameter, Result, Ruckig, Synchronization, Trajectory
+from ruckig import InputParameter, OutputParameter, Result, Ruckig, Synchronization
 
 if TYPE_CHECKING:
     from keepout.sim.robots import RobotKind
@@ -74,6 +74,12 @@ class MotionConfig:
     arrival_tolerance: float = 0.005
     aim_distance: float = 0.06
     allow_reverse: bool = True
+
+    def __post_init__(self) -> None:
+        for name in ("lookahead", "arrival_tolerance", "aim_distance"):
+            value = getattr(self, name)
+            if not math.isfinite(value) or value <= 0:
+                raise ValueError(f"MotionConfig.{name} must be positive and finite, got {value!r}")
 
     def numbers(self) -> np.ndarray:
         """``[lookahead, arrival_tolerance, aim_distance, allow_reverse]`` for the kernels."""
@@ -209,20 +215,21 @@ class MotionController:
         self.limit_numbers = limits.numbers()
         self.setting_numbers = self.config.numbers()
         self._request = np.empty(12)
-        self._otg_xy = Ruckig(2)
+        # ruckig's control cycle is the lookahead: ``update`` solves and samples there
+        self._otg_xy = Ruckig(2, self.config.lookahead)
         self._in_xy = InputParameter(2)
         self._in_xy.synchronization = Synchronization.Phase
         self._in_xy.current_acceleration = [0.0, 0.0]
         self._in_xy.target_acceleration = [0.0, 0.0]
-        self._traj_xy = Trajectory(2)
-        self._otg_th = Ruckig(1)
+        self._out_xy = OutputParameter(2)
+        self._otg_th = Ruckig(1, self.config.lookahead)
         self._in_th = InputParameter(1)
         self._in_th.max_velocity = [limits.angular_speed]
         self._in_th.max_acceleration = [limits.angular_acceleration]
         self._in_th.current_acceleration = [0.0]
         self._in_th.target_velocity = [0.0]
         self._in_th.target_acceleration = [0.0]
-        self._traj_th = Trajectory(1)
+        self._out_th = OutputParameter(1)
 
     def field_velocity(
         self,
@@ -252,7 +259,7 @@ class MotionController:
 
     def solve_xy(self, request: np.ndarray) -> tuple[float, float]:
         """ruckig's time-optimal trapezoids for an :func:`xy_request`; the velocity one
-        lookahead along them."""
+        lookahead along them (the end state's when they are shorter)."""
         px, py, vx, vy, gx, gy, tvx, tvy, cx, cy, ax, ay = request[:12].tolist()
         inp = self._in_xy
         inp.current_position = [px, py]
@@ -261,12 +268,13 @@ class MotionController:
         inp.target_velocity = [tvx, tvy]
         inp.max_velocity = [cx, cy]
         inp.max_acceleration = [ax, ay]
-        result = self._otg_xy.calculate(inp, self._traj_xy)
+        self._otg_xy.reset()  # solve afresh: an unchanged input would step on along the last
+        result = self._otg_xy.update(inp, self._out_xy)
         if result is not Result.Working and result is not Result.Finished:
             raise ValueError(
                 f"ruckig could not plan from {[px, py]} {[vx, vy]} to {[gx, gy]}: {result}"
             )
-        _, velocity, _ = self._traj_xy.at_time(min(self.config.lookahead, self._traj_xy.duration))
+        velocity = self._out_xy.new_velocity
         return velocity[0], velocity[1]
 
     def turn_rate(self, theta: float, omega: float, heading: float) -> float:
@@ -281,11 +289,11 @@ class MotionController:
         inp.current_position = [theta]
         inp.current_velocity = [min(max(omega, -most), most)]
         inp.target_position = [goal]
-        result = self._otg_th.calculate(inp, self._traj_th)
+        self._otg_th.reset()
+        result = self._otg_th.update(inp, self._out_th)
         if result is not Result.Working and result is not Result.Finished:
             raise ValueError(f"ruckig could not turn from {theta} to {goal}: {result}")
-        _, velocity, _ = self._traj_th.at_time(min(self.config.lookahead, self._traj_th.duration))
-        return velocity[0]
+        return self._out_th.new_velocity[0]
 
     def command(
         self,

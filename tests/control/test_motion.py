@@ -80,3 +80,15 @@ def test_bad_input():
         MotionLimits(
             speed=0.0, acceleration=1, angular_speed=1, angular_acceleration=1, holonomic=True
         )
+
+
+def test_the_same_state_gives_the_same_command():
+    """Each frame is solved afresh: asking twice from the same state (a robot whose estimate
+    did not change) must not step along the previous solve."""
+    control = MotionController(MotionLimits.of(robot_kind("omni")))
+    state = np.array([0.2, -0.1, 0.3, 0.4, 0.0, 0.5])
+    first = control.command(state, np.array([1.0, 0.5]), heading=1.0)
+    np.testing.assert_array_equal(control.command(state, np.array([1.0, 0.5]), heading=1.0),
+                                  first)
+    with pytest.raises(ValueError, match="lookahead"):
+        MotionConfig(lookahead=0.0)
