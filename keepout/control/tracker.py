@@ -102,20 +102,30 @@ class Estimate:
 
 
 @numba.njit(cache=True)
+def add_process_noise(dt: float, sigmas: np.ndarray, p: np.ndarray) -> None:
+    """Add to ``p`` the discrete white-acceleration noise of ``dt``, one standard deviation
+    per axis (positions first, then their rates)."""
+    n = sigmas.shape[0]
+    for i in range(n):
+        var = sigmas[i] * sigmas[i]
+        p[i, i] += var * dt**4 / 4.0
+        p[i, i + n] += var * dt**3 / 2.0
+        p[i + n, i] += var * dt**3 / 2.0
+        p[i + n, i + n] += var * dt * dt
+
+
+@numba.njit(cache=True)
 def constant_velocity(dt: float, sigmas: np.ndarray, f: np.ndarray, q: np.ndarray) -> None:
-    """Fill ``F`` (constant velocity over ``dt``) and ``Q`` (discrete white acceleration, one
-    standard deviation per axis) for positions followed by their rates."""
+    """Fill ``F`` (constant velocity over ``dt``) and ``Q`` (:func:`add_process_noise`) for
+    positions followed by their rates."""
     n = sigmas.shape[0]
     f[:, :] = 0.0
     q[:, :] = 0.0
     for i in range(2 * n):
         f[i, i] = 1.0
     for i in range(n):
-        var = sigmas[i] * sigmas[i]
         f[i, i + n] = dt
-        q[i, i] = var * dt**4 / 4.0
-        q[i, i + n] = q[i + n, i] = var * dt**3 / 2.0
-        q[i + n, i + n] = var * dt * dt
+    add_process_noise(dt, sigmas, q)
 
 
 @numba.njit(cache=True)
@@ -176,9 +186,6 @@ def kalman_step(
     """
     m = z.shape[0]
     n = 2 * m
-    f = np.empty((n, n))
-    q = np.empty((n, n))
-    constant_velocity(dt, sigmas, f, q)
     xp = np.empty(n)
     for i in range(n):
         xp[i] = prior[i] if use_prior else x[i] + (dt * x[i + m] if i < m else 0.0)
@@ -191,7 +198,7 @@ def kalman_step(
     for i in range(m):
         for j in range(n):
             pp[i, j] += dt * pf[i + m, j]
-    pp += q
+    add_process_noise(dt, sigmas, pp)
     # innovation covariance S = H pp H^T + R, and its inverse
     k = leading_product(pp, spd_inverse(pp[:m, :m] + r))  # the gain, (n, m)
     y = np.empty(m)

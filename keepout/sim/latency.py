@@ -5,7 +5,6 @@ order once the clock reaches that step. Used for both the observation and comman
 from __future__ import annotations
 
 from collections import deque
-from collections.abc import Iterator
 from typing import Generic, TypeVar
 
 T = TypeVar("T")
@@ -32,11 +31,13 @@ class DelayLine(Generic[T]):
         """Whether any item falls due at or before ``step``."""
         return bool(self._queue) and self._queue[0][0] <= step
 
-    def pop_due(self, step: int) -> Iterator[T]:
-        """Yield, oldest first, every item due at or before ``step``."""
+    def pop_due(self, step: int) -> list[T]:
+        """Remove and return, oldest first, every item due at or before ``step``."""
         queue = self._queue
+        due = []
         while queue and queue[0][0] <= step:
-            yield queue.popleft()[1]
+            due.append(queue.popleft()[1])
+        return due
 
     def clear(self) -> None:
         self._queue.clear()

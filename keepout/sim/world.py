@@ -278,7 +278,7 @@ class World:
         frame = self._camera.capture(self.time, self.true_poses(), self.true_ball())
         if frame is not None:
             self._observations.push(self.step_count, frame)
-        return list(self._observations.pop_due(self.step_count))
+        return self._observations.pop_due(self.step_count)
 
     # -- ground truth ---------------------------------------------------------------------
     def true_poses(self) -> np.ndarray:
