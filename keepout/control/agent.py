@@ -40,13 +40,7 @@ from keepout.control.motion import (
     xy_request,
 )
 from keepout.control.response import advance
-from keepout.control.tracker import (
-    Estimate,
-    ObservationLike,
-    Tracker,
-    TrackerConfig,
-    observe_robots,
-)
+from keepout.control.tracker import Estimate, ObservationLike, Tracker, TrackerConfig
 
 if TYPE_CHECKING:
     from keepout.sim.config import FieldGeometry, WorldConfig
@@ -57,7 +51,6 @@ _HAS_TARGET, _TX, _TY, _HEADING, _HOLD = range(5)
 # slots of Agent._request past ruckig's twelve xy inputs: the leg the frame drives
 _WX, _WY, _LEG_HEADING, _FINAL, _TURN_GOAL = range(12, 17)
 _TIME_EPS = 1e-9
-_NOTHING = (np.zeros((0, 3)), np.zeros(0, dtype=np.int64), 0.0)  # no frame to fold in
 
 
 # -- kernels ---------------------------------------------------------------------------------
@@ -96,13 +89,8 @@ def leg(path: np.ndarray, m: int, reached: bool, limits: np.ndarray) -> tuple[
 @numba.njit(cache=True)
 def prepare_frame(
     land: float,
-    poses: np.ndarray,
-    rows: np.ndarray,
-    captured: float,
     means: np.ndarray,
-    covariances: np.ndarray,
     times: np.ndarray,
-    process_sigmas: np.ndarray,
     own_row: int,
     opponent_rows: np.ndarray,
     opponent_radii: np.ndarray,
@@ -113,7 +101,6 @@ def prepare_frame(
     pool: np.ndarray,
     predicted: np.ndarray,
     response: np.ndarray,
-    pose_covariance: np.ndarray,
     pad: float,
     bounds: np.ndarray,
     settings: np.ndarray,
@@ -128,21 +115,14 @@ def prepare_frame(
     motion: np.ndarray,
     plan_info: np.ndarray,
     request: np.ndarray,
-) -> tuple[bool, int]:
-    """Everything of a frame up to the xy trapezoid: the camera frame (``poses`` to the
-    tracker's ``rows``, captured at ``captured``; none when empty) folded into the filters,
-    the own robot predicted to ``land``, the opponents extrapolated to it and inflated with
-    the extra circles, the ERRT plan (into the navigator's buffers, ``plan_info`` = [length,
-    nodes, reached, straight, escaped]), its first leg, and ruckig's inputs for it
-    (``request``); for an omni robot also the orientation to turn to. Returns whether the
-    xy trapezoid needs solving (False: arrived, stop) and the commands left in flight. What
+) -> bool:
+    """Everything of a frame up to the xy trapezoid: the own robot predicted to ``land``, the
+    opponents extrapolated to it and inflated with the extra circles, the ERRT plan (into
+    the navigator's buffers, ``plan_info`` = [length, nodes, reached, straight, escaped]),
+    its first leg, and ruckig's inputs for it (``request``); for an omni robot also the
+    orientation to turn to. False: the robot has arrived and stops without a solve. What
     :meth:`Agent._reference_step` does call by call. The arguments after ``predicted``
     never change identity (:attr:`Agent._frame_constants`)."""
-    if poses.shape[0] > 0:
-        n_commands = observe_robots(means, covariances, times, process_sigmas,
-                                    pose_covariance, poses, rows, captured, own_row,
-                                    command_times, commands, n_commands, response)
-    in_flight = n_commands
     command_times, commands = command_times[:n_commands], commands[:n_commands]
     start = times[own_row]
     if land <= start + _TIME_EPS:
@@ -188,7 +168,7 @@ def prepare_frame(
     if limits[4] != 0.0:  # omni: the turn does not depend on the xy solve
         request[_TURN_GOAL] = turn_goal(px, py, theta, wx, wy, 0.0, 0.0, heading, final, limits,
                                         motion)
-    return xy_request(px, py, vx, vy, wx, wy, tvx, tvy, limits, motion, request), in_flight
+    return xy_request(px, py, vx, vy, wx, wy, tvx, tvy, limits, motion, request)
 
 
 @numba.njit(cache=True)
@@ -291,9 +271,8 @@ class Agent:
         self._holonomic = kind.holonomic
         nav, motion = self.navigator, self.motion
         self._frame_constants = (  # prepare_frame's arguments that never change identity
-            self.tracker.response_numbers, self.tracker.pose_covariance, nav.pad, nav.bounds,
-            nav.settings, nav.cache_store, nav.counts, nav.nodes, nav.parents, nav.path,
-            self._free_goal, self._goal,
+            self.tracker.response_numbers, nav.pad, nav.bounds, nav.settings, nav.cache_store,
+            nav.counts, nav.nodes, nav.parents, nav.path, self._free_goal, self._goal,
             motion.limit_numbers, motion.setting_numbers, self._plan_info, self._request,
         )
 
@@ -350,18 +329,12 @@ class Agent:
         """Wheel speeds (rad/s) to send at ``time`` (s), given the frames that arrived."""
         if not math.isfinite(time):
             raise ValueError(f"time must be finite, got {time!r}")
-        tracker = self.tracker
-        fold = None  # the one frame the compiled frame folds in itself, when it can
-        if self.fast and len(observations) == 1:
-            fold = tracker.foldable(observations[0])
-        if fold is None:
-            for observation in observations:
-                tracker.observe(observation)
-            fold = _NOTHING
-        if not tracker.has(self.name):
+        for observation in observations:
+            self.tracker.observe(observation)
+        if not self.tracker.has(self.name):
             return self._send(time, np.zeros(3))
         if self.fast:
-            return self._compiled_step(time, *fold)
+            return self._compiled_step(time)
         return self._reference_step(time)
 
     @property
@@ -392,9 +365,7 @@ class Agent:
 
     # -- internals -----------------------------------------------------------------------
 
-    def _compiled_step(
-        self, time: float, poses: np.ndarray, rows: np.ndarray, captured: float
-    ) -> np.ndarray:
+    def _compiled_step(self, time: float) -> np.ndarray:
         tracker, nav, motion = self.tracker, self.navigator, self.motion
         if len(self._opponent_radii) != len(tracker.opponent_rows):
             self._opponent_radii = np.array(
@@ -403,15 +374,12 @@ class Agent:
         nav.refill()
         predicted = np.empty(6)
         request = self._request
-        solved, in_flight = prepare_frame(
-            time + self.command_latency, poses, rows, captured, tracker.means,
-            tracker.covariances, tracker.times, tracker.process_sigmas, tracker.own_row,
+        solved = prepare_frame(
+            time + self.command_latency, tracker.means, tracker.times, tracker.own_row,
             tracker.opponent_rows, self._opponent_radii, tracker.command_times,
             tracker.commands, tracker.n_commands, self.obstacles, nav.pool, predicted,
             *self._frame_constants,
         )
-        if len(poses):
-            tracker.folded(captured, in_flight)
         self.predicted = predicted
         self._planned = self.target is not None
         if not self._planned:

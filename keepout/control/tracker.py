@@ -35,8 +35,6 @@ if TYPE_CHECKING:
 
 _TIME_EPS = 1e-9
 _POSE_AXES = 3  # x, y, theta
-_NOTHING_TO_FOLD = np.zeros((0, _POSE_AXES))
-_NO_ROWS = np.zeros(0, dtype=np.int64)
 _ANGLE_AXIS = 2
 
 
@@ -341,7 +339,7 @@ class Tracker:
     ``opponent_rows``; the commands in flight are ``command_times[:n_commands]`` (when each
     takes effect, s) and ``commands[:n_commands]`` (body velocities); ``response_numbers``
     is the response model as ``[acceleration, angular_acceleration, time_constant,
-    max_substep]``; ``pose_covariance`` the camera's.
+    max_substep]``.
     """
 
     def __init__(
@@ -365,7 +363,7 @@ class Tracker:
         self.fast = fast
         c = self.config
         self._pose_r = np.array([c.position_noise, c.position_noise, c.angle_noise])
-        self.pose_covariance = np.diag(self._pose_r**2)
+        self._pose_cov = np.diag(self._pose_r**2)
         self.response_numbers = np.array([
             self.response.acceleration, self.response.angular_acceleration,
             self.response.time_constant, self.response.max_substep,
@@ -438,7 +436,7 @@ class Tracker:
             rows = self._admit(observation.names, poses, t)
         if self.fast:
             self.n_commands = observe_robots(
-                self.means, self.covariances, self.times, self.process_sigmas, self.pose_covariance,
+                self.means, self.covariances, self.times, self.process_sigmas, self._pose_cov,
                 poses, rows, t, self.own_row, self.command_times, self.commands,
                 self.n_commands, self.response_numbers,
             )
@@ -450,29 +448,6 @@ class Tracker:
             self._observe_ball(np.asarray(observation.ball, dtype=float), t)
         self.last_observation_time = t
         self._own_prediction = None
-
-    def foldable(
-        self, observation: ObservationLike
-    ) -> tuple[np.ndarray, np.ndarray, float] | None:
-        """``(poses, rows, capture time)`` of a frame the compiled agent frame can fold in
-        itself with :func:`observe_robots` (then call :meth:`folded`): fast filters, every
-        robot in it already tracked, no ball. A frame no newer than the last folds nothing.
-        None: use :meth:`observe`."""
-        t = float(observation.time)
-        if self.last_observation_time is not None and t <= self.last_observation_time:
-            return _NOTHING_TO_FOLD, _NO_ROWS, t
-        rows = self._rows_by_names.get(observation.names)
-        if rows is None or not self.fast or observation.ball is not None:
-            return None
-        return np.asarray(observation.poses, dtype=float), rows, t
-
-    def folded(self, t: float, n_commands: int) -> None:
-        """Record that a :meth:`foldable` frame captured at ``t`` was folded in, leaving
-        ``n_commands`` commands in flight."""
-        if self.last_observation_time is None or t > self.last_observation_time:
-            self.last_observation_time = t
-            self._own_prediction = None
-        self.n_commands = n_commands
 
     # -- output --------------------------------------------------------------------------
 
