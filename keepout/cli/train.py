@@ -84,7 +84,7 @@ def run_train(args: argparse.Namespace) -> int:
 
     def on_trial(k: int, record: dict) -> None:
         success = rate.add(record["outcome"] == "scored")
-        bar.set_postfix_str(f"attacker success {success:.0%} (last 100)")
+        bar.set_postfix_str(f"attacker success {success:.0%} (last 100)", refresh=False)
         bar.update(1)
 
     summary = run.train(on_trial)
