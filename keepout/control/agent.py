@@ -40,7 +40,13 @@ from keepout.control.motion import (
     xy_request,
 )
 from keepout.control.response import advance
-from keepout.control.tracker import Estimate, ObservationLike, Tracker, TrackerConfig
+from keepout.control.tracker import (
+    TIME_EPS,
+    Estimate,
+    ObservationLike,
+    Tracker,
+    TrackerConfig,
+)
 
 if TYPE_CHECKING:
     from keepout.sim.config import FieldGeometry, WorldConfig
@@ -50,7 +56,6 @@ if TYPE_CHECKING:
 _HAS_TARGET, _TX, _TY, _HEADING, _HOLD = range(5)
 # slots of Agent._request past ruckig's twelve xy inputs: the leg the frame drives
 _WX, _WY, _LEG_HEADING, _FINAL, _TURN_GOAL = range(12, 17)
-_TIME_EPS = 1e-9
 
 
 # -- kernels ---------------------------------------------------------------------------------
@@ -125,7 +130,7 @@ def prepare_frame(
     never change identity (:attr:`Agent._frame_constants`)."""
     command_times, commands = command_times[:n_commands], commands[:n_commands]
     start = times[own_row]
-    if land <= start + _TIME_EPS:
+    if land <= start + TIME_EPS:
         predicted[:] = means[own_row]
     else:
         advance(means[own_row], start, land, command_times, commands, response[0], response[1],
@@ -140,7 +145,7 @@ def prepare_frame(
         for j in range(n_others):
             row = opponent_rows[j]
             dt = land - times[row]
-            if dt <= _TIME_EPS:
+            if dt <= TIME_EPS:
                 dt = 0.0
             circles[j, 0] = means[row, 0] + dt * means[row, 3]
             circles[j, 1] = means[row, 1] + dt * means[row, 4]
@@ -260,7 +265,7 @@ class Agent:
         self.command = np.zeros(3)
         self._plan: Plan | None = None
         self._goal = np.array([0.0, 0.0, 0.0, math.nan, math.nan])  # see _HAS_TARGET ...
-        self._request = np.empty(17)
+        self._request = np.empty(_TURN_GOAL + 1)
         self._plan_info = np.zeros(5, dtype=np.int64)
         self._planned = False  # the compiled frame left a plan in the navigator's buffers
         self._free_goal = np.empty(2)

@@ -317,8 +317,9 @@ def plan_path(
 
     ``settings`` is ``[p_goal, p_waypoint, step, max_iterations]``; ``counts`` holds
     ``[cached waypoints, next unused row of pool]`` and is advanced; ``pool`` is a store of
-    uniform random numbers (rows of 4) with room for ``max_iterations`` + ``len(cache)`` rows
-    past the cursor. Writes the path to ``path`` and the goal planned to to ``free_goal``;
+    uniform random numbers (rows of 4) with room for ``max_iterations`` rows past the cursor
+    and one more per point of the longest path (:meth:`Navigator.refill`). Writes the path
+    to ``path`` and the goal planned to to ``free_goal``;
     returns (path length, tree nodes, reached, straight, escaped).
     """
     points = np.empty((2, 2))
@@ -435,7 +436,9 @@ class Navigator:
         in large batches, so that a compiled caller needs no Generator of its own.
         """
         if self.counts[1] > self._last_safe_cursor:
-            need = self.config.max_iterations + self.config.cache_size
+            # at most one row per tree extension, then one per waypoint the path leaves
+            # in a full cache (a path holds at most max_nodes + 2 points)
+            need = self.config.max_iterations + self.config.max_nodes + 2
             self.pool = self._rng.random((2 * need, 4))
             self.counts[1] = 0
             self._last_safe_cursor = need  # from here on one more plan might not fit
@@ -445,22 +448,12 @@ class Navigator:
         """The waypoints remembered from earlier plans, (n, 2) m."""
         return self.cache_store[: self.counts[0]].copy()
 
-    def clear_cache(self) -> None:
-        """Forget earlier plans (a new trial, say)."""
-        self.counts[0] = 0
-
     def inflate(self, circles: np.ndarray) -> np.ndarray:
         """Obstacle circles ``[x, y, radius]`` grown by this robot's radius and the clearance."""
         c = np.asarray(circles, dtype=float).reshape(-1, 3)
         out = np.empty_like(c)
         if not inflate(c, self.pad, out):
             raise ValueError(f"obstacles must be finite [x, y, radius>=0] rows, got {circles!r}")
-        return out
-
-    def free_point(self, xy: np.ndarray, inflated: np.ndarray) -> np.ndarray:
-        """Nearest point to ``xy`` that is free (pushed into the field, out of circles)."""
-        out = np.empty(2)
-        free_point(float(xy[0]), float(xy[1]), inflated, self.bounds, out)
         return out
 
     def plan(

@@ -231,21 +231,6 @@ class MotionController:
         self._in_th.target_acceleration = [0.0]
         self._out_th = OutputParameter(1)
 
-    def field_velocity(
-        self,
-        position: np.ndarray,
-        velocity: np.ndarray,
-        target: np.ndarray,
-        target_velocity: np.ndarray | None = None,
-    ) -> np.ndarray:
-        """Field-frame velocity one lookahead along the trapezoid from the state to ``target``,
-        passing it at ``target_velocity`` (default: stopping there)."""
-        tvx, tvy = (0.0, 0.0) if target_velocity is None else map(float, target_velocity)
-        return np.array(self._field_velocity(
-            float(position[0]), float(position[1]), float(velocity[0]), float(velocity[1]),
-            float(target[0]), float(target[1]), tvx, tvy,
-        ))
-
     def _field_velocity(
         self, px: float, py: float, vx: float, vy: float, gx: float, gy: float,
         tvx: float, tvy: float,
@@ -276,10 +261,6 @@ class MotionController:
             )
         velocity = self._out_xy.new_velocity
         return velocity[0], velocity[1]
-
-    def turn_rate(self, theta: float, omega: float, heading: float) -> float:
-        """Turn rate one lookahead along the angular trapezoid from ``theta`` to ``heading``."""
-        return self.solve_turn(theta, omega, theta + wrap(heading - theta))
 
     def solve_turn(self, theta: float, omega: float, goal: float) -> float:
         """ruckig's angular trapezoid from ``theta`` turning at ``omega`` to rest at ``goal``

@@ -33,7 +33,7 @@ from keepout.control.response import ResponseModel, advance
 if TYPE_CHECKING:
     from keepout.sim.robots import RobotKind
 
-_TIME_EPS = 1e-9
+TIME_EPS = 1e-9  # s: times closer than this are the same instant
 _POSE_AXES = 3  # x, y, theta
 _ANGLE_AXIS = 2
 
@@ -262,7 +262,9 @@ def observe_robots(
                     response[2], response[3], prior)
         kalman_step(xs[i], ps[i], t - times[i], sigmas[i], r, z, prior, use_prior, _ANGLE_AXIS)
         times[i] = t
-    return forget_commands(command_times, commands, n_commands, t)
+    # keep what the own filter will still replay: it stands at t unless its pose was missing
+    own_time = times[own_row] if own_row >= 0 else t
+    return forget_commands(command_times, commands, n_commands, min(t, own_time))
 
 
 @numba.njit(cache=True)
@@ -285,7 +287,7 @@ def forget_commands(times: np.ndarray, commands: np.ndarray, n: int, time: float
     ones) from the first ``n``, in place; returns how many remain."""
     keep_from = 0
     for i in range(1, n):
-        if times[i] > time + _TIME_EPS:
+        if times[i] > time + TIME_EPS:
             break
         keep_from = i
     if keep_from:
@@ -334,7 +336,9 @@ class Tracker:
     ``filters[name]`` is each robot's filterpy ``KalmanFilter``.
 
     The stacked arrays behind the filters are public for the compiled agent frame, which
-    reads them directly: ``means`` (rows, 6), ``covariances`` (rows, 6, 6), ``times`` (the
+    reads them directly; they are reallocated as robots and commands are added, so read
+    them afresh at every call and never keep them: ``means`` (rows, 6), ``covariances``
+    (rows, 6, 6), ``times`` (the
     capture time each row stands at, s), ``process_sigmas`` (rows, 3), ``own_row``,
     ``opponent_rows``; the commands in flight are ``command_times[:n_commands]`` (when each
     takes effect, s) and ``commands[:n_commands]`` (body velocities); ``response_numbers``
@@ -389,8 +393,8 @@ class Tracker:
         self.commands = np.zeros((16, 3))  # body velocities [vx, vy, omega]
         self.n_commands = 0
         self.last_observation_time: float | None = None
-        # The last own prediction: the task asks for it at a decision, the agent again for
-        # the same instant when it plans; nothing it depends on changes in between.
+        # The last own prediction, for callers that ask again for the same instant (the
+        # reference agent frame after a recording, say); any new input clears it.
         self._own_prediction: Estimate | None = None
 
     def reset(self) -> None:
@@ -442,8 +446,9 @@ class Tracker:
             )
         else:
             self._reference_observe(poses, rows, t)
+            own_time = self.times[self.own_row] if self.own_row >= 0 else t
             self.n_commands = forget_commands(self.command_times, self.commands,
-                                              self.n_commands, t)
+                                              self.n_commands, min(t, own_time))
         if observation.ball is not None:
             self._observe_ball(np.asarray(observation.ball, dtype=float), t)
         self.last_observation_time = t
@@ -472,7 +477,7 @@ class Tracker:
         """Constant-velocity extrapolation of a robot to ``time``: all one knows of an opponent."""
         i = self._track(name)
         dt = time - self.times[i]
-        if dt <= _TIME_EPS:
+        if dt <= TIME_EPS:
             return self.estimate(name)
         state, covariance = np.empty(6), np.empty((6, 6))
         extrapolate_into(self.means[i], self.covariances[i], dt, self.process_sigmas[i], state,
@@ -484,7 +489,7 @@ class Tracker:
         i = self._track(name)
         x, y, theta, vx, vy, omega = self.means[i].tolist()
         dt = time - self.times[i]
-        if dt <= _TIME_EPS:
+        if dt <= TIME_EPS:
             dt = 0.0
         return np.array([x + dt * vx, y + dt * vy, theta + dt * omega, vx, vy, omega])
 
@@ -496,7 +501,7 @@ class Tracker:
         i = self._track(self.own)
         start = float(self.times[i])
         x = self.means[i]
-        if time <= start + _TIME_EPS:
+        if time <= start + TIME_EPS:
             prediction = Estimate(start, x.copy(), self.covariances[i].copy())
         else:
             state, covariance = np.empty(6), np.empty((6, 6))
@@ -504,9 +509,8 @@ class Tracker:
             extrapolate_into(x, self.covariances[i], time - start, self.process_sigmas[i], state,
                              covariance)
             n = self.n_commands
-            r = self.response_numbers
             advance(x, start, time, self.command_times[:n], self.commands[:n],
-                    r[0], r[1], r[2], r[3], state)
+                    *self._response_floats, state)
             prediction = Estimate(time, state, covariance)
         self._own_prediction = prediction
         return prediction
@@ -515,7 +519,7 @@ class Tracker:
         """The mean of :meth:`predict_own` alone, for callers that need no covariance."""
         i = self._track(self.own)
         start = self.times[i]
-        if time <= start + _TIME_EPS:
+        if time <= start + TIME_EPS:
             return self.means[i].copy()
         out = np.empty(6)
         n = self.n_commands
@@ -530,7 +534,7 @@ class Tracker:
             return None
         x, p = kf.x[:, 0], kf.P
         dt = 0.0 if time is None else time - self._ball_time
-        if dt <= _TIME_EPS:
+        if dt <= TIME_EPS:
             return Estimate(self._ball_time, x.copy(), p.copy())
         state, covariance = np.empty(4), np.empty((4, 4))
         extrapolate_into(x, p, dt, self._ball_sigmas, state, covariance)

@@ -234,6 +234,8 @@ class GraWoLFConfig:
             raise ValueError("lam must lie in [0, 1]")
         if not 0.0 <= self.epsilon <= 1.0:
             raise ValueError("epsilon must lie in [0, 1]")
+        if not math.isfinite(self.initial_weight):
+            raise ValueError(f"initial_weight must be finite, got {self.initial_weight!r}")
 
     def to_dict(self) -> dict:
         return {

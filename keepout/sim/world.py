@@ -240,7 +240,7 @@ class World:
         for name, wheels in commands.items():
             n_wheels = self._n_wheels.get(name)
             if n_wheels is None:
-                self._check_name(name)
+                n_wheels = self._n_wheels[self._check_name(name)]
             wheels = np.asarray(wheels, dtype=float)
             if wheels.shape != (n_wheels,) or not all(map(math.isfinite, wheels.tolist())):
                 kind = self._kinds[name]

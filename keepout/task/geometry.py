@@ -1,4 +1,7 @@
-"""Keepout's state features and action points (§6.4.2, Figure 6.7), as pure functions.
+"""Keepout's state features and action points (§6.4.2, Figure 6.7).
+
+The plain functions say what they are; :func:`decision_geometry` computes all three of one
+decision in a single compiled call, and the tests hold it to them.
 
 All positions are in the field frame with the circle at the origin (m, m/s). The attacker's
 bearing about the circle is irrelevant to the task, so the state is expressed in the frame
@@ -20,12 +23,6 @@ from keepout.task.config import KeepoutConfig
 
 STATE_DIMS = 7
 _MIN_DISTANCE = 1e-6  # m: below this the attacker's bearing is undefined
-
-
-def radial_frame(attacker_xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
-    """Unit vectors ``u`` (centre -> attacker), ``p`` (``u`` turned +90°) and the distance."""
-    ux, uy, distance = _radial(float(attacker_xy[0]), float(attacker_xy[1]))
-    return np.array([ux, uy]), np.array([-uy, ux]), distance
 
 
 def _radial(x: float, y: float) -> tuple[float, float, float]:
@@ -71,7 +68,8 @@ def defender_target(attacker_xy: np.ndarray, point: np.ndarray) -> tuple[float, 
 
 
 def make_tile_coder(config: KeepoutConfig) -> TileCoder:
-    """16 tilings over the 7-D state plus the action, whose tile is the whole line."""
+    """``config.tilings`` tilings (16) over the 7-D state plus the action, whose tile is the
+    whole line."""
     d, v = config.distance_tile, config.velocity_tile
     widths = (d, d, d, v, v, v, v, 1.0)
     return TileCoder([TilingGroup(tuple(range(8)), widths, config.tilings)], config.table_size)

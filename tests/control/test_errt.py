@@ -188,3 +188,19 @@ def test_bad_input_and_recovery():
     assert plan.reached and FIELD.contains(plan.goal, margin=RADIUS)
     with pytest.raises(ValueError):
         ERRTConfig(p_goal=0.6, p_waypoint=0.6)
+
+
+def test_the_random_pool_always_holds_a_whole_plan():
+    """With a tiny cache that is always full, every waypoint of a long path draws a number
+    for its slot: the pool must still hold the worst plan past its cursor."""
+    config = ERRTConfig(cache_size=1, max_iterations=30, step=0.6, max_nodes=40)
+    nav = Navigator(FIELD, RADIUS, np.random.default_rng(0), config)
+    rng = np.random.default_rng(1)
+    for _ in range(2000):
+        obstacles = np.column_stack([rng.uniform(-1, 1, (4, 2)), rng.uniform(0.05, 0.3, 4)])
+        start, goal = rng.uniform(-1.0, 1.0, 2), rng.uniform(-1.0, 1.0, 2)
+        nav.refill()
+        room = len(nav.pool) - nav.counts[1]
+        assert room >= config.max_iterations + config.max_nodes + 2
+        nav.plan(start, goal, obstacles)
+        assert nav.counts[1] <= len(nav.pool)

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from keepout.control.drive import drive_around
-from keepout.control.motion import MotionConfig, MotionController, MotionLimits
+from keepout.control.motion import MotionConfig, MotionController, MotionLimits, drive_wheels
 from keepout.control.response import ResponseModel
 from keepout.sim.robots import robot_kind
 
@@ -92,3 +92,19 @@ def test_the_same_state_gives_the_same_command():
                                   first)
     with pytest.raises(ValueError, match="lookahead"):
         MotionConfig(lookahead=0.0)
+
+
+def test_compiled_wheel_map_matches_the_robot_kinds_maps():
+    """``drive_wheels`` is ``saturate(body_to_wheels(v))`` and the body velocity those
+    wheels produce, for both kinds, under and over the motor limit."""
+    rng = np.random.default_rng(3)
+    for name in ("omni", "diff"):
+        kind = robot_kind(name)
+        for body in rng.normal(scale=3.0, size=(50, 3)):
+            wheels, executed = np.empty(kind.n_wheels), np.empty(3)
+            drive_wheels(body, np.ascontiguousarray(kind.wheel_matrix),
+                         np.ascontiguousarray(kind.wheel_pinv), kind.max_wheel_speed,
+                         wheels, executed)
+            expected = kind.saturate(kind.body_to_wheels(body))
+            np.testing.assert_allclose(wheels, expected, atol=1e-12)
+            np.testing.assert_allclose(executed, kind.wheels_to_body(expected), atol=1e-12)

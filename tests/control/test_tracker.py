@@ -207,3 +207,23 @@ def test_state_only_shortcuts_match_the_estimates():
         a = rng.normal(size=(m, m))
         s = a @ a.T + m * np.eye(m)
         np.testing.assert_allclose(spd_inverse(s), np.linalg.inv(s), atol=1e-12)
+
+
+def test_a_missing_own_pose_keeps_the_commands_its_replay_needs():
+    """A frame whose own pose is missing leaves the own filter at the previous frame: the
+    commands since then must survive, or the next replay would start with the robot still."""
+    kind = robot_kind("omni")
+    latency = 0.05
+    predictions = {}
+    for missing in (False, True):
+        tracker = Tracker("me", kind, latency)
+        speed, dt = 1.0, 1 / 30
+        for f in range(16):
+            t = f * dt
+            tracker.record_command(t - latency, np.array([speed, 0.0, 0.0]))
+            x = np.nan if missing and f == 15 else speed * t
+            ob = type("Ob", (), {"time": t, "names": ("me",), "ball": None,
+                                 "poses": np.array([[x, 0.0, 0.0]])})()
+            tracker.observe(ob)
+        predictions[missing] = tracker.predict_own(15 * dt + latency).state[0]
+    assert abs(predictions[True] - predictions[False]) < 1e-6  # 4 mm short when dropped
