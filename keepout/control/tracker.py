@@ -372,7 +372,6 @@ class Tracker:
             self.response.acceleration, self.response.angular_acceleration,
             self.response.time_constant, self.response.max_substep,
         ])
-        self._response_floats = tuple(self.response_numbers.tolist())
         self.filters: dict[str, KalmanFilter] = {}
         self.opponent_rows = np.zeros(0, dtype=np.int64)
         self._row: dict[str, int] = {}
@@ -500,18 +499,14 @@ class Tracker:
             return cached
         i = self._track(self.own)
         start = float(self.times[i])
-        x = self.means[i]
         if time <= start + TIME_EPS:
-            prediction = Estimate(start, x.copy(), self.covariances[i].copy())
+            prediction = Estimate(start, self.means[i].copy(), self.covariances[i].copy())
         else:
-            state, covariance = np.empty(6), np.empty((6, 6))
             # covariance: the model's error grows like a constant-velocity extrapolation's
-            extrapolate_into(x, self.covariances[i], time - start, self.process_sigmas[i], state,
-                             covariance)
-            n = self.n_commands
-            advance(x, start, time, self.command_times[:n], self.commands[:n],
-                    *self._response_floats, state)
-            prediction = Estimate(time, state, covariance)
+            covariance = np.empty((6, 6))
+            extrapolate_into(self.means[i], self.covariances[i], time - start,
+                             self.process_sigmas[i], np.empty(6), covariance)
+            prediction = Estimate(time, self.predicted_own_state(time), covariance)
         self._own_prediction = prediction
         return prediction
 
@@ -523,8 +518,9 @@ class Tracker:
             return self.means[i].copy()
         out = np.empty(6)
         n = self.n_commands
+        acceleration, angular_acceleration, time_constant, max_substep = self.response_numbers
         advance(self.means[i], start, time, self.command_times[:n], self.commands[:n],
-                *self._response_floats, out)
+                acceleration, angular_acceleration, time_constant, max_substep, out)
         return out
 
     def ball(self, time: float | None = None) -> Estimate | None:

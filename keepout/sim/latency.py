@@ -29,7 +29,8 @@ class DelayLine(Generic[T]):
 
     def due(self, step: int) -> bool:
         """Whether any item falls due at or before ``step``."""
-        return bool(self._queue) and self._queue[0][0] <= step
+        due = self.next_due()
+        return due is not None and due <= step
 
     def pop_due(self, step: int) -> list[T]:
         """Remove and return, oldest first, every item due at or before ``step``."""
