@@ -27,6 +27,7 @@ from typing import TYPE_CHECKING
 
 import numba
 import numpy as np
+from ruckig import Result
 
 from keepout.control.errt import ERRTConfig, Navigator, Plan, plan_path
 from keepout.control.motion import (
@@ -40,6 +41,7 @@ from keepout.control.motion import (
     xy_request,
 )
 from keepout.control.response import advance
+from keepout.control.ruckig_bridge import FINISHED, WORKING, trapezoid
 from keepout.control.tracker import (
     TIME_EPS,
     Estimate,
@@ -212,6 +214,78 @@ def finish_frame(
     drive_wheels(body, wheel_matrix, wheel_pinv, max_wheel_speed, wheels, executed)
 
 
+# which solve of agent_frame failed (its first result)
+_XY_FAILED, _TURN_FAILED = 1, 2
+
+
+@numba.njit(cache=True)
+def agent_frame(
+    land: float,
+    means: np.ndarray,
+    times: np.ndarray,
+    own_row: int,
+    opponent_rows: np.ndarray,
+    opponent_radii: np.ndarray,
+    command_times: np.ndarray,
+    commands: np.ndarray,
+    n_commands: int,
+    extra: np.ndarray,
+    pool: np.ndarray,
+    predicted: np.ndarray,
+    wheels: np.ndarray,
+    executed: np.ndarray,
+    response: np.ndarray,
+    pad: float,
+    bounds: np.ndarray,
+    settings: np.ndarray,
+    cache: np.ndarray,
+    counts: np.ndarray,
+    nodes: np.ndarray,
+    parents: np.ndarray,
+    path: np.ndarray,
+    free_goal: np.ndarray,
+    goal: np.ndarray,
+    limits: np.ndarray,
+    motion: np.ndarray,
+    plan_info: np.ndarray,
+    request: np.ndarray,
+    wheel_matrix: np.ndarray,
+    wheel_pinv: np.ndarray,
+    max_wheel_speed: float,
+) -> tuple[int, int]:
+    """A whole frame in one call: :func:`prepare_frame`, the xy trapezoid, :func:`aim_frame`
+    (diff robots), the turn trapezoid (both through :mod:`~keepout.control.ruckig_bridge`)
+    and :func:`finish_frame`, then the executed command recorded at row ``n_commands`` of
+    the tracker's buffers (landing at ``land``). Returns ``(0, 0)``, or which solve failed
+    and ruckig's result. The arguments after ``executed`` never change identity."""
+    solved = prepare_frame(land, means, times, own_row, opponent_rows, opponent_radii,
+                           command_times, commands, n_commands, extra, pool, predicted,
+                           response, pad, bounds, settings, cache, counts, nodes, parents,
+                           path, free_goal, goal, limits, motion, plan_info, request)
+    velocity = np.empty(2)
+    ox = oy = 0.0
+    if solved:
+        result = trapezoid(request, motion[0], True, velocity)
+        if result != WORKING and result != FINISHED:
+            return _XY_FAILED, result
+        ox, oy = velocity[0], velocity[1]
+    if limits[4] != 0.0:
+        turn_to = request[_TURN_GOAL]
+    else:
+        turn_to = aim_frame(predicted, request, solved, ox, oy, limits, motion)
+    # [theta, omega, goal, goal's rate, angular speed, angular acceleration]
+    turn = np.array([predicted[2], min(max(predicted[5], -limits[2]), limits[2]), turn_to, 0.0,
+                     limits[2], limits[3]])
+    result = trapezoid(turn, motion[0], False, velocity[:1])
+    if result != WORKING and result != FINISHED:
+        return _TURN_FAILED, result
+    finish_frame(predicted, solved, ox, oy, velocity[0], limits, motion, wheel_matrix,
+                 wheel_pinv, max_wheel_speed, wheels, executed)
+    command_times[n_commands] = land
+    commands[n_commands] = executed
+    return 0, 0
+
+
 # -- the agent ---------------------------------------------------------------------------------
 
 
@@ -275,10 +349,11 @@ class Agent:
         self._max_wheel_speed = float(kind.max_wheel_speed)
         self._holonomic = kind.holonomic
         nav, motion = self.navigator, self.motion
-        self._frame_constants = (  # prepare_frame's arguments that never change identity
+        self._frame_constants = (  # agent_frame's arguments that never change identity
             self.tracker.response_numbers, nav.pad, nav.bounds, nav.settings, nav.cache_store,
             nav.counts, nav.nodes, nav.parents, nav.path, self._free_goal, self._goal,
             motion.limit_numbers, motion.setting_numbers, self._plan_info, self._request,
+            self._wheel_matrix, self._wheel_pinv, self._max_wheel_speed,
         )
 
     def reset(self, rng: np.random.Generator | int | None = None) -> None:
@@ -371,37 +446,34 @@ class Agent:
     # -- internals -----------------------------------------------------------------------
 
     def _compiled_step(self, time: float) -> np.ndarray:
-        tracker, nav, motion = self.tracker, self.navigator, self.motion
+        tracker, nav = self.tracker, self.navigator
         if len(self._opponent_radii) != len(tracker.opponent_rows):
             self._opponent_radii = np.array(
                 [self.radii.get(other, self.kind.radius) for other in tracker.opponents]
             )
         nav.refill()
-        predicted = np.empty(6)
-        request = self._request
-        solved = prepare_frame(
+        slot = tracker.reserve_command()
+        predicted, executed = np.empty(6), np.empty(3)
+        wheels = np.empty(len(self._wheel_matrix))
+        failed, result = agent_frame(
             time + self.command_latency, tracker.means, tracker.times, tracker.own_row,
             tracker.opponent_rows, self._opponent_radii, tracker.command_times,
-            tracker.commands, tracker.n_commands, self.obstacles, nav.pool, predicted,
+            tracker.commands, slot, self.obstacles, nav.pool, predicted, wheels, executed,
             *self._frame_constants,
         )
-        self.predicted = predicted
+        if failed:
+            raise ValueError(self._solve_failure(failed, result, predicted))
+        tracker.commit_command(slot)
+        self.predicted, self.command = predicted, executed
         self._planned = self.target is not None
         if not self._planned:
             self._plan = None
-        ox, oy = motion.solve_xy(request) if solved else (0.0, 0.0)
-        lim, cfg = motion.limit_numbers, motion.setting_numbers
-        if self._holonomic:
-            turn_to = request[_TURN_GOAL]
-        else:
-            turn_to = aim_frame(predicted, request, solved, ox, oy, lim, cfg)
-        w = motion.solve_turn(predicted[2], predicted[5], turn_to)
-        wheels, executed = np.empty(len(self._wheel_matrix)), np.empty(3)
-        finish_frame(predicted, solved, ox, oy, w, lim, cfg, self._wheel_matrix,
-                     self._wheel_pinv, self._max_wheel_speed, wheels, executed)
-        self.command = executed
-        tracker.record_command(time, executed)
         return wheels
+
+    def _solve_failure(self, failed: int, result: int, predicted: np.ndarray) -> str:
+        what = "plan the xy trapezoid" if failed == _XY_FAILED else "plan the turn"
+        return (f"ruckig could not {what} for {self.name!r} from the predicted state "
+                f"{predicted.tolist()} (request {self._request.tolist()}): {Result(result)}")
 
     def _reference_step(self, time: float) -> np.ndarray:
         """The frame through the objects' public methods (what the compiled frame fuses)."""

@@ -419,13 +419,24 @@ class Tracker:
         vx, vy, w = v.tolist()
         if not math.isfinite(vx + vy + w + time):
             raise ValueError(f"command must be 3 finite numbers at a finite time, got {v!r}")
+        slot = self.reserve_command()
+        self.command_times[slot] = time + self.command_latency
+        self.commands[slot] = v
+        self.commit_command(slot)
+
+    def reserve_command(self) -> int:
+        """The row of ``command_times`` and ``commands`` where the next command goes (the
+        buffers grow when full). A compiled caller writes the command's landing time and
+        body velocity there itself, then calls :meth:`commit_command`."""
         n = self.n_commands
         if n == len(self.command_times):
             self.command_times = np.concatenate([self.command_times, np.zeros(n)])
             self.commands = np.concatenate([self.commands, np.zeros((n, 3))])
-        self.command_times[n] = time + self.command_latency
-        self.commands[n] = v
-        self.n_commands = n + 1
+        return n
+
+    def commit_command(self, slot: int) -> None:
+        """Count the command written at ``slot`` (from :meth:`reserve_command`)."""
+        self.n_commands = slot + 1
         self._own_prediction = None
 
     def observe(self, observation: ObservationLike) -> None:

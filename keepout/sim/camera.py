@@ -1,5 +1,6 @@
 """The overhead camera: samples true poses once a frame, adds Gaussian noise, sometimes
-loses a frame. Randomness comes only from the Generator it is handed.
+loses a frame. Randomness comes only from the Generator it is handed, drawn a block of
+frames at a time (one draw of a few hundred numbers costs about what one of six does).
 """
 
 from __future__ import annotations
@@ -41,8 +42,8 @@ def wrap_angle(theta: np.ndarray | float) -> np.ndarray | float:
 
 @numba.njit(cache=True)
 def add_noise(true_poses: np.ndarray, noise: np.ndarray, sigma: np.ndarray) -> np.ndarray:
-    """``true_poses + noise * sigma`` with the angles wrapped to (-pi, pi], as
-    :func:`wrap_angle` does (compiled: the camera runs every frame)."""
+    """``true_poses + noise[:n] * sigma`` (``n`` poses) with the angles wrapped to (-pi, pi],
+    as :func:`wrap_angle` does (compiled: the camera runs every frame)."""
     out = np.empty_like(true_poses)
     for i in range(true_poses.shape[0]):
         for j in range(3):
@@ -52,7 +53,14 @@ def add_noise(true_poses: np.ndarray, noise: np.ndarray, sigma: np.ndarray) -> n
 
 
 class Camera:
-    """Noise and frame loss of the overhead vision system."""
+    """Noise and frame loss of the overhead vision system.
+
+    Each frame takes one row of a block of standard normals (the robots' poses, then the
+    ball's position) and one uniform (the drop), drawn ``BLOCK`` frames at a time from the
+    Generator; setting :attr:`rng` starts a new block.
+    """
+
+    BLOCK = 128  # frames of random numbers drawn at once
 
     def __init__(
         self,
@@ -68,15 +76,34 @@ class Camera:
         self.drop_probability = drop_probability
         self.rng = rng
 
+    @property
+    def rng(self) -> np.random.Generator:
+        return self._rng
+
+    @rng.setter
+    def rng(self, rng: np.random.Generator) -> None:
+        self._rng = rng
+        self._next = self.BLOCK  # the next frame draws a new block
+
+    def _draw_block(self, n_rows: int) -> None:
+        self._drops = self._rng.random(self.BLOCK)
+        self._noise = self._rng.standard_normal((self.BLOCK, n_rows, 3))
+        self._next = 0
+
     def capture(
         self, time: float, true_poses: np.ndarray, true_ball: np.ndarray | None
     ) -> Observation | None:
         """Observe the true state; None when this frame is lost."""
-        rng = self.rng
-        if self.drop_probability > 0.0 and rng.random() < self.drop_probability:
+        n_rows = len(true_poses) + (true_ball is not None)
+        if self._next == self.BLOCK or self._noise.shape[1] != n_rows:
+            self._draw_block(n_rows)
+        k = self._next
+        self._next = k + 1
+        if self._drops[k] < self.drop_probability:
             return None
-        poses = add_noise(true_poses, rng.normal(size=true_poses.shape), self._sigma)
+        noise = self._noise[k]
+        poses = add_noise(true_poses, noise, self._sigma)
         ball = None
         if true_ball is not None:
-            ball = true_ball + rng.normal(size=2) * self._ball_sigma
+            ball = true_ball + noise[-1, :2] * self._ball_sigma
         return Observation(time=time, names=self.names, poses=poses, ball=ball)

@@ -27,11 +27,6 @@ class DelayLine(Generic[T]):
         """Step at which the oldest waiting item falls due, or None when empty."""
         return self._queue[0][0] if self._queue else None
 
-    def due(self, step: int) -> bool:
-        """Whether any item falls due at or before ``step``."""
-        due = self.next_due()
-        return due is not None and due <= step
-
     def pop_due(self, step: int) -> list[T]:
         """Remove and return, oldest first, every item due at or before ``step``."""
         queue = self._queue

@@ -124,6 +124,7 @@ class World:
             self.config.steps(self.config.observation_latency)
         )
         self.step_count = 0
+        self._steps_per_frame = self.config.steps_per_frame
         self._initial_poses = dict(poses or {})
         self._initial_ball = ball_position
         self.reset()
@@ -250,31 +251,34 @@ class World:
                 )
             self._commands.push(self.step_count, (name, wheels))
 
-    def _apply_due_commands(self) -> None:
+    def _apply_due_commands(self) -> int | None:
+        """Set the motors to the commands due by now; the step the next one falls due."""
         commands = self._commands
-        if commands.due(self.step_count):
+        due = commands.next_due()
+        if due is not None and due <= self.step_count:
             ctrl = self.data.ctrl
             for name, wheels in commands.pop_due(self.step_count):
                 ctrl[self._wheel_slices[name]] = wheels
+            due = commands.next_due()
+        return due
 
     def advance(self, n_steps: int) -> None:
         """Run the physics ``n_steps`` steps, switching commands at the steps they fall due."""
         end = self.step_count + n_steps
-        model, data, commands = self.model, self.data, self._commands
+        model, data = self.model, self.data
+        due = self._apply_due_commands()
         while self.step_count < end:
-            self._apply_due_commands()
-            due = commands.next_due()
-            chunk = end - self.step_count if due is None else min(due, end) - self.step_count
+            chunk = (end if due is None else min(due, end)) - self.step_count
             mujoco.mj_step(model, data, nstep=chunk)
             self.step_count += chunk
-        self._apply_due_commands()
+            due = self._apply_due_commands()
 
     def step_frame(self, commands: Mapping[str, np.ndarray] | None = None) -> list[Observation]:
         """Send ``commands``, advance one camera frame, capture it, and return the
         observations whose observation latency has now elapsed (oldest first)."""
         if commands:
             self.send(commands)
-        self.advance(self.config.steps_per_frame)
+        self.advance(self._steps_per_frame)
         frame = self._camera.capture(self.time, self.true_poses(), self.true_ball())
         if frame is not None:
             self._observations.push(self.step_count, frame)
