@@ -134,9 +134,9 @@ def agent_loop(
                 for n, a in agents.items():
                     a.set_target(TARGETS[n][(frame // switch) % 2])
             commands = {n: a.step(observations, world.time) for n, a in agents.items()}
+            controls.append(data.ctrl.copy())  # what this frame's steps run under
             observations = world.step_frame(commands)
             sent.append(commands)
-            controls.append(data.ctrl.copy())
         loop_wall += time.perf_counter() - start
         mujoco.mj_getState(model, data, end_state, spec)
         mujoco.mj_setState(model, data, start_state, spec)

@@ -50,7 +50,7 @@ def interleaved(run: Run, trials: int) -> tuple[float, float, float]:
     model, data, steps = world.model, world.data, world.config.steps_per_frame
     simulated = train_wall = raw_wall = 0.0
     for k in range(trials):
-        controls: list[np.ndarray] = []
+        controls = [np.zeros(model.nu)]  # the set-points each frame's steps run under
 
         def record(trial, out: list[np.ndarray] = controls) -> None:
             out.append(trial.world.data.ctrl.copy())
@@ -62,7 +62,7 @@ def interleaved(run: Run, trials: int) -> tuple[float, float, float]:
         bearing = match.begin([config.seed, k]).bearing
         world.reset(start_poses(bearing, config.keepout))
         start = time.perf_counter()
-        for ctrl in controls:
+        for ctrl in controls[:-1]:  # the last set-points come after the last frame
             data.ctrl[:] = ctrl
             mujoco.mj_step(model, data, nstep=steps)
         raw_wall += time.perf_counter() - start

@@ -127,12 +127,15 @@ def constant_velocity(dt: float, sigmas: np.ndarray, f: np.ndarray, q: np.ndarra
 
 
 @numba.njit(cache=True)
-def spd_inverse(s: np.ndarray) -> np.ndarray:
-    """Inverse of a small symmetric positive-definite matrix by Gauss-Jordan elimination
-    (no pivoting needed: the pivots of an SPD matrix stay positive)."""
+def spd_inverse_into(s: np.ndarray, a: np.ndarray, inv: np.ndarray) -> None:
+    """Inverse of a small symmetric positive-definite matrix ``s`` into ``inv``, by
+    Gauss-Jordan elimination on the scratch ``a`` (no pivoting needed: the pivots of an SPD
+    matrix stay positive)."""
     m = s.shape[0]
-    a = s.copy()
-    inv = np.eye(m)
+    for i in range(m):
+        for j in range(m):
+            a[i, j] = s[i, j]
+            inv[i, j] = 1.0 if i == j else 0.0
     for c in range(m):
         pivot = a[c, c]
         for j in range(m):
@@ -144,21 +147,15 @@ def spd_inverse(s: np.ndarray) -> np.ndarray:
                 for j in range(m):
                     a[i, j] -= factor * a[c, j]
                     inv[i, j] -= factor * inv[c, j]
-    return inv
 
 
 @numba.njit(cache=True)
-def leading_product(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """``a[:, :m] @ b`` for a small (m, m) ``b``, as plain loops (no BLAS call per product)."""
-    m = b.shape[0]
-    out = np.zeros((a.shape[0], m))
-    for i in range(a.shape[0]):
-        for j in range(m):
-            total = 0.0
-            for c in range(m):
-                total += a[i, c] * b[c, j]
-            out[i, j] = total
-    return out
+def spd_inverse(s: np.ndarray) -> np.ndarray:
+    """:func:`spd_inverse_into`, allocating its result."""
+    m = s.shape[0]
+    inv = np.empty((m, m))
+    spd_inverse_into(s, np.empty((m, m)), inv)
+    return inv
 
 
 @numba.njit(cache=True)
@@ -176,7 +173,7 @@ def kalman_step(
     """One predict and update, in place on ``x`` (2m,) and ``P`` (2m, 2m): the algebra of
     filterpy's ``predict(u, B=I)`` then ``update`` (Joseph form), written out for a
     constant-velocity ``F`` and an ``H`` that measures the m positions, because it runs for
-    every robot an agent tracks, every frame.
+    every robot an agent tracks, every frame (all its scratch is one allocation).
 
     The predicted mean is ``prior`` when ``use_prior`` (the own robot's replayed commands),
     else constant velocity. The measured angle (axis ``angle_axis``, -1 for none) is unwrapped
@@ -184,21 +181,33 @@ def kalman_step(
     """
     m = z.shape[0]
     n = 2 * m
+    scratch = np.empty((4, n, n))
+    pf, pp, a, small = scratch[0], scratch[1], scratch[2], scratch[3]
+    # the innovation covariance S and its inverse side by side, later K R in their place
+    s_mat, s_inv, kr = small[:m, :m], small[:m, m:], small[:, :m]
     xp = np.empty(n)
     for i in range(n):
         xp[i] = prior[i] if use_prior else x[i] + (dt * x[i + m] if i < m else 0.0)
     # P F^T, then F (P F^T) + Q, using F = I + dt (positions <- rates)
-    pf = p.copy()
+    for i in range(n):
+        for j in range(n):
+            pf[i, j] = p[i, j] + (dt * p[i, j + m] if j < m else 0.0)
+    for i in range(n):
+        for j in range(n):
+            pp[i, j] = pf[i, j] + (dt * pf[i + m, j] if i < m else 0.0)
+    add_process_noise(dt, sigmas, pp)
+    # innovation covariance S = H pp H^T + R, its inverse, and the gain K = pp H^T S^-1
+    for i in range(m):
+        for j in range(m):
+            s_mat[i, j] = pp[i, j] + r[i, j]
+    spd_inverse_into(s_mat, pf[:m, :m], s_inv)  # pf is free again
+    gain = pf[:, :m]
     for i in range(n):
         for j in range(m):
-            pf[i, j] += dt * p[i, j + m]
-    pp = pf.copy()
-    for i in range(m):
-        for j in range(n):
-            pp[i, j] += dt * pf[i + m, j]
-    add_process_noise(dt, sigmas, pp)
-    # innovation covariance S = H pp H^T + R, and its inverse
-    k = leading_product(pp, spd_inverse(pp[:m, :m] + r))  # the gain, (n, m)
+            total = 0.0
+            for c in range(m):
+                total += pp[i, c] * s_inv[c, j]
+            gain[i, j] = total
     y = np.empty(m)
     for i in range(m):
         y[i] = z[i] - xp[i]
@@ -207,22 +216,26 @@ def kalman_step(
     for i in range(n):
         total = xp[i]
         for j in range(m):
-            total += k[i, j] * y[j]
+            total += gain[i, j] * y[j]
         x[i] = total
     # Joseph form: (I - K H) pp (I - K H)^T + K R K^T
-    a = pp.copy()
     for i in range(n):
         for j in range(n):
             total = 0.0
             for c in range(m):
-                total += k[i, c] * pp[c, j]
-            a[i, j] -= total
-    kr = leading_product(k, r)
+                total += gain[i, c] * pp[c, j]
+            a[i, j] = pp[i, j] - total
+    for i in range(n):
+        for j in range(m):
+            total = 0.0
+            for c in range(m):
+                total += gain[i, c] * r[c, j]
+            kr[i, j] = total
     for i in range(n):
         for j in range(n):
             total = a[i, j]
             for c in range(m):
-                total += -a[i, c] * k[j, c] + kr[i, c] * k[j, c]
+                total += -a[i, c] * gain[j, c] + kr[i, c] * gain[j, c]
             p[i, j] = total
 
 
@@ -478,14 +491,22 @@ class Tracker:
     def has(self, name: str) -> bool:
         return name in self._row
 
+    def row(self, name: str) -> int:
+        """The row of ``name`` in the stacked arrays (``means``, ``times`` ...)."""
+        i = self._row.get(name)
+        if i is None:
+            seen = ", ".join(self._row) or "none yet"
+            raise ValueError(f"robot {name!r} has not been observed (seen: {seen})")
+        return i
+
     def estimate(self, name: str) -> Estimate:
         """Latent (filtered) estimate at the capture time of the last frame that showed it."""
-        i = self._track(name)
+        i = self.row(name)
         return Estimate(float(self.times[i]), self.means[i].copy(), self.covariances[i].copy())
 
     def extrapolate(self, name: str, time: float) -> Estimate:
         """Constant-velocity extrapolation of a robot to ``time``: all one knows of an opponent."""
-        i = self._track(name)
+        i = self.row(name)
         dt = time - self.times[i]
         if dt <= TIME_EPS:
             return self.estimate(name)
@@ -496,7 +517,7 @@ class Tracker:
 
     def extrapolated_state(self, name: str, time: float) -> np.ndarray:
         """The mean of :meth:`extrapolate` alone, for callers that need no covariance."""
-        i = self._track(name)
+        i = self.row(name)
         x, y, theta, vx, vy, omega = self.means[i].tolist()
         dt = time - self.times[i]
         if dt <= TIME_EPS:
@@ -508,7 +529,7 @@ class Tracker:
         cached = self._own_prediction
         if cached is not None and cached.time == time:
             return cached
-        i = self._track(self.own)
+        i = self.row(self.own)
         start = float(self.times[i])
         if time <= start + TIME_EPS:
             prediction = Estimate(start, self.means[i].copy(), self.covariances[i].copy())
@@ -523,7 +544,7 @@ class Tracker:
 
     def predicted_own_state(self, time: float) -> np.ndarray:
         """The mean of :meth:`predict_own` alone, for callers that need no covariance."""
-        i = self._track(self.own)
+        i = self.row(self.own)
         start = self.times[i]
         if time <= start + TIME_EPS:
             return self.means[i].copy()
@@ -630,13 +651,6 @@ class Tracker:
         else:
             _reference_step(self._ball, t - self._ball_time, self._ball_sigmas, ball, None, -1)
         self._ball_time = t
-
-    def _track(self, name: str) -> int:
-        i = self._row.get(name)
-        if i is None:
-            seen = ", ".join(self._row) or "none yet"
-            raise ValueError(f"robot {name!r} has not been observed (seen: {seen})")
-        return i
 
     def _replay(self, state: np.ndarray, start: float, end: float) -> np.ndarray:
         n = self.n_commands

@@ -47,7 +47,7 @@ def _finalize(h: np.ndarray) -> np.ndarray:
 
 
 @numba.njit(cache=True)
-def _tiles_kernel(x: np.ndarray, ints: np.ndarray, floats: np.ndarray, words: np.ndarray,
+def tiles_kernel(x: np.ndarray, ints: np.ndarray, floats: np.ndarray, words: np.ndarray,
                   table_size: np.uint64) -> np.ndarray:
     """:meth:`TileCoder.tiles_reference` for ``(n_points, n_dims)`` input, point by point.
 
@@ -141,13 +141,14 @@ class TileCoder:
             bases = np.array([next(stream) for _ in range(t)], dtype=np.uint64)
             inv_widths = 1.0 / np.asarray(group.widths, dtype=np.float64)
             self._plans.append((np.asarray(group.dims), inv_widths, offsets, multipliers, bases))
-        # The same plans packed for the kernel (see _tiles_kernel for the layout; ``.T`` puts
-        # the offsets dimension-major and leaves the 1-D arrays as they are).
+        # The same plans packed for the kernel (see tiles_kernel for the layout; ``.T`` puts
+        # the offsets dimension-major and leaves the 1-D arrays as they are): compiled
+        # callers pass ``tiles_kernel(points, *coder.kernel_plan)``.
         dims, inv_widths, offsets, multipliers, bases = (
             np.concatenate([np.ravel(plan[i].T) for plan in self._plans]) for i in range(5))
         dim_start = np.cumsum([0] + [len(g.dims) for g in self.groups])
         tiling_start = np.cumsum([0] + [g.tilings for g in self.groups])
-        self._kernel_plan = (
+        self.kernel_plan = (
             np.concatenate([[len(self.groups)], dim_start, tiling_start, dims]).astype(np.int64),
             np.concatenate([inv_widths, offsets]), np.concatenate([multipliers, bases]),
             np.uint64(self.table_size),
@@ -157,8 +158,8 @@ class TileCoder:
         """Active tile indices of the point(s) ``x`` (shape ``(..., n_dims)``)."""
         x = self._points(x)
         if x.ndim == 2:
-            return _tiles_kernel(x, *self._kernel_plan)
-        flat = _tiles_kernel(x.reshape(-1, self.n_dims), *self._kernel_plan)
+            return tiles_kernel(x, *self.kernel_plan)
+        flat = tiles_kernel(x.reshape(-1, self.n_dims), *self.kernel_plan)
         return flat.reshape(x.shape[:-1] + (self.n_active,))
 
     def tiles_reference(self, x: np.ndarray | Sequence[float]) -> np.ndarray:

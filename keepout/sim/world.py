@@ -108,6 +108,7 @@ class World:
         self.model: mujoco.MjModel = self.physics.model.ptr
         self.data: mujoco.MjData = self.physics.data.ptr
         self.model.opt.timestep = self.config.physics_dt
+        self._qpos, self._ctrl = self.data.qpos, self.data.ctrl  # views, fetched once
         self._resolve_ids()
 
         self._camera = Camera(
@@ -256,7 +257,7 @@ class World:
         commands = self._commands
         due = commands.next_due()
         if due is not None and due <= self.step_count:
-            ctrl = self.data.ctrl
+            ctrl = self._ctrl
             for name, wheels in commands.pop_due(self.step_count):
                 ctrl[self._wheel_slices[name]] = wheels
             due = commands.next_due()
@@ -287,7 +288,7 @@ class World:
     # -- ground truth ---------------------------------------------------------------------
     def true_poses(self) -> np.ndarray:
         """(n, 3) true ``[x, y, theta]`` of every robot, in ``robot_names`` order."""
-        return gather_poses(self.data.qpos, self._qpos_idx)
+        return gather_poses(self._qpos, self._qpos_idx)
 
     def true_pose(self, name: str) -> np.ndarray:
         return self.true_poses()[self._row[self._check_name(name)]]

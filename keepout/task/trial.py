@@ -12,11 +12,15 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
+import numba
 import numpy as np
 
 from keepout.control.agent import Agent as RobotAgent
+from keepout.control.response import advance
+from keepout.control.tracker import TIME_EPS
 from keepout.learning.policy import Agent as Player
 from keepout.learning.policy import Decision
+from keepout.learning.tiles import tiles_kernel
 from keepout.sim import World, WorldConfig
 from keepout.task.config import KeepoutConfig
 from keepout.task.geometry import (
@@ -33,6 +37,7 @@ ATTACKER, DEFENDER = "attacker", "defender"
 SIDES = (ATTACKER, DEFENDER)
 _BOTH = frozenset(SIDES)
 _XY_VELOCITY = np.array([0, 1, 3, 4])  # [x, y, vx, vy] of a tracked [x, y, theta, vx, vy, omega]
+_NO_TILES = np.zeros((0, 0), dtype=np.int64)  # a side's tiles before its first decision
 
 
 @dataclass
@@ -64,6 +69,66 @@ class TrialResult:
 
 
 FrameHook = Callable[["Trial"], None]
+
+
+@numba.njit(cache=True)
+def decision_tiles(
+    land: float,
+    means: np.ndarray,
+    times: np.ndarray,
+    own_row: int,
+    opponent_row: int,
+    command_times: np.ndarray,
+    commands: np.ndarray,
+    n_commands: int,
+    response: np.ndarray,
+    own_is_attacker: bool,
+    line_factor: float,
+    offsets: np.ndarray,
+    coordinates: np.ndarray,
+    state: np.ndarray,
+    points: np.ndarray,
+    inputs: np.ndarray,
+    attacker_xy: np.ndarray,
+    previous: np.ndarray,
+    tile_ints: np.ndarray,
+    tile_floats: np.ndarray,
+    tile_words: np.ndarray,
+    table_size: np.uint64,
+) -> tuple[np.ndarray, bool]:
+    """One side's decision inputs in one compiled call (each side decides ten times a
+    second): :meth:`Trial.view` from the tracker's arrays (own robot predicted to ``land``,
+    the opponent extrapolated), :func:`decision_geometry` into ``state``, ``points`` and
+    ``inputs``, the attacker's position, then the active tiles and whether they equal
+    ``previous`` (empty before the side's first decision). What :meth:`Trial.state` and
+    ``TileCoder.tiles`` do."""
+    own = np.empty(6)
+    start = times[own_row]
+    if land <= start + TIME_EPS:
+        own[:] = means[own_row]
+    else:
+        advance(means[own_row], start, land, command_times[:n_commands],
+                commands[:n_commands], response[0], response[1], response[2], response[3], own)
+    dt = land - times[opponent_row]
+    if dt <= TIME_EPS:
+        dt = 0.0
+    mine = np.array([own[0], own[1], own[3], own[4]])
+    theirs = np.empty(4)
+    for j in range(2):
+        theirs[j] = means[opponent_row, j] + dt * means[opponent_row, j + 3]
+        theirs[j + 2] = means[opponent_row, j + 3]
+    attacker, defender = (mine, theirs) if own_is_attacker else (theirs, mine)
+    decision_geometry(attacker, defender, line_factor, offsets, coordinates, state, points,
+                      inputs)
+    attacker_xy[0], attacker_xy[1] = attacker[0], attacker[1]
+    tiles = tiles_kernel(inputs, tile_ints, tile_floats, tile_words, table_size)
+    unchanged = previous.shape == tiles.shape
+    if unchanged:
+        for i in range(tiles.shape[0]):
+            for j in range(tiles.shape[1]):
+                if tiles[i, j] != previous[i, j]:
+                    return tiles, False
+    return tiles, unchanged
 
 
 def start_poses(bearing: float, config: KeepoutConfig) -> dict[str, tuple[float, float, float]]:
@@ -134,10 +199,9 @@ class KeepoutMatch:
             for side in SIDES:
                 if trial.decision_due(side):
                     view = trial.views[side]
-                    trial.state(side)
-                    tiles = self.coder.tiles(view.inputs)
+                    tiles, unchanged = trial.decision_tiles(side)
                     trial.decision_taken(side)
-                    if view.tiles is not None and (tiles == view.tiles).all():
+                    if unchanged:
                         continue  # the features have not changed: keep going
                     action = players[side].act(tiles, trial.player_rngs[side])
                     trial.choose(side, action, getattr(players[side], "last_decision", None))
@@ -227,6 +291,25 @@ class Trial:
                           action_coordinates(n), view.state, view.points, view.inputs)
         view.attacker = attacker[:2]
         return view.state
+
+    def decision_tiles(self, side: str) -> tuple[np.ndarray, bool]:
+        """The active tiles of ``side``'s decision state, and whether they are those of its
+        last decision (``views[side].tiles``): :meth:`state` and the match's tile coding
+        in one compiled call, filling the same fields of the side's view."""
+        view, agent = self.views[side], self.agents[side]
+        tracker = agent.tracker
+        n = self.config.n_actions
+        view.state, view.points = np.empty(STATE_DIMS), np.empty((n, 2))
+        view.inputs, view.attacker = np.empty((n, STATE_DIMS + 1)), np.empty(2)
+        other = DEFENDER if side == ATTACKER else ATTACKER
+        return decision_tiles(
+            self.world.time + agent.command_latency, tracker.means, tracker.times,
+            tracker.own_row, tracker.row(other), tracker.command_times, tracker.commands,
+            tracker.n_commands, tracker.response_numbers, side == ATTACKER,
+            self.config.line_factor, unit_offsets(n), action_coordinates(n), view.state,
+            view.points, view.inputs, view.attacker,
+            _NO_TILES if view.tiles is None else view.tiles, *self.match.coder.kernel_plan,
+        )
 
     def choose(self, side: str, action: int, decision: Decision | None = None) -> np.ndarray:
         """Send ``side`` to action point ``action`` of its latest :meth:`state`; returns the

@@ -60,6 +60,37 @@ def test_each_side_sees_the_world_through_its_own_tracker():
     assert np.mean(own_errors) < np.mean(other_errors)
 
 
+def test_compiled_decision_tiles_match_state_and_tile_coding():
+    """The fused call gives the reference's state, points, inputs and tiles exactly, and
+    says "unchanged" exactly when the tiles equal the side's last ones."""
+    match = KeepoutMatch()
+    trial = match.begin([3, 1])
+    compared = 0
+    while trial.outcome is None and trial.time < 3.0:
+        trial.sense()
+        for side in (ATTACKER, DEFENDER):
+            if not trial.decision_due(side):
+                continue
+            view = trial.views[side]
+            previous = view.tiles
+            tiles, unchanged = trial.decision_tiles(side)
+            fused = view.state.copy(), view.points.copy(), view.inputs.copy(), view.attacker
+            state = trial.state(side)
+            for got, expected in zip(fused, (state, view.points, view.inputs, view.attacker),
+                                     strict=True):
+                assert np.array_equal(got, expected)
+            assert np.array_equal(tiles, match.coder.tiles(view.inputs))
+            assert unchanged == (previous is not None and np.array_equal(tiles, previous))
+            compared += 1
+            trial.decision_taken(side)
+            if not unchanged:
+                view.tiles = tiles
+                assert trial.decision_tiles(side)[1]  # asked again at once: unchanged
+                trial.choose(side, 1 if side == ATTACKER else 5)
+        trial.advance()
+    assert compared > 20
+
+
 def test_decisions_come_at_most_every_three_frames():
     match = KeepoutMatch()
     result = match.run_trial(random_players(), [0, 3])
