@@ -13,10 +13,11 @@ the plan into wheel speeds. The loop around it belongs to the caller::
         observations = world.step_frame(commands)
 
 Speed: every robot runs this every frame, and Python's cost per call dwarfs the arithmetic.
-So by default a frame is two or three compiled calls on the tracker's, navigator's and
-controller's own arrays -- everything but the two ruckig solves -- built from the same
-kernels those objects use. ``fast=False`` runs the frame through the objects' public
-methods instead: the readable reference, which the tests hold the compiled frame to.
+So by default a frame is one compiled call, :func:`agent_frame`, on the tracker's,
+navigator's and controller's own arrays, built from the same kernels those objects use; it
+reaches ruckig through :mod:`~keepout.control.ruckig_bridge`. ``fast=False`` runs the frame
+through the objects' public methods (and ruckig's Python binding) instead: the readable
+reference, which the tests hold the compiled frame to.
 """
 
 from __future__ import annotations
@@ -128,8 +129,7 @@ def prepare_frame(
     the navigator's buffers, ``plan_info`` = [length, nodes, reached, straight, escaped]),
     its first leg, and ruckig's inputs for it (``request``); for an omni robot also the
     orientation to turn to. False: the robot has arrived and stops without a solve. What
-    :meth:`Agent._reference_step` does call by call. The arguments after ``predicted``
-    never change identity (:attr:`Agent._frame_constants`)."""
+    :meth:`Agent._reference_step` does call by call, up to the motion controller."""
     command_times, commands = command_times[:n_commands], commands[:n_commands]
     start = times[own_row]
     if land <= start + TIME_EPS:
