@@ -16,7 +16,13 @@ from numba import types
 from numba.core import cgutils
 from numba.extending import intrinsic
 
-from keepout.control import _ruckig
+try:
+    from keepout.control import _ruckig
+except ImportError as error:  # a source tree that was never installed, or a failed build
+    raise ImportError(
+        "keepout's compiled ruckig bridge (keepout/control/_ruckig.cpp) is not built; "
+        "install keepout with `pip install -e .`, which needs a C++17 compiler"
+    ) from error
 
 llvm.load_library_permanently(_ruckig.__file__)  # the JIT resolves the symbol by name
 

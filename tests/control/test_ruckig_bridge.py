@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
+
 import numpy as np
 from ruckig import InputParameter, OutputParameter, Result, Ruckig, Synchronization
 
@@ -54,3 +57,18 @@ def test_bridge_reports_ruckig_errors_and_short_inputs():
     result = trapezoid(inputs, CYCLE, True, velocity)
     assert result not in (WORKING, FINISHED) and Result(result).name.startswith("Error")
     assert trapezoid(inputs[:11], CYCLE, True, velocity) == SHORT_INPUT
+
+
+def test_a_missing_build_is_a_clear_error():
+    """Without the compiled extension (a source tree never installed), the import says how
+    to build it instead of failing deep in numba."""
+    snippet = (
+        "import sys; sys.modules['keepout.control._ruckig'] = None\n"
+        "try:\n"
+        "    import keepout.control.ruckig_bridge\n"
+        "except ImportError as error:\n"
+        "    print(error)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", snippet], capture_output=True, text=True,
+                         timeout=120, check=True).stdout
+    assert "not built" in out and "pip install -e ." in out
