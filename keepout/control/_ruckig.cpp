@@ -43,12 +43,21 @@ int solve(double cycle, bool phase, const double* in, double* velocity) {
 
 }  // namespace
 
-// Result codes beyond ruckig's own (which are 1, 0 and negative numbers above -200).
+// Result codes beyond ruckig's own (which are 1, 0 and negative numbers above -200); the
+// numba side adds -202 (ruckig_bridge.SHORT_INPUT).
 constexpr int BAD_DOFS = -200;
 constexpr int EXCEPTION = -201;
 
-extern "C" int keepout_ruckig_trapezoid(long dofs, double cycle, long phase, const double* in,
-                                        double* velocity) {
+// The one symbol this library exports (it is built with hidden visibility, so that its copy
+// of ruckig never stands in for the Python binding's).
+#if defined(_WIN32)
+#define KEEPOUT_EXPORT __declspec(dllexport)
+#else
+#define KEEPOUT_EXPORT __attribute__((visibility("default")))
+#endif
+
+extern "C" KEEPOUT_EXPORT int keepout_ruckig_trapezoid(long dofs, double cycle, long phase,
+                                                       const double* in, double* velocity) {
     try {
         if (dofs == 1) {
             return solve<1>(cycle, phase != 0, in, velocity);

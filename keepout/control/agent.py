@@ -28,7 +28,6 @@ from typing import TYPE_CHECKING
 
 import numba
 import numpy as np
-from ruckig import Result
 
 from keepout.control.errt import ERRTConfig, Navigator, Plan, plan_path
 from keepout.control.motion import (
@@ -42,7 +41,7 @@ from keepout.control.motion import (
     xy_request,
 )
 from keepout.control.response import advance
-from keepout.control.ruckig_bridge import FINISHED, WORKING, trapezoid
+from keepout.control.ruckig_bridge import FINISHED, WORKING, result_name, trapezoid
 from keepout.control.tracker import (
     TIME_EPS,
     Estimate,
@@ -473,7 +472,7 @@ class Agent:
     def _solve_failure(self, failed: int, result: int, predicted: np.ndarray) -> str:
         what = "plan the xy trapezoid" if failed == _XY_FAILED else "plan the turn"
         return (f"ruckig could not {what} for {self.name!r} from the predicted state "
-                f"{predicted.tolist()} (request {self._request.tolist()}): {Result(result)}")
+                f"{predicted.tolist()} (request {self._request.tolist()}): {result_name(result)}")
 
     def _reference_step(self, time: float) -> np.ndarray:
         """The frame through the objects' public methods (what the compiled frame fuses)."""

@@ -6,9 +6,18 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
+from numba.core.errors import TypingError
 from ruckig import InputParameter, OutputParameter, Result, Ruckig, Synchronization
 
-from keepout.control.ruckig_bridge import FINISHED, SHORT_INPUT, WORKING, trapezoid
+from keepout.control.ruckig_bridge import (
+    BAD_AXES,
+    FINISHED,
+    SHORT_INPUT,
+    WORKING,
+    result_name,
+    trapezoid,
+)
 
 CYCLE = 0.04  # s
 
@@ -50,13 +59,33 @@ def test_bridge_solves_as_the_python_binding_does():
     assert 0 < finished < 6000  # both kinds of success were exercised
 
 
-def test_bridge_reports_ruckig_errors_and_short_inputs():
+def test_bridge_reports_ruckig_errors_and_bad_sizes():
     inputs = random_inputs(np.random.default_rng(1), 2)
     inputs[8] = 0.0  # no speed allowed on x
     velocity = np.empty(2)
     result = trapezoid(inputs, CYCLE, True, velocity)
     assert result not in (WORKING, FINISHED) and Result(result).name.startswith("Error")
+    assert result_name(result) == Result(result).name
     assert trapezoid(inputs[:11], CYCLE, True, velocity) == SHORT_INPUT
+    assert trapezoid(np.zeros(18), CYCLE, True, np.empty(3)) == BAD_AXES
+    assert trapezoid(np.zeros(18), CYCLE, True, np.empty(0)) == BAD_AXES
+    assert result_name(BAD_AXES) == "BridgeBadAxes"
+
+
+def test_bridge_refuses_buffers_it_cannot_use_safely():
+    """Only 1-D, C-contiguous float64 arrays, the velocity writable, reach the C side."""
+    inputs, velocity = np.zeros(12), np.empty(2)
+    read_only = np.empty(2)
+    read_only.flags.writeable = False
+    for bad in (
+        (inputs.reshape(12, 1), velocity),  # 2-D inputs
+        (inputs, velocity.reshape(2, 1)),  # 2-D velocity
+        (np.zeros(24)[::2], velocity),  # not contiguous
+        (inputs.astype(np.float32), velocity),  # wrong dtype
+        (inputs, read_only),  # not writable
+    ):
+        with pytest.raises(TypingError):
+            trapezoid(bad[0], CYCLE, True, bad[1])
 
 
 def test_a_missing_build_is_a_clear_error():

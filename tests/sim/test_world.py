@@ -146,9 +146,11 @@ def test_dropped_frames_follow_the_drop_probability():
     assert 0.65 < arrived / 1000 < 0.75
 
 
-def random_run(seed: int, frames: int = 90) -> list[np.ndarray]:
-    world = World([("a", "omni"), ("b", "diff")], seed=seed, ball=True,
-                  config=WorldConfig(drop_probability=0.1))
+def random_run(seed: int, frames: int = 300, world: World | None = None) -> list[np.ndarray]:
+    """Observations and states of a run long enough for the camera to draw several blocks
+    of random numbers."""
+    world = world or World([("a", "omni"), ("b", "diff")], seed=seed, ball=True,
+                           config=WorldConfig(drop_probability=0.1))
     rng = np.random.default_rng(99)  # same commands for every seed
     record = []
     for frame in range(frames):
@@ -168,6 +170,18 @@ def test_same_seed_gives_a_bit_identical_run_and_another_seed_does_not():
     assert not all(
         a.shape == b.shape and np.array_equal(a, b) for a, b in zip(first, other, strict=False)
     )
+
+
+def test_reset_with_a_seed_replays_the_camera_from_its_start():
+    """A world reset with a seed mid-block sees the same noise and drops as a new world."""
+    world = World([("a", "omni"), ("b", "diff")], seed=0, ball=True,
+                  config=WorldConfig(drop_probability=0.1))
+    random_run(0, frames=77, world=world)
+    world.reset(seed=3)
+    replayed = random_run(3, world=world)
+    fresh = random_run(3)
+    assert len(replayed) == len(fresh)
+    assert all(np.array_equal(a, b) for a, b in zip(replayed, fresh, strict=True))
 
 
 def test_contacts_report_robots_walls_and_ball():
