@@ -58,7 +58,8 @@ def test_compiled_frame_matches_reference_frame():
     """The compiled frame and the object-by-object reference frame, fed the same camera
     frames, send the same wheel speeds and keep the same plans, waypoint caches and
     predictions -- an omni and a diff robot crossing each other, with an extra obstacle,
-    targets changed on the way and a spell with no target."""
+    targets (and headings) changed on the way, a blind spell long enough for the commands in
+    flight to outgrow their buffers, and a spell with no target."""
     world, observations, cfg = _world(drop=0.1)
     pairs = {
         n: [Agent(n, world.kind(n), cfg, world.field, np.random.default_rng(i), fast=f)
@@ -74,11 +75,13 @@ def test_compiled_frame_matches_reference_frame():
         if frame % 50 == 0:
             for n, agents in pairs.items():
                 for agent in agents:
-                    agent.set_target(targets[n][frame // 50], heading=0.5 if n == "a" else None)
+                    heading = 0.5 if n == "a" else (-0.5 if frame == 50 else None)
+                    agent.set_target(targets[n][frame // 50], heading=heading)
+        seen = [] if 70 <= frame < 95 else observations  # frames 70-94: the camera is lost
         commands = {}
         for n, (fast, reference) in pairs.items():
-            wheels = commands[n] = fast.step(observations, world.time)
-            np.testing.assert_allclose(wheels, reference.step(observations, world.time),
+            wheels = commands[n] = fast.step(seen, world.time)
+            np.testing.assert_allclose(wheels, reference.step(seen, world.time),
                                        rtol=1e-9, atol=1e-9)
             if fast.predicted is None:
                 assert reference.predicted is None
@@ -93,6 +96,7 @@ def test_compiled_frame_matches_reference_frame():
             np.testing.assert_array_equal(fast.navigator.cache, reference.navigator.cache)
         observations = world.step_frame(commands)
     assert trees > 5  # the comparison covered tree plans, not only straight lines
+    assert len(pairs["a"][0].tracker.command_times) > 16  # the buffers grew on the way
 
 
 def test_a_reset_agent_behaves_as_a_new_one():
