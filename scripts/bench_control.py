@@ -24,8 +24,8 @@ import os
 import pstats
 import time
 
-import mujoco
 import numpy as np
+from paired import paired
 
 from keepout.control.agent import Agent
 from keepout.control.errt import Navigator
@@ -118,34 +118,19 @@ def agent_loop(
         for i, n in enumerate(world.robot_names)
     }
     observations = world.reset(poses=POSES)
-    model, data, steps = world.model, world.data, world.config.steps_per_frame
-    spec = mujoco.mjtState.mjSTATE_INTEGRATION
-    start_state = np.empty(mujoco.mj_stateSize(model, spec))
-    end_state = np.empty_like(start_state)
     switch = round(2.0 / world.frame_dt)
     sent = []
-    loop_wall = raw_wall = 0.0
-    for first in range(0, frames, chunk):
-        mujoco.mj_getState(model, data, start_state, spec)
-        controls = []
-        start = time.perf_counter()
-        for frame in range(first, min(first + chunk, frames)):
-            if frame % switch == 0:
-                for n, a in agents.items():
-                    a.set_target(TARGETS[n][(frame // switch) % 2])
-            commands = {n: a.step(observations, world.time) for n, a in agents.items()}
-            controls.append(data.ctrl.copy())  # what this frame's steps run under
-            observations = world.step_frame(commands)
-            sent.append(commands)
-        loop_wall += time.perf_counter() - start
-        mujoco.mj_getState(model, data, end_state, spec)
-        mujoco.mj_setState(model, data, start_state, spec)
-        start = time.perf_counter()
-        for ctrl in controls:
-            data.ctrl[:] = ctrl
-            mujoco.mj_step(model, data, nstep=steps)
-        raw_wall += time.perf_counter() - start
-        mujoco.mj_setState(model, data, end_state, spec)
+
+    def run_frame(frame: int) -> None:
+        nonlocal observations
+        if frame % switch == 0:
+            for n, a in agents.items():
+                a.set_target(TARGETS[n][(frame // switch) % 2])
+        commands = {n: a.step(observations, world.time) for n, a in agents.items()}
+        observations = world.step_frame(commands)
+        sent.append(commands)
+
+    loop_wall, raw_wall = paired(world, frames, run_frame, chunk)
     return loop_wall, raw_wall, sent
 
 

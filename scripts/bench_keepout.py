@@ -17,8 +17,8 @@ import time
 from collections import defaultdict
 from pathlib import Path
 
-import mujoco
 import numpy as np
+from paired import replay_raw
 
 from keepout.task.training import Run, TrainConfig
 from keepout.task.trial import start_poses
@@ -47,10 +47,9 @@ def interleaved(run: Run, trials: int) -> tuple[float, float, float]:
     """
     match, config = run.match, run.config
     world = match.world
-    model, data, steps = world.model, world.data, world.config.steps_per_frame
     simulated = train_wall = raw_wall = 0.0
     for k in range(trials):
-        controls = [np.zeros(model.nu)]  # the set-points each frame's steps run under
+        controls = [np.zeros(world.model.nu)]  # the set-points each frame's steps run under
 
         def record(trial, out: list[np.ndarray] = controls) -> None:
             out.append(trial.world.data.ctrl.copy())
@@ -61,11 +60,7 @@ def interleaved(run: Run, trials: int) -> tuple[float, float, float]:
         simulated += result.duration
         bearing = match.begin([config.seed, k]).bearing
         world.reset(start_poses(bearing, config.keepout))
-        start = time.perf_counter()
-        for ctrl in controls[:-1]:  # the last set-points come after the last frame
-            data.ctrl[:] = ctrl
-            mujoco.mj_step(model, data, nstep=steps)
-        raw_wall += time.perf_counter() - start
+        raw_wall += replay_raw(world, controls[:-1])  # the last come after the last frame
     return simulated, train_wall, raw_wall
 
 

@@ -15,42 +15,12 @@ from __future__ import annotations
 
 import argparse
 import os
-import time
 
-import mujoco
 import numpy as np
+from paired import paired
 
 from keepout.sim import World, WorldConfig
 from keepout.sim.scenarios import teams
-
-
-def paired(world: World, frames: int, commands: list[dict[str, np.ndarray]],
-           chunk: int = 60) -> tuple[float, float]:
-    """The world for ``frames`` frames; after every ``chunk`` frames raw MuJoCo replays
-    those frames' motor set-points from the chunk's starting state, so that each pair of
-    timings sees the same motions and the same machine load. Returns (world, raw) wall s."""
-    model, data, steps = world.model, world.data, world.config.steps_per_frame
-    spec = mujoco.mjtState.mjSTATE_INTEGRATION
-    start_state = np.empty(mujoco.mj_stateSize(model, spec))
-    end_state = np.empty_like(start_state)
-    world_wall = raw_wall = 0.0
-    for first in range(0, frames, chunk):
-        mujoco.mj_getState(model, data, start_state, spec)
-        controls = []
-        start = time.perf_counter()
-        for frame in range(first, min(first + chunk, frames)):
-            controls.append(data.ctrl.copy())  # what this frame's steps run under
-            world.step_frame(commands[frame % len(commands)])
-        world_wall += time.perf_counter() - start
-        mujoco.mj_getState(model, data, end_state, spec)
-        mujoco.mj_setState(model, data, start_state, spec)
-        start = time.perf_counter()
-        for ctrl in controls:
-            data.ctrl[:] = ctrl
-            mujoco.mj_step(model, data, nstep=steps)
-        raw_wall += time.perf_counter() - start
-        mujoco.mj_setState(model, data, end_state, spec)
-    return world_wall, raw_wall
 
 
 def bench(per_side: int, seconds: float, repeats: int) -> tuple[float, float, float]:
@@ -67,7 +37,8 @@ def bench(per_side: int, seconds: float, repeats: int) -> tuple[float, float, fl
     raw, full = [], []
     for _ in range(repeats):
         world.reset()
-        world_wall, raw_wall = paired(world, frames, commands)
+        world_wall, raw_wall = paired(
+            world, frames, lambda k: world.step_frame(commands[k % len(commands)]))
         full.append(seconds / world_wall)
         raw.append(seconds / raw_wall)
     ratios = np.array(full) / np.array(raw)

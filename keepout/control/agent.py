@@ -40,14 +40,14 @@ from keepout.control.motion import (
     xy_limit,
     xy_request,
 )
-from keepout.control.response import advance
 from keepout.control.ruckig_bridge import FINISHED, WORKING, result_name, trapezoid
 from keepout.control.tracker import (
-    TIME_EPS,
     Estimate,
     ObservationLike,
     Tracker,
     TrackerConfig,
+    extrapolate_mean_into,
+    predict_mean_into,
 )
 
 if TYPE_CHECKING:
@@ -91,90 +91,6 @@ def leg(path: np.ndarray, m: int, reached: bool, limits: np.ndarray) -> tuple[
         if cos_turn < 0.95:
             speed *= max(0.0, cos_turn) * 0.5 + 0.1
     return wx, wy, ox / out_len * speed, oy / out_len * speed, False
-
-
-@numba.njit(cache=True)
-def prepare_frame(
-    land: float,
-    means: np.ndarray,
-    times: np.ndarray,
-    own_row: int,
-    opponent_rows: np.ndarray,
-    opponent_radii: np.ndarray,
-    command_times: np.ndarray,
-    commands: np.ndarray,
-    n_commands: int,
-    extra: np.ndarray,
-    pool: np.ndarray,
-    predicted: np.ndarray,
-    response: np.ndarray,
-    pad: float,
-    bounds: np.ndarray,
-    settings: np.ndarray,
-    cache: np.ndarray,
-    counts: np.ndarray,
-    nodes: np.ndarray,
-    parents: np.ndarray,
-    path: np.ndarray,
-    free_goal: np.ndarray,
-    goal: np.ndarray,
-    limits: np.ndarray,
-    motion: np.ndarray,
-    plan_info: np.ndarray,
-    request: np.ndarray,
-) -> bool:
-    """Everything of a frame up to the xy trapezoid: the own robot predicted to ``land``, the
-    opponents extrapolated to it and inflated with the extra circles, the ERRT plan (into
-    the navigator's buffers, ``plan_info`` = [length, nodes, reached, straight, escaped]),
-    its first leg, and ruckig's inputs for it (``request``); for an omni robot also the
-    orientation to turn to. False: the robot has arrived and stops without a solve. What
-    :meth:`Agent._reference_step` does call by call, up to the motion controller."""
-    command_times, commands = command_times[:n_commands], commands[:n_commands]
-    start = times[own_row]
-    if land <= start + TIME_EPS:
-        predicted[:] = means[own_row]
-    else:
-        advance(means[own_row], start, land, command_times, commands, response[0], response[1],
-                response[2], response[3], predicted)
-    px, py, theta, vx, vy = predicted[0], predicted[1], predicted[2], predicted[3], predicted[4]
-    if goal[_HAS_TARGET] == 0.0:
-        plan_info[:] = 0
-        wx, wy, tvx, tvy, final, heading = px, py, 0.0, 0.0, True, theta
-    else:
-        n_others = opponent_rows.shape[0]
-        circles = np.empty((n_others + extra.shape[0], 3))
-        for j in range(n_others):
-            row = opponent_rows[j]
-            dt = land - times[row]
-            if dt <= TIME_EPS:
-                dt = 0.0
-            circles[j, 0] = means[row, 0] + dt * means[row, 3]
-            circles[j, 1] = means[row, 1] + dt * means[row, 4]
-            circles[j, 2] = opponent_radii[j] + pad
-        for j in range(extra.shape[0]):
-            circles[n_others + j, 0] = extra[j, 0]
-            circles[n_others + j, 1] = extra[j, 1]
-            circles[n_others + j, 2] = extra[j, 2] + pad
-        m, n, reached, straight, escaped = plan_path(
-            predicted[:2], goal[_TX:_TY + 1], circles, bounds, settings, cache, counts, pool,
-            nodes, parents, path, free_goal,
-        )
-        plan_info[0], plan_info[1] = m, n
-        plan_info[2], plan_info[3], plan_info[4] = reached, straight, escaped
-        wx, wy, tvx, tvy, final = leg(path, m, reached, limits)
-        if math.isnan(goal[_HOLD]):
-            goal[_HOLD] = theta
-        wanted = goal[_HEADING]
-        if limits[4] != 0.0:
-            heading = wanted if final and not math.isnan(wanted) else goal[_HOLD]
-        else:
-            heading = wanted if final else math.nan
-    request[_WX], request[_WY] = wx, wy
-    request[_LEG_HEADING], request[_FINAL] = heading, 1.0 if final else 0.0
-    if limits[4] != 0.0:  # omni: the turn does not depend on the xy solve
-        request[_TURN_GOAL] = turn_goal(px, py, theta, wx, wy, 0.0, 0.0, heading, final, limits,
-                                        motion)
-    return xy_request(px, py, vx, vy, wx, wy, tvx, tvy, limits, motion, request)
 
 
 @numba.njit(cache=True)
@@ -252,15 +168,54 @@ def agent_frame(
     wheel_pinv: np.ndarray,
     max_wheel_speed: float,
 ) -> tuple[int, int]:
-    """A whole frame in one call: :func:`prepare_frame`, the xy trapezoid, :func:`aim_frame`
-    (diff robots), the turn trapezoid (both through :mod:`~keepout.control.ruckig_bridge`)
-    and :func:`finish_frame`, then the executed command recorded at row ``n_commands`` of
-    the tracker's buffers (landing at ``land``). Returns ``(0, 0)``, or which solve failed
-    and ruckig's result. The arguments after ``executed`` never change identity."""
-    solved = prepare_frame(land, means, times, own_row, opponent_rows, opponent_radii,
-                           command_times, commands, n_commands, extra, pool, predicted,
-                           response, pad, bounds, settings, cache, counts, nodes, parents,
-                           path, free_goal, goal, limits, motion, plan_info, request)
+    """A whole frame in one call, what :meth:`Agent._reference_step` does call by call: the
+    own robot predicted to ``land``; the opponents extrapolated to it and, with the extra
+    circles, inflated into obstacles; the ERRT plan (into the navigator's buffers,
+    ``plan_info`` = [length, nodes, reached, straight, escaped]) and its first leg; ruckig's
+    inputs for it (``request``) and the xy trapezoid; the orientation to turn to and the
+    turn trapezoid (both through :mod:`~keepout.control.ruckig_bridge`); :func:`finish_frame`;
+    then the executed command recorded at row ``n_commands`` of the tracker's buffers
+    (landing at ``land``). A robot that has arrived stops without an xy solve. Returns
+    ``(0, 0)``, or which solve failed and ruckig's result. The arguments after
+    ``executed`` never change identity."""
+    predict_mean_into(means, times, own_row, land, command_times, commands, n_commands, response,
+                      predicted)
+    px, py, theta, vx, vy = predicted[0], predicted[1], predicted[2], predicted[3], predicted[4]
+    if goal[_HAS_TARGET] == 0.0:
+        plan_info[:] = 0
+        wx, wy, tvx, tvy, final, heading = px, py, 0.0, 0.0, True, theta
+    else:  # plan round the opponents, extrapolated to ``land``, and the extra circles
+        n_others = opponent_rows.shape[0]
+        circles = np.empty((n_others + extra.shape[0], 3))
+        opponent = np.empty(6)
+        for j in range(n_others):
+            extrapolate_mean_into(means, times, opponent_rows[j], land, opponent)
+            circles[j, 0], circles[j, 1] = opponent[0], opponent[1]
+            circles[j, 2] = opponent_radii[j] + pad
+        for j in range(extra.shape[0]):
+            circles[n_others + j, 0] = extra[j, 0]
+            circles[n_others + j, 1] = extra[j, 1]
+            circles[n_others + j, 2] = extra[j, 2] + pad
+        m, n, reached, straight, escaped = plan_path(
+            predicted[:2], goal[_TX:_TY + 1], circles, bounds, settings, cache, counts, pool,
+            nodes, parents, path, free_goal,
+        )
+        plan_info[0], plan_info[1] = m, n
+        plan_info[2], plan_info[3], plan_info[4] = reached, straight, escaped
+        wx, wy, tvx, tvy, final = leg(path, m, reached, limits)
+        if math.isnan(goal[_HOLD]):
+            goal[_HOLD] = theta
+        wanted = goal[_HEADING]
+        if limits[4] != 0.0:
+            heading = wanted if final and not math.isnan(wanted) else goal[_HOLD]
+        else:
+            heading = wanted if final else math.nan
+    request[_WX], request[_WY] = wx, wy
+    request[_LEG_HEADING], request[_FINAL] = heading, 1.0 if final else 0.0
+    if limits[4] != 0.0:  # omni: the turn does not depend on the xy solve
+        request[_TURN_GOAL] = turn_goal(px, py, theta, wx, wy, 0.0, 0.0, heading, final, limits,
+                                        motion)
+    solved = xy_request(px, py, vx, vy, wx, wy, tvx, tvy, limits, motion, request)
     velocity = np.empty(2)
     ox = oy = 0.0
     if solved:

@@ -150,12 +150,44 @@ def spd_inverse_into(s: np.ndarray, a: np.ndarray, inv: np.ndarray) -> None:
 
 
 @numba.njit(cache=True)
-def spd_inverse(s: np.ndarray) -> np.ndarray:
-    """:func:`spd_inverse_into`, allocating its result."""
-    m = s.shape[0]
-    inv = np.empty((m, m))
-    spd_inverse_into(s, np.empty((m, m)), inv)
-    return inv
+def leading_product_into(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> None:
+    """``out = a[:, :m] @ b`` for a small (m, m) ``b``, as plain loops (no BLAS call)."""
+    m = b.shape[0]
+    for i in range(a.shape[0]):
+        for j in range(m):
+            total = 0.0
+            for c in range(m):
+                total += a[i, c] * b[c, j]
+            out[i, j] = total
+
+
+@numba.njit(cache=True)
+def predict_mean_into(
+    means: np.ndarray, times: np.ndarray, row: int, time: float, command_times: np.ndarray,
+    commands: np.ndarray, n_commands: int, response: np.ndarray, out: np.ndarray,
+) -> None:
+    """The own robot's mean (row ``row``) at ``time``, replaying the first ``n_commands``
+    commands through the response model (``response``: its numbers) -- what
+    :meth:`Tracker.predicted_own_state` returns, for compiled callers."""
+    start = times[row]
+    if time <= start + TIME_EPS:
+        out[:] = means[row]
+    else:
+        advance(means[row], start, time, command_times[:n_commands], commands[:n_commands],
+                response[0], response[1], response[2], response[3], out)
+
+
+@numba.njit(cache=True)
+def extrapolate_mean_into(means: np.ndarray, times: np.ndarray, row: int, time: float,
+                          out: np.ndarray) -> None:
+    """Row ``row``'s mean carried to ``time`` at constant velocity -- all one knows of an
+    opponent (:meth:`Tracker.extrapolated_state`, for compiled callers)."""
+    dt = time - times[row]
+    if dt <= TIME_EPS:
+        dt = 0.0
+    for j in range(3):
+        out[j] = means[row, j] + dt * means[row, j + 3]
+        out[j + 3] = means[row, j + 3]
 
 
 @numba.njit(cache=True)
@@ -202,12 +234,7 @@ def kalman_step(
             s_mat[i, j] = pp[i, j] + r[i, j]
     spd_inverse_into(s_mat, pf[:m, :m], s_inv)  # pf is free again
     gain = pf[:, :m]
-    for i in range(n):
-        for j in range(m):
-            total = 0.0
-            for c in range(m):
-                total += pp[i, c] * s_inv[c, j]
-            gain[i, j] = total
+    leading_product_into(pp, s_inv, gain)
     y = np.empty(m)
     for i in range(m):
         y[i] = z[i] - xp[i]
@@ -225,12 +252,7 @@ def kalman_step(
             for c in range(m):
                 total += gain[i, c] * pp[c, j]
             a[i, j] = pp[i, j] - total
-    for i in range(n):
-        for j in range(m):
-            total = 0.0
-            for c in range(m):
-                total += gain[i, c] * r[c, j]
-            kr[i, j] = total
+    leading_product_into(gain, r, kr)
     for i in range(n):
         for j in range(n):
             total = a[i, j]
@@ -517,12 +539,9 @@ class Tracker:
 
     def extrapolated_state(self, name: str, time: float) -> np.ndarray:
         """The mean of :meth:`extrapolate` alone, for callers that need no covariance."""
-        i = self.row(name)
-        x, y, theta, vx, vy, omega = self.means[i].tolist()
-        dt = time - self.times[i]
-        if dt <= TIME_EPS:
-            dt = 0.0
-        return np.array([x + dt * vx, y + dt * vy, theta + dt * omega, vx, vy, omega])
+        out = np.empty(6)
+        extrapolate_mean_into(self.means, self.times, self.row(name), time, out)
+        return out
 
     def predict_own(self, time: float) -> Estimate:
         """Own robot at ``time``, replaying the commands sent but not yet executed."""
@@ -544,15 +563,9 @@ class Tracker:
 
     def predicted_own_state(self, time: float) -> np.ndarray:
         """The mean of :meth:`predict_own` alone, for callers that need no covariance."""
-        i = self.row(self.own)
-        start = self.times[i]
-        if time <= start + TIME_EPS:
-            return self.means[i].copy()
         out = np.empty(6)
-        n = self.n_commands
-        acceleration, angular_acceleration, time_constant, max_substep = self.response_numbers
-        advance(self.means[i], start, time, self.command_times[:n], self.commands[:n],
-                acceleration, angular_acceleration, time_constant, max_substep, out)
+        predict_mean_into(self.means, self.times, self.row(self.own), time, self.command_times,
+                          self.commands, self.n_commands, self.response_numbers, out)
         return out
 
     def ball(self, time: float | None = None) -> Estimate | None:

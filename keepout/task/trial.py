@@ -16,8 +16,7 @@ import numba
 import numpy as np
 
 from keepout.control.agent import Agent as RobotAgent
-from keepout.control.response import advance
-from keepout.control.tracker import TIME_EPS
+from keepout.control.tracker import extrapolate_mean_into, predict_mean_into
 from keepout.learning.policy import Agent as Player
 from keepout.learning.policy import Decision
 from keepout.learning.tiles import tiles_kernel
@@ -102,21 +101,12 @@ def decision_tiles(
     ``inputs``, the attacker's position, then the active tiles and whether they equal
     ``previous`` (empty before the side's first decision). What :meth:`Trial.state` and
     ``TileCoder.tiles`` do."""
-    own = np.empty(6)
-    start = times[own_row]
-    if land <= start + TIME_EPS:
-        own[:] = means[own_row]
-    else:
-        advance(means[own_row], start, land, command_times[:n_commands],
-                commands[:n_commands], response[0], response[1], response[2], response[3], own)
-    dt = land - times[opponent_row]
-    if dt <= TIME_EPS:
-        dt = 0.0
+    own, opponent = np.empty(6), np.empty(6)
+    predict_mean_into(means, times, own_row, land, command_times, commands, n_commands, response,
+                      own)
+    extrapolate_mean_into(means, times, opponent_row, land, opponent)
     mine = np.array([own[0], own[1], own[3], own[4]])
-    theirs = np.empty(4)
-    for j in range(2):
-        theirs[j] = means[opponent_row, j] + dt * means[opponent_row, j + 3]
-        theirs[j + 2] = means[opponent_row, j + 3]
+    theirs = np.array([opponent[0], opponent[1], opponent[3], opponent[4]])
     attacker, defender = (mine, theirs) if own_is_attacker else (theirs, mine)
     decision_geometry(attacker, defender, line_factor, offsets, coordinates, state, points,
                       inputs)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from keepout.control.response import ResponseModel, advance
-from keepout.control.tracker import Tracker, TrackerConfig, spd_inverse
+from keepout.control.tracker import Tracker, TrackerConfig, spd_inverse_into
 from keepout.sim import World, WorldConfig
 from keepout.sim.robots import robot_kind
 
@@ -206,7 +206,9 @@ def test_state_only_shortcuts_match_the_estimates():
     for m in (2, 3):
         a = rng.normal(size=(m, m))
         s = a @ a.T + m * np.eye(m)
-        np.testing.assert_allclose(spd_inverse(s), np.linalg.inv(s), atol=1e-12)
+        inverse = np.empty((m, m))
+        spd_inverse_into(s, np.empty((m, m)), inverse)
+        np.testing.assert_allclose(inverse, np.linalg.inv(s), atol=1e-12)
 
 
 def test_a_missing_own_pose_keeps_the_commands_its_replay_needs():
