@@ -400,29 +400,39 @@ class Agent:
     # -- internals -----------------------------------------------------------------------
 
     def _compiled_step(self, time: float) -> np.ndarray:
+        predicted, wheels, executed = np.empty(6), np.empty(len(self._wheel_matrix)), np.empty(3)
+        failed, result = agent_frame(*self.frame_arguments(time, predicted, wheels, executed))
+        self.frame_done(failed, result, predicted, executed)
+        return wheels
+
+    def frame_arguments(self, time: float, predicted: np.ndarray, wheels: np.ndarray,
+                        executed: np.ndarray) -> tuple:
+        """The arguments of :func:`agent_frame` for the frame at ``time`` (s), writing into
+        ``predicted`` (6), ``wheels`` and ``executed`` (3); for callers that run the frame
+        inside a compiled call of their own. Follow the call with :meth:`frame_done`."""
         tracker, nav = self.tracker, self.navigator
         if len(self._opponent_radii) != len(tracker.opponent_rows):
             self._opponent_radii = np.array(
                 [self.radii.get(other, self.kind.radius) for other in tracker.opponents]
             )
         nav.refill()
-        slot = tracker.reserve_command()
-        predicted, executed = np.empty(6), np.empty(3)
-        wheels = np.empty(len(self._wheel_matrix))
-        failed, result = agent_frame(
-            time + self.command_latency, tracker.means, tracker.times, tracker.own_row,
-            tracker.opponent_rows, self._opponent_radii, tracker.command_times,
-            tracker.commands, slot, self.obstacles, nav.pool, predicted, wheels, executed,
-            *self._frame_constants,
-        )
+        slot = tracker.reserve_command()  # first: it may replace the command buffers
+        return (time + self.command_latency, tracker.means, tracker.times, tracker.own_row,
+                tracker.opponent_rows, self._opponent_radii, tracker.command_times,
+                tracker.commands, slot, self.obstacles, nav.pool, predicted, wheels, executed,
+                *self._frame_constants)
+
+    def frame_done(self, failed: int, result: int, predicted: np.ndarray,
+                   executed: np.ndarray) -> None:
+        """Take in what :func:`agent_frame` returned and wrote: raise if ruckig failed, else
+        count the command it recorded and keep the prediction and the executed command."""
         if failed:
             raise ValueError(self._solve_failure(failed, result, predicted))
-        tracker.commit_command(slot)
+        self.tracker.commit_command(self.tracker.n_commands)
         self.predicted, self.command = predicted, executed
         self._planned = self.target is not None
         if not self._planned:
             self._plan = None
-        return wheels
 
     def _solve_failure(self, failed: int, result: int, predicted: np.ndarray) -> str:
         what = "plan the xy trapezoid" if failed == _XY_FAILED else "plan the turn"

@@ -402,7 +402,7 @@ class Tracker:
         self.fast = fast
         c = self.config
         self._pose_r = np.array([c.position_noise, c.position_noise, c.angle_noise])
-        self._pose_cov = np.diag(self._pose_r**2)
+        self.pose_covariance = np.diag(self._pose_r**2)
         self.response_numbers = np.array([
             self.response.acceleration, self.response.angular_acceleration,
             self.response.time_constant, self.response.max_substep,
@@ -485,7 +485,7 @@ class Tracker:
             rows = self._admit(observation.names, poses, t)
         if self.fast:
             self.n_commands = observe_robots(
-                self.means, self.covariances, self.times, self.process_sigmas, self._pose_cov,
+                self.means, self.covariances, self.times, self.process_sigmas, self.pose_covariance,
                 poses, rows, t, self.own_row, self.command_times, self.commands,
                 self.n_commands, self.response_numbers,
             )
@@ -497,6 +497,19 @@ class Tracker:
         if observation.ball is not None:
             self._observe_ball(np.asarray(observation.ball, dtype=float), t)
         self.last_observation_time = t
+        self._own_prediction = None
+
+    def layout(self, names: tuple[str, ...]) -> np.ndarray | None:
+        """The rows of a frame's robots (``names``, in order) in the stacked arrays, once
+        every one of them has a filter; None before. For compiled callers of
+        :func:`observe_robots`, which follow their fold with :meth:`folded`."""
+        return self._rows_by_names.get(names)
+
+    def folded(self, time: float | None, n_commands: int) -> None:
+        """Take in a compiled fold of frames (:func:`observe_robots` on these arrays): the
+        capture time of the last frame folded in, and the commands left in flight."""
+        self.n_commands = n_commands
+        self.last_observation_time = time
         self._own_prediction = None
 
     # -- output --------------------------------------------------------------------------

@@ -185,6 +185,45 @@ def _step_kernel(table: np.ndarray, trace_idx: np.ndarray, trace_coef: np.ndarra
     return n_trace, log_keep, td, winning, delta, alpha
 
 
+@numba.njit(cache=True)
+def _act_kernel(table: np.ndarray, features: np.ndarray, epsilon: float, u_explore: float,
+                u_pick: float, learn: bool, trace_idx: np.ndarray, trace_coef: np.ndarray,
+                n_trace: int, log_keep: float, t: int, schedules: np.ndarray, gamma: float,
+                lam: float, tolerance: float, wolf_test: bool, always_winning: bool,
+                previous: np.ndarray, previous_action: int, reward: float, dt: float,
+                time: float) -> tuple[int, bool, np.ndarray, float, int, float, float, bool,
+                                      float, float]:
+    """:meth:`GraWoLF.act` in one compiled call: the Gibbs policy of ``features``
+    (:func:`gibbs`), the epsilon-greedy pick from the two uniforms as
+    :func:`sample_epsilon_greedy` makes it, then (when ``learn``) :func:`_step_kernel` for
+    the step from ``previous`` with the pick as a'. Returns ``(action, explored, pi, h)``
+    followed by the step's results (zeros without a step)."""
+    pi, h = gibbs(table[:, 1], features)
+    n = pi.shape[0]
+    explored = u_explore < epsilon
+    if explored:
+        action = min(int(u_pick * n), n - 1)
+    else:  # the first action whose running total exceeds u_pick of the whole, as bisect_right
+        total = 0.0
+        cumulative = np.empty(n)
+        for a in range(n):
+            total += pi[a]
+            cumulative[a] = total
+        threshold = u_pick * cumulative[n - 1]
+        action = n - 1
+        for a in range(n):
+            if cumulative[a] > threshold:
+                action = a
+                break
+    if not learn:
+        return action, explored, pi, h, n_trace, log_keep, 0.0, False, 0.0, 0.0
+    n_trace, log_keep, td, winning, delta, alpha = _step_kernel(
+        table, trace_idx, trace_coef, n_trace, log_keep, t, schedules, gamma, lam, tolerance,
+        wolf_test, always_winning, previous, previous_action, features, action, True, reward,
+        dt, time)
+    return action, explored, pi, h, n_trace, log_keep, td, winning, delta, alpha
+
+
 class Variant(enum.Enum):
     """Which step size the actor uses (§6.4)."""
 
@@ -420,16 +459,42 @@ class GraWoLF:
         """
         f = as_features(features)
         if self._fast:
-            pi, h = gibbs(self.theta, f)
-        else:
-            pi = softmax(_row_sums(self.theta[f]))
-            h = entropy(pi)
+            return self._act_fast(f, rng)
+        pi = softmax(_row_sums(self.theta[f]))
+        h = entropy(pi)
         action, explored = sample_epsilon_greedy(pi, self.config.epsilon, rng)
         if self._features is not None:
             if self._pending_dt <= 0.0:
                 raise ValueError("act() called again before observe() reported a duration")
             self._learn(self._features, self._action, self._pending_reward, self._pending_dt,
                         f, action, self._time)
+            self._time += self._pending_dt
+        self._features, self._action = f, action
+        self._pending_reward, self._pending_dt = 0.0, 0.0
+        self.last_decision = Decision(action, pi, h, explored)
+        return action
+
+    def _act_fast(self, f: np.ndarray, rng: np.random.Generator) -> int:
+        """:meth:`act` as one :func:`_act_kernel` call, with the same two draws."""
+        u_explore, u_pick = rng.random(), rng.random()
+        previous = self._features
+        learn = previous is not None
+        if learn:
+            if self._pending_dt <= 0.0:
+                raise ValueError("act() called again before observe() reported a duration")
+            self._reserve_trace(previous.shape[1])
+        cfg = self.config
+        (action, explored, pi, h, self._trace_len, self._log_keep, td, winning, delta,
+         alpha) = _act_kernel(
+            self._table, f, cfg.epsilon, u_explore, u_pick, learn, self._trace_idx,
+            self._trace_coef, self._trace_len, self._log_keep, self.updates, self._schedules,
+            cfg.gamma, cfg.lam, cfg.trace_tolerance, self._wolf_test, self._always_winning,
+            previous if learn else _NO_FEATURES, self._action, self._pending_reward,
+            self._pending_dt, self._time)
+        if learn:
+            self.updates += 1
+            self.winning_updates += int(winning)
+            self._last_step = (td, winning, delta, alpha)
             self._time += self._pending_dt
         self._features, self._action = f, action
         self._pending_reward, self._pending_dt = 0.0, 0.0
@@ -486,11 +551,7 @@ class GraWoLF:
                    time: float) -> tuple[float, bool, float, float]:
         """One :func:`_step_kernel` call; returns (td, winning, delta, alpha)."""
         cfg = self.config
-        needed = self._trace_len + f.shape[1]
-        if needed > self._trace_idx.size:  # grown here: the kernel never reallocates
-            extra = max(needed, 2 * self._trace_idx.size) - self._trace_idx.size
-            self._trace_idx = np.concatenate([self._trace_idx, np.empty(extra, np.intp)])
-            self._trace_coef = np.concatenate([self._trace_coef, np.empty(extra)])
+        self._reserve_trace(f.shape[1])
         bootstrap = next_f is not None
         self._trace_len, self._log_keep, td, winning, delta, alpha = _step_kernel(
             self._table, self._trace_idx, self._trace_coef, self._trace_len, self._log_keep,
@@ -499,6 +560,14 @@ class GraWoLF:
             next_f if bootstrap else _NO_FEATURES, next_action if bootstrap else 0, bootstrap,
             reward, dt, time)
         return td, winning, delta, alpha
+
+    def _reserve_trace(self, m: int) -> None:
+        """Room for ``m`` more trace entries (grown here: the kernels never reallocate)."""
+        needed = self._trace_len + m
+        if needed > self._trace_idx.size:
+            extra = max(needed, 2 * self._trace_idx.size) - self._trace_idx.size
+            self._trace_idx = np.concatenate([self._trace_idx, np.empty(extra, np.intp)])
+            self._trace_coef = np.concatenate([self._trace_coef, np.empty(extra)])
 
     def _step_reference(self, f: np.ndarray, action: int, reward: float, dt: float,
                         next_f: np.ndarray | None, next_action: int | None,

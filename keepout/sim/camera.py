@@ -41,15 +41,42 @@ def wrap_angle(theta: np.ndarray | float) -> np.ndarray | float:
 
 
 @numba.njit(cache=True)
-def add_noise(true_poses: np.ndarray, noise: np.ndarray, sigma: np.ndarray) -> np.ndarray:
-    """``true_poses + noise[:n] * sigma`` (``n`` poses) with the angles wrapped to (-pi, pi],
-    as :func:`wrap_angle` does (compiled: the camera runs every frame)."""
-    out = np.empty_like(true_poses)
-    for i in range(true_poses.shape[0]):
-        for j in range(3):
-            out[i, j] = true_poses[i, j] + noise[i, j] * sigma[j]
-        out[i, 2] = math.pi - (math.pi - out[i, 2]) % (2 * math.pi)
-    return out
+def capture_frame(
+    qpos: np.ndarray,
+    qpos_index: np.ndarray,
+    ball_qpos: int,
+    noise: np.ndarray,
+    drops: np.ndarray,
+    cursor: np.ndarray,
+    sigma: np.ndarray,
+    ball_sigma: float,
+    drop_probability: float,
+    time: float,
+    out: np.ndarray,
+) -> int:
+    """One camera frame of the true state in ``qpos``: the next row of the block
+    (``cursor[0]``, advanced), its drop number, then the noisy poses (the true pose, its angle
+    wrapped to (-pi, pi], plus ``noise * sigma``, wrapped again) and, when
+    ``ball_qpos`` >= 0, the noisy ball, written as ``[time, x, y, theta, ..., ball x, y]``
+    into ``out``. Returns 1, or 0 when the frame is lost (compiled: the camera runs every
+    frame, and the fused training frame calls it too)."""
+    k = cursor[0]
+    cursor[0] = k + 1
+    if drops[k] < drop_probability:
+        return 0
+    out[0] = time
+    n = qpos_index.shape[0]
+    for i in range(n):
+        true_theta = qpos[qpos_index[i, 2]]
+        true_theta = math.pi - (math.pi - true_theta) % (2 * math.pi)  # as World.true_poses
+        for j in range(2):
+            out[1 + 3 * i + j] = qpos[qpos_index[i, j]] + noise[k, i, j] * sigma[j]
+        theta = true_theta + noise[k, i, 2] * sigma[2]
+        out[3 + 3 * i] = math.pi - (math.pi - theta) % (2 * math.pi)
+    if ball_qpos >= 0:
+        for j in range(2):
+            out[1 + 3 * n + j] = qpos[ball_qpos + j] + noise[k, n, j] * ball_sigma
+    return 1
 
 
 class Camera:
@@ -57,7 +84,8 @@ class Camera:
 
     Each frame takes one row of a block of standard normals (the robots' poses, then the
     ball's position) and one uniform (the drop), drawn ``BLOCK`` frames at a time from the
-    Generator; setting :attr:`rng` starts a new block.
+    Generator; setting :attr:`rng` starts a new block. ``noise``, ``drops`` and ``cursor``
+    (the next row) are what :func:`capture_frame` reads; :meth:`ready` refills them.
     """
 
     BLOCK = 128  # frames of random numbers drawn at once
@@ -69,11 +97,16 @@ class Camera:
         angle_noise: float,
         drop_probability: float,
         rng: np.random.Generator,
+        ball: bool = False,
     ) -> None:
         self.names = names
-        self._sigma = np.array([position_noise, position_noise, angle_noise])
-        self._ball_sigma = position_noise
-        self.drop_probability = drop_probability
+        self.sigma = np.array([position_noise, position_noise, angle_noise])
+        self.ball_sigma = float(position_noise)
+        self.drop_probability = float(drop_probability)
+        self._rows = len(names) + ball
+        self.cursor = np.zeros(1, dtype=np.int64)
+        self.noise = np.zeros((self.BLOCK, self._rows, 3))
+        self.drops = np.zeros(self.BLOCK)
         self.rng = rng
 
     @property
@@ -83,27 +116,11 @@ class Camera:
     @rng.setter
     def rng(self, rng: np.random.Generator) -> None:
         self._rng = rng
-        self._next = self.BLOCK  # the next frame draws a new block
+        self.cursor[0] = self.BLOCK  # the next frame draws a new block
 
-    def _draw_block(self, n_rows: int) -> None:
-        self._drops = self._rng.random(self.BLOCK)
-        self._noise = self._rng.standard_normal((self.BLOCK, n_rows, 3))
-        self._next = 0
-
-    def capture(
-        self, time: float, true_poses: np.ndarray, true_ball: np.ndarray | None
-    ) -> Observation | None:
-        """Observe the true state; None when this frame is lost."""
-        n_rows = len(true_poses) + (true_ball is not None)
-        if self._next == self.BLOCK or self._noise.shape[1] != n_rows:
-            self._draw_block(n_rows)
-        k = self._next
-        self._next = k + 1
-        if self._drops[k] < self.drop_probability:
-            return None
-        noise = self._noise[k]
-        poses = add_noise(true_poses, noise, self._sigma)
-        ball = None
-        if true_ball is not None:
-            ball = true_ball + noise[-1, :2] * self._ball_sigma
-        return Observation(time=time, names=self.names, poses=poses, ball=ball)
+    def ready(self) -> None:
+        """Make sure a row is left for the next frame (call before :func:`capture_frame`)."""
+        if self.cursor[0] == self.BLOCK:
+            self.drops = self._rng.random(self.BLOCK)
+            self.noise = self._rng.standard_normal((self.BLOCK, self._rows, 3))
+            self.cursor[0] = 0

@@ -18,9 +18,9 @@ import numpy as np
 from dm_control import mjcf
 
 from keepout.assets import BALL_XML, FIELD_XML, robot_xml
-from keepout.sim.camera import Camera, Observation, wrap_angle
+from keepout.sim.camera import Camera, Observation, capture_frame, wrap_angle
 from keepout.sim.config import FieldGeometry, WorldConfig
-from keepout.sim.latency import DelayLine
+from keepout.sim.latency import DelayLine, pop_due_row, push_row
 from keepout.sim.robots import RobotKind, robot_kind
 
 MAX_ROBOTS = 10  # 5 v 5
@@ -60,6 +60,36 @@ def gather_poses(qpos: np.ndarray, index: np.ndarray) -> np.ndarray:
             out[i, j] = qpos[index[i, j]]
         out[i, 2] = math.pi - (math.pi - out[i, 2]) % (2 * math.pi)
     return out
+
+
+@numba.njit(cache=True)
+def push_command(due: np.ndarray, rows: np.ndarray, state: np.ndarray, at: int, robot: int,
+                 wheels: np.ndarray) -> int:
+    """Queue ``wheels`` (rad/s) for ``robot`` in the command delay line, due at step ``at``:
+    1, or 0 when the line is full, -1 when a speed is not finite (nothing queued)."""
+    for w in wheels:
+        if not math.isfinite(w):
+            return -1
+    values = np.zeros(rows.shape[1])
+    values[0] = robot
+    values[1:1 + wheels.shape[0]] = wheels
+    return 1 if push_row(due, rows, state, at, values) else 0
+
+
+@numba.njit(cache=True)
+def apply_due_commands(due: np.ndarray, rows: np.ndarray, state: np.ndarray, step: int,
+                       ctrl: np.ndarray, wheel_ids: np.ndarray) -> int:
+    """Pop the commands due by ``step`` (rows ``[robot, wheel speeds...]``) into the motors'
+    set-points ``ctrl[wheel_ids[robot]]`` (-1 pads a robot with fewer wheels), oldest first;
+    returns the step the next one falls due, or -1 when none waits."""
+    slot = pop_due_row(due, state, step)
+    while slot >= 0:
+        robot = int(rows[slot, 0])
+        for j in range(wheel_ids.shape[1]):
+            if wheel_ids[robot, j] >= 0:
+                ctrl[wheel_ids[robot, j]] = rows[slot, 1 + j]
+        slot = pop_due_row(due, state, step)
+    return due[state[0]] if state[1] else -1
 
 
 class World:
@@ -108,24 +138,26 @@ class World:
         self.model: mujoco.MjModel = self.physics.model.ptr
         self.data: mujoco.MjData = self.physics.data.ptr
         self.model.opt.timestep = self.config.physics_dt
-        self._qpos, self._ctrl = self.data.qpos, self.data.ctrl  # views, fetched once
+        self.qpos, self.ctrl = self.data.qpos, self.data.ctrl  # views, fetched once
         self._resolve_ids()
 
-        self._camera = Camera(
+        self.camera = Camera(
             self.robot_names,
             self.config.position_noise,
             self.config.angle_noise,
             self.config.drop_probability,
             np.random.default_rng(seed),
+            ball=ball,
         )
-        self._commands: DelayLine[tuple[str, np.ndarray]] = DelayLine(
-            self.config.steps(self.config.command_latency)
-        )
-        self._observations: DelayLine[Observation] = DelayLine(
-            self.config.steps(self.config.observation_latency)
-        )
+        # rows [robot, wheel speeds (rad/s), zero-padded]
+        self.commands = DelayLine(self.config.steps(self.config.command_latency),
+                                  1 + self.wheel_ids.shape[1])
+        # rows [capture time (s), x, y, theta of each robot, ball x, y]: a camera frame
+        self.observations = DelayLine(self.config.steps(self.config.observation_latency),
+                                      1 + 3 * len(names) + 2 * ball)
+        self._frame = np.empty(self.observations.rows.shape[1])  # the camera's, scratch
         self.step_count = 0
-        self._steps_per_frame = self.config.steps_per_frame
+        self.steps_per_frame = self.config.steps_per_frame
         self._initial_poses = dict(poses or {})
         self._initial_ball = ball_position
         self.reset()
@@ -135,7 +167,8 @@ class World:
         """Look every named element up once; the per-frame code uses only index arrays."""
         model = self.model
         joints = [[model.joint(f"{n}/{j}") for j in ("x", "y", "yaw")] for n in self.robot_names]
-        self._qpos_idx = np.array([[j.qposadr[0] for j in row] for row in joints])
+        #: (robots, 3) qpos addresses of each robot's x, y, yaw
+        self.qpos_index = np.array([[j.qposadr[0] for j in row] for row in joints])
         self._qvel_idx = np.array([[j.dofadr[0] for j in row] for row in joints])
         self._wheel_ids = {
             name: np.array(
@@ -143,14 +176,15 @@ class World:
             )
             for name in self.robot_names
         }
-        # the motors of one robot are consecutive actuators: a slice writes them fastest
-        self._wheel_slices = {
-            name: slice(int(ids[0]), int(ids[-1]) + 1) if np.all(np.diff(ids) == 1) else ids
-            for name, ids in self._wheel_ids.items()
-        }
+        #: (robots, most wheels) actuator ids, -1 where a robot has fewer wheels
+        self.wheel_ids = np.full((len(self.robot_names), max(self._n_wheels.values())), -1)
+        for row, name in enumerate(self.robot_names):
+            self.wheel_ids[row, : self._n_wheels[name]] = self._wheel_ids[name]
+        #: the qpos address of the ball's x (its y follows), -1 without a ball
+        self.ball_qpos = -1
         if self.has_ball:
             joint = model.joint("ball/ball_free/")  # free joint on the attachment frame
-            self._ball_qpos = int(joint.qposadr[0])
+            self.ball_qpos = int(joint.qposadr[0])
             self._ball_qvel = int(joint.dofadr[0])
         entity = []
         for geom_id in range(model.ngeom):
@@ -204,18 +238,18 @@ class World:
         if ball_position is None:
             ball_position = self._initial_ball
         if seed is not None:
-            self._camera.rng = np.random.default_rng(seed)
+            self.camera.rng = np.random.default_rng(seed)
         mujoco.mj_resetData(self.model, self.data)
         for row, name in enumerate(self.robot_names):
-            self.data.qpos[self._qpos_idx[row]] = full[name]
+            self.data.qpos[self.qpos_index[row]] = full[name]
         if self.has_ball:
             xy = np.zeros(2) if ball_position is None else np.asarray(ball_position, dtype=float)
             if xy.shape != (2,) or not self.field.contains(xy, margin=BALL_RADIUS):
                 raise ValueError(f"ball position {ball_position!r} is not inside the field")
-            self.data.qpos[self._ball_qpos : self._ball_qpos + 7] = [*xy, BALL_RADIUS, 1, 0, 0, 0]
+            self.data.qpos[self.ball_qpos : self.ball_qpos + 7] = [*xy, BALL_RADIUS, 1, 0, 0, 0]
         mujoco.mj_forward(self.model, self.data)
-        self._commands.clear()
-        self._observations.clear()
+        self.commands.clear()
+        self.observations.clear()
         self.step_count = 0
         return []
 
@@ -239,56 +273,70 @@ class World:
 
     def send(self, commands: Mapping[str, np.ndarray]) -> None:
         """Queue wheel speeds (rad/s) per robot; each takes effect ``command_latency`` later."""
+        line, at = self.commands, self.step_count + self.commands.delay_steps
         for name, wheels in commands.items():
             n_wheels = self._n_wheels.get(name)
             if n_wheels is None:
                 n_wheels = self._n_wheels[self._check_name(name)]
             wheels = np.asarray(wheels, dtype=float)
-            if wheels.shape != (n_wheels,) or not all(map(math.isfinite, wheels.tolist())):
+            queued = -1
+            if wheels.shape == (n_wheels,):
+                queued = push_command(line.due, line.rows, line.state, at, self._row[name], wheels)
+                if queued == 0:
+                    line.grow()
+                    queued = push_command(line.due, line.rows, line.state, at, self._row[name],
+                                          wheels)
+            if queued < 0:
                 kind = self._kinds[name]
                 raise ValueError(
                     f"command for {name!r} ({kind.name}) must be {kind.n_wheels} finite wheel "
                     f"speeds in rad/s, got {wheels!r}"
                 )
-            self._commands.push(self.step_count, (name, wheels))
-
-    def _apply_due_commands(self) -> int | None:
-        """Set the motors to the commands due by now; the step the next one falls due."""
-        commands = self._commands
-        due = commands.next_due()
-        if due is not None and due <= self.step_count:
-            ctrl = self._ctrl
-            for name, wheels in commands.pop_due(self.step_count):
-                ctrl[self._wheel_slices[name]] = wheels
-            due = commands.next_due()
-        return due
 
     def advance(self, n_steps: int) -> None:
         """Run the physics ``n_steps`` steps, switching commands at the steps they fall due."""
         end = self.step_count + n_steps
-        model, data = self.model, self.data
-        due = self._apply_due_commands()
+        model, data, ctrl, wheel_ids = self.model, self.data, self.ctrl, self.wheel_ids
+        line = self.commands
+        due = apply_due_commands(line.due, line.rows, line.state, self.step_count, ctrl,
+                                 wheel_ids)
         while self.step_count < end:
-            chunk = (end if due is None else min(due, end)) - self.step_count
+            chunk = (end if due < 0 else min(due, end)) - self.step_count
             mujoco.mj_step(model, data, nstep=chunk)
             self.step_count += chunk
-            due = self._apply_due_commands()
+            due = apply_due_commands(line.due, line.rows, line.state, self.step_count, ctrl,
+                                     wheel_ids)
+
+    def capture(self) -> None:
+        """The camera takes a frame of the state now; it enters the observation delay line
+        (unless lost)."""
+        camera, line, frame = self.camera, self.observations, self._frame
+        camera.ready()
+        if capture_frame(self.qpos, self.qpos_index, self.ball_qpos, camera.noise,
+                         camera.drops, camera.cursor, camera.sigma, camera.ball_sigma,
+                         camera.drop_probability, self.time, frame):
+            line.push(self.step_count, frame)
 
     def step_frame(self, commands: Mapping[str, np.ndarray] | None = None) -> list[Observation]:
         """Send ``commands``, advance one camera frame, capture it, and return the
         observations whose observation latency has now elapsed (oldest first)."""
         if commands:
             self.send(commands)
-        self.advance(self._steps_per_frame)
-        frame = self._camera.capture(self.time, self.true_poses(), self.true_ball())
-        if frame is not None:
-            self._observations.push(self.step_count, frame)
-        return self._observations.pop_due(self.step_count)
+        self.advance(self.steps_per_frame)
+        self.capture()
+        return [self.observation(row) for row in self.observations.pop_due(self.step_count)]
+
+    def observation(self, row: np.ndarray) -> Observation:
+        """The :class:`Observation` of one row of the observation delay line."""
+        n = len(self.robot_names)
+        return Observation(time=float(row[0]), names=self.robot_names,
+                           poses=row[1 : 1 + 3 * n].reshape(n, 3),
+                           ball=row[1 + 3 * n :].copy() if self.has_ball else None)
 
     # -- ground truth ---------------------------------------------------------------------
     def true_poses(self) -> np.ndarray:
         """(n, 3) true ``[x, y, theta]`` of every robot, in ``robot_names`` order."""
-        return gather_poses(self._qpos, self._qpos_idx)
+        return gather_poses(self.qpos, self.qpos_index)
 
     def true_pose(self, name: str) -> np.ndarray:
         return self.true_poses()[self._row[self._check_name(name)]]
@@ -303,7 +351,7 @@ class World:
     def true_ball(self) -> np.ndarray | None:
         if not self.has_ball:
             return None
-        return self.data.qpos[self._ball_qpos : self._ball_qpos + 2].copy()
+        return self.data.qpos[self.ball_qpos : self.ball_qpos + 2].copy()
 
     def true_ball_velocity(self) -> np.ndarray | None:
         if not self.has_ball:

@@ -22,6 +22,7 @@ from keepout.learning.policy import Decision
 from keepout.learning.tiles import tiles_kernel
 from keepout.sim import World, WorldConfig
 from keepout.task.config import KeepoutConfig
+from keepout.task.fused import FusedFrames
 from keepout.task.geometry import (
     STATE_DIMS,
     action_coordinates,
@@ -145,8 +146,11 @@ class KeepoutMatch:
     One trial at a time: a trial in progress owns the world and the agents."""
 
     def __init__(self, config: KeepoutConfig | None = None,
-                 world_config: WorldConfig | None = None) -> None:
+                 world_config: WorldConfig | None = None, *, fused: bool = True) -> None:
+        """``fused`` False runs every frame through the objects' methods (the reference
+        the tests hold :class:`~keepout.task.fused.FusedFrames` to)."""
         self.config = config if config is not None else KeepoutConfig()
+        self.fused = fused
         self.world = World(
             [(ATTACKER, self.config.attacker_kind), (DEFENDER, self.config.defender_kind)],
             config=world_config,
@@ -228,6 +232,7 @@ class Trial:
         self.outcome: Outcome | None = None
         self._since_decision = dict.fromkeys(SIDES, match.frames_per_decision)
         self._ready: set[str] = set()  # sides whose trackers have seen both robots
+        self._fused: FusedFrames | None = None  # runs the frames once both sides are ready
         margin = max(world.kind(side).radius for side in SIDES) + 0.01  # off the walls, m
         self._target_limit = (world.field.half_length - margin, world.field.half_width - margin)
 
@@ -236,11 +241,17 @@ class Trial:
         return self.world.time
 
     def sense(self) -> None:
-        """Fold the camera frames that have arrived into both trackers."""
+        """Fold the camera frames that have arrived into both trackers. Once both sides are
+        ready, the match's fused frames take over, and fold them in at the end of
+        :meth:`advance` instead (so that an ``on_frame`` hook sees them a frame earlier)."""
+        if self._fused is not None:
+            return
         for agent in self.agents.values():
             for observation in self._observations:
                 agent.tracker.observe(observation)
         self._observations = []
+        if self.match.fused and self.ready(ATTACKER) and self.ready(DEFENDER):
+            self._fused = FusedFrames(self)
 
     def ready(self, side: str) -> bool:
         """Whether ``side``'s tracker has seen both robots (it can form a state)."""
@@ -323,13 +334,17 @@ class Trial:
 
     def advance(self) -> Outcome | None:
         """Both agents plan and command; the world runs one frame; the referee judges."""
-        world = self.world
-        time = world.time
-        agents, since = self.agents, self._since_decision
-        commands = {ATTACKER: agents[ATTACKER].step((), time),
-                    DEFENDER: agents[DEFENDER].step((), time)}
+        since = self._since_decision
         since[ATTACKER] += 1
         since[DEFENDER] += 1
+        if self._fused is not None:
+            self.outcome = self._fused.advance()
+            return self.outcome
+        world = self.world
+        time = world.time
+        agents = self.agents
+        commands = {ATTACKER: agents[ATTACKER].step((), time),
+                    DEFENDER: agents[DEFENDER].step((), time)}
         self._observations = world.step_frame(commands)
         poses = world.true_poses().tolist()
         touching = _BOTH in world.contacts()

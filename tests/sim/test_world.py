@@ -274,19 +274,45 @@ def test_reset_returns_to_the_poses_the_world_was_built_with():
     assert world.time == 0.0 and np.allclose(world.wheel_commands("a"), 0.0)
 
 
-def test_compiled_pose_kernels_match_numpy():
-    """The camera's noise-and-wrap and the world's pose gather agree with plain numpy."""
-    from keepout.sim.camera import add_noise, wrap_angle
+def test_compiled_camera_and_pose_kernels_match_numpy():
+    """The camera's frame (noise, wrap, drop, ball) and the world's pose gather agree with
+    plain numpy."""
+    from keepout.sim.camera import capture_frame, wrap_angle
     from keepout.sim.world import gather_poses
 
     rng = np.random.default_rng(2)
-    poses = rng.uniform(-7, 7, (4, 3))
-    noise, sigma = rng.normal(size=(4, 3)), np.array([0.002, 0.002, 0.02])
-    expected = poses + noise * sigma
-    expected[:, 2] = wrap_angle(expected[:, 2])
-    np.testing.assert_allclose(add_noise(poses, noise, sigma), expected, atol=1e-12)
     qpos = rng.uniform(-7, 7, 12)
     index = np.array([[0, 1, 2], [7, 8, 9]])
     gathered = qpos[index]
     gathered[:, 2] = wrap_angle(gathered[:, 2])
     np.testing.assert_allclose(gather_poses(qpos, index), gathered, atol=1e-12)
+    noise, drops = rng.normal(size=(4, 3, 3)), np.array([0.5, 0.05, 0.5, 0.5])
+    sigma, cursor, out = np.array([0.002, 0.002, 0.02]), np.zeros(1, dtype=np.int64), np.empty(9)
+    for k, kept in enumerate([1, 0, 1]):
+        assert capture_frame(qpos, index, 4, noise, drops, cursor, sigma, 0.003, 0.1, 0.25 * k,
+                             out) == kept
+        assert cursor[0] == k + 1
+        if kept:
+            expected = gathered + noise[k, :2] * sigma
+            expected[:, 2] = wrap_angle(expected[:, 2])
+            ball = qpos[4:6] + noise[k, 2, :2] * 0.003
+            np.testing.assert_allclose(out, [0.25 * k, *expected.ravel(), *ball], atol=1e-12)
+
+
+def test_delay_line_keeps_order_across_wrap_and_growth():
+    from keepout.sim.latency import DelayLine
+
+    line = DelayLine(delay_steps=3, width=2, capacity=4)
+    released = []
+    for step in range(40):
+        for _ in range(1 + step // 10):  # ever more rows a step: the ring wraps, then grows
+            line.push(step, np.array([step, len(released) + len(line)]))
+        released += [row.tolist() for row in line.pop_due(step)]
+        assert line.next_due() is None or line.next_due() > step
+    assert len(line.due) > 4
+    released += [row.tolist() for row in line.pop_due(10**6)]
+    assert [row[1] for row in released] == list(range(len(released)))
+    assert all(a[0] <= b[0] for a, b in zip(released, released[1:]))
+    assert len(line) == 0
+    with pytest.raises(ValueError, match="non-negative"):
+        DelayLine(-1, 2)

@@ -108,3 +108,39 @@ def test_every_robot_kind_plays_a_finite_repeatable_trial(attacker_kind, defende
     assert first == match.run_trial(random_players(), [9, 0])
     assert np.array_equal(poses, match.world.true_poses())
     assert first.decisions[ATTACKER] > 0 and first.decisions[DEFENDER] > 0
+
+
+@pytest.mark.parametrize(
+    "attacker_kind, defender_kind, command_latency",
+    [("omni", "omni", None), ("diff", "omni", None), ("omni", "diff", 0.05), ("omni", "omni", 0.0)],
+)
+def test_fused_frames_play_the_reference_trials_bit_for_bit(
+    attacker_kind, defender_kind, command_latency
+):
+    """The trainer's fused frames (two compiled calls) and the frame through the objects'
+    methods give the same motions, outcomes and learnt tables, to the last bit; also with a
+    command latency that falls inside a frame (0.05 s) or none at all."""
+    from keepout.sim import WorldConfig
+    from keepout.task.players import make_player
+
+    config = KeepoutConfig(attacker_kind=attacker_kind, defender_kind=defender_kind)
+    world_config = None if command_latency is None else WorldConfig(
+        command_latency=command_latency, observation_latency=0.1 - command_latency)
+    runs = []
+    for fused in (True, False):
+        match = KeepoutMatch(config, world_config, fused=fused)
+        players = {side: make_player("wolf", side, config) for side in (ATTACKER, DEFENDER)}
+        frames = []
+
+        def record(trial, out=frames):
+            out.append((trial.time, trial.world.true_poses().tobytes(),
+                        trial.world.data.ctrl.tobytes(), trial.agents[ATTACKER].command.tobytes(),
+                        trial.agents[DEFENDER].predicted.tobytes()
+                        if trial.agents[DEFENDER].predicted is not None else None))
+
+        results = [match.run_trial(players, [4, k], on_frame=record) for k in range(5)]
+        tables = [players[side]._table.tobytes() for side in (ATTACKER, DEFENDER)]
+        runs.append((results, frames, tables))
+    assert runs[0][0] == runs[1][0]
+    assert len(runs[0][1]) > 100 and runs[0][1] == runs[1][1]
+    assert runs[0][2] == runs[1][2]
