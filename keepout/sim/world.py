@@ -138,7 +138,7 @@ class World:
         self.model: mujoco.MjModel = self.physics.model.ptr
         self.data: mujoco.MjData = self.physics.data.ptr
         self.model.opt.timestep = self.config.physics_dt
-        self.qpos, self.ctrl = self.data.qpos, self.data.ctrl  # views, fetched once
+        self.qpos, self._ctrl = self.data.qpos, self.data.ctrl  # views, fetched once
         self._resolve_ids()
 
         self.camera = Camera(
@@ -296,7 +296,7 @@ class World:
     def advance(self, n_steps: int) -> None:
         """Run the physics ``n_steps`` steps, switching commands at the steps they fall due."""
         end = self.step_count + n_steps
-        model, data, ctrl, wheel_ids = self.model, self.data, self.ctrl, self.wheel_ids
+        model, data, ctrl, wheel_ids = self.model, self.data, self._ctrl, self.wheel_ids
         line = self.commands
         due = apply_due_commands(line.due, line.rows, line.state, self.step_count, ctrl,
                                  wheel_ids)

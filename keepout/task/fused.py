@@ -23,7 +23,6 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING
 
-import mujoco
 import numba
 import numpy as np
 
@@ -31,7 +30,7 @@ from keepout.control.agent import agent_frame
 from keepout.control.tracker import observe_robots
 from keepout.sim.camera import capture_frame
 from keepout.sim.latency import pop_due_row, push_row
-from keepout.sim.world import apply_due_commands, gather_poses, push_command
+from keepout.sim.world import gather_poses, push_command
 from keepout.task.rules import Outcome, judge
 
 if TYPE_CHECKING:
@@ -42,28 +41,26 @@ _FRAME_ARGUMENTS = 32  # of agent_frame
 
 
 @numba.njit(cache=True)
-def command_frame(due: np.ndarray, rows: np.ndarray, state: np.ndarray, step: int, at: int,
-                  ctrl: np.ndarray, wheel_ids: np.ndarray, first_robot: int,
-                  second_robot: int, *frames) -> tuple[int, int, int, int]:
+def command_frame(due: np.ndarray, rows: np.ndarray, state: np.ndarray, at: int,
+                  first_robot: int, second_robot: int, *frames) -> tuple[int, int, int]:
     """Both agents' :func:`agent_frame` (``frames`` is the first's arguments, then the
     second's), their wheel speeds into the command delay line, due at step ``at`` (the line
-    has room for both), then the commands due by ``step`` into ``ctrl``, as
-    :meth:`World.advance` starts. Returns ``(agent, failed, result, next due)``: which agent
-    (1, 2) failed and how, or ``(agent, 0, 0, -1)`` for wheel speeds that are not finite
-    (the earlier agent's stay queued, as with :meth:`World.send`), else ``(0, 0, 0, the step the next command falls due)``."""
+    has room for both). Returns ``(agent, failed, result)``: which agent (1, 2) failed and
+    how, ``(agent, 0, 0)`` for wheel speeds that are not finite (the earlier agent's stay
+    queued, as with :meth:`World.send`), else ``(0, 0, 0)``."""
     first, second = frames[:_FRAME_ARGUMENTS], frames[_FRAME_ARGUMENTS:]
     failed, result = agent_frame(*first)
     if failed:
-        return 1, failed, result, -1
+        return 1, failed, result
     failed, result = agent_frame(*second)
     if failed:
-        return 2, failed, result, -1
+        return 2, failed, result
     first_wheels, second_wheels = first[12], second[12]
     if push_command(due, rows, state, at, first_robot, first_wheels) < 0:
-        return 1, 0, 0, -1
+        return 1, 0, 0
     if push_command(due, rows, state, at, second_robot, second_wheels) < 0:
-        return 2, 0, 0, -1
-    return 0, 0, 0, apply_due_commands(due, rows, state, step, ctrl, wheel_ids)
+        return 2, 0, 0
+    return 0, 0, 0
 
 
 @numba.njit(cache=True)
@@ -71,8 +68,7 @@ def sense_frame(
     qpos: np.ndarray, qpos_index: np.ndarray, noise: np.ndarray, drops: np.ndarray,
     cursor: np.ndarray, sigma: np.ndarray, drop_probability: float, time: float,
     frame: np.ndarray, due: np.ndarray, rows: np.ndarray, state: np.ndarray, at: int,
-    step: int, true_poses: np.ndarray, command_due: np.ndarray, command_rows: np.ndarray,
-    command_state: np.ndarray, ctrl: np.ndarray, wheel_ids: np.ndarray,
+    step: int, true_poses: np.ndarray,
     a_means: np.ndarray, a_covariances: np.ndarray, a_times: np.ndarray, a_sigmas: np.ndarray,
     a_pose_cov: np.ndarray, a_rows: np.ndarray, a_own_row: int, a_command_times: np.ndarray,
     a_commands: np.ndarray, a_n_commands: int, a_response: np.ndarray, a_last: float,
@@ -80,13 +76,11 @@ def sense_frame(
     b_pose_cov: np.ndarray, b_rows: np.ndarray, b_own_row: int, b_command_times: np.ndarray,
     b_commands: np.ndarray, b_n_commands: int, b_response: np.ndarray, b_last: float,
 ) -> tuple[int, int, float, float]:
-    """After the physics: the commands due by ``step`` into ``ctrl``, as
-    :meth:`World.advance` ends; the true poses into ``true_poses``; the camera's frame (no ball)
+    """After the physics: the true poses into ``true_poses``; the camera's frame (no ball)
     into the observation delay line at step ``at`` (it has room); then each frame due by
     ``step``, oldest first, folded into trackers a and b as :meth:`Tracker.observe` does
     (frames no newer than a tracker's last are skipped). Returns both trackers' commands in
     flight and last capture times."""
-    apply_due_commands(command_due, command_rows, command_state, step, ctrl, wheel_ids)
     true_poses[:, :] = gather_poses(qpos, qpos_index)
     if capture_frame(qpos, qpos_index, -1, noise, drops, cursor, sigma, 0.0, drop_probability,
                      time, frame):
@@ -149,26 +143,18 @@ class FusedFrames:
         trackers."""
         world, (first, second) = self.world, self.agents
         (p1, w1, e1), (p2, w2, e2) = self._buffers
-        time, step = world.time, world.step_count
-        line = world.commands
+        time, line = world.time, world.commands
         if len(line) + 2 > len(line.due):
             line.grow()
-        agent, failed, result, due = command_frame(
-            line.due, line.rows, line.state, step, step + line.delay_steps, world.ctrl,
-            world.wheel_ids, self._robots[0], self._robots[1],
+        agent, failed, result = command_frame(
+            line.due, line.rows, line.state, world.step_count + line.delay_steps,
+            self._robots[0], self._robots[1],
             *first.frame_arguments(time, p1, w1, e1), *second.frame_arguments(time, p2, w2, e2))
         if agent:
             self._fail(agent, failed, result)
         first.frame_done(0, 0, p1, e1)
         second.frame_done(0, 0, p2, e2)
-        end = step + world.steps_per_frame
-        if due < 0 or due >= end:  # no command falls due inside this frame: one call
-            mujoco.mj_step(world.model, world.data, nstep=end - step)
-            world.step_count = end
-        else:
-            mujoco.mj_step(world.model, world.data, nstep=due - step)
-            world.step_count = due
-            world.advance(end - due)
+        world.advance(world.steps_per_frame)
         touching = self._pair in world.contacts()
         camera, arrivals = world.camera, world.observations
         camera.ready()
@@ -179,8 +165,8 @@ class FusedFrames:
         a_n, b_n, a_last, b_last = sense_frame(
             world.qpos, world.qpos_index, camera.noise, camera.drops, camera.cursor,
             camera.sigma, camera.drop_probability, world.time, self._frame,
-            arrivals.due, arrivals.rows, arrivals.state, end + arrivals.delay_steps, end,
-            self._true_poses, line.due, line.rows, line.state, world.ctrl, world.wheel_ids,
+            arrivals.due, arrivals.rows, arrivals.state,
+            world.step_count + arrivals.delay_steps, world.step_count, self._true_poses,
             a.means, a.covariances, a.times, a.process_sigmas, a.pose_covariance,
             self._layouts[0], a.own_row, a.command_times, a.commands, a.n_commands,
             a.response_numbers, -math.inf if a_last is None else a_last,
