@@ -28,7 +28,9 @@ from typing import TYPE_CHECKING
 
 import numba
 import numpy as np
+from numba.experimental import structref
 
+from keepout.compiled import BundleType
 from keepout.control.errt import ERRTConfig, Navigator, Plan, plan_path
 from keepout.control.motion import (
     MotionConfig,
@@ -45,6 +47,7 @@ from keepout.control.tracker import (
     Estimate,
     ObservationLike,
     Tracker,
+    TrackerArrays,
     TrackerConfig,
     extrapolate_mean_into,
     predict_mean_into,
@@ -133,51 +136,67 @@ def finish_frame(
 _XY_FAILED, _TURN_FAILED = 1, 2
 
 
+@structref.register
+class FrameArraysType(BundleType):
+    """numba's type of :class:`FrameArrays`."""
+
+
+class FrameArrays(structref.StructRefProxy):
+    """An agent's own arrays for :func:`agent_frame` (its navigator's, motion controller's
+    and its own buffers) as one argument (:mod:`keepout.compiled`); :meth:`Agent.frame_arrays`
+    builds it."""
+
+
+structref.define_proxy(FrameArrays, FrameArraysType, (
+    "opponent_radii", "extra", "pool", "pad", "bounds", "settings", "cache", "counts",
+    "nodes", "parents", "path", "free_goal", "goal", "limits", "motion", "plan_info",
+    "request", "wheel_matrix", "wheel_pinv", "max_wheel_speed",
+))
+
+
+@numba.njit(cache=True)
+def frame_arrays(
+    opponent_radii: np.ndarray, extra: np.ndarray, pool: np.ndarray, pad: float,
+    bounds: np.ndarray, settings: np.ndarray, cache: np.ndarray, counts: np.ndarray,
+    nodes: np.ndarray, parents: np.ndarray, path: np.ndarray, free_goal: np.ndarray,
+    goal: np.ndarray, limits: np.ndarray, motion: np.ndarray, plan_info: np.ndarray,
+    request: np.ndarray, wheel_matrix: np.ndarray, wheel_pinv: np.ndarray,
+    max_wheel_speed: float,
+) -> FrameArrays:
+    return FrameArrays(opponent_radii, extra, pool, pad, bounds, settings, cache, counts, nodes,
+                       parents, path, free_goal, goal, limits, motion, plan_info, request,
+                       wheel_matrix, wheel_pinv, max_wheel_speed)
+
+
 @numba.njit(cache=True)
 def agent_frame(
     land: float,
-    means: np.ndarray,
-    times: np.ndarray,
     own_row: int,
-    opponent_rows: np.ndarray,
-    opponent_radii: np.ndarray,
-    command_times: np.ndarray,
-    commands: np.ndarray,
     n_commands: int,
-    extra: np.ndarray,
-    pool: np.ndarray,
+    tracked: TrackerArrays,
+    arrays: FrameArrays,
     predicted: np.ndarray,
     wheels: np.ndarray,
     executed: np.ndarray,
-    response: np.ndarray,
-    pad: float,
-    bounds: np.ndarray,
-    settings: np.ndarray,
-    cache: np.ndarray,
-    counts: np.ndarray,
-    nodes: np.ndarray,
-    parents: np.ndarray,
-    path: np.ndarray,
-    free_goal: np.ndarray,
-    goal: np.ndarray,
-    limits: np.ndarray,
-    motion: np.ndarray,
-    plan_info: np.ndarray,
-    request: np.ndarray,
-    wheel_matrix: np.ndarray,
-    wheel_pinv: np.ndarray,
-    max_wheel_speed: float,
 ) -> tuple[int, int]:
     """A whole frame in one call, what :meth:`Agent._reference_step` does call by call: the
-    own robot predicted to ``land``; the opponents extrapolated to it and, with the extra
-    circles, inflated into obstacles; the ERRT plan (into the navigator's buffers,
-    ``plan_info`` = [length, nodes, reached, straight, escaped]) and its first leg; ruckig's
-    inputs for it (``request``) and the xy trapezoid; the orientation to turn to and the
-    turn trapezoid (both through :mod:`~keepout.control.ruckig_bridge`); :func:`finish_frame`;
-    then the executed command recorded at row ``n_commands`` of the tracker's buffers
-    (landing at ``land``). A robot that has arrived stops without an xy solve. Returns
-    ``(0, 0)``, or which solve failed and ruckig's result. The arguments after
-    ``executed`` never change identity."""
+    own robot (row ``own_row`` of the tracker's arrays) predicted to ``land``; the opponents
+    extrapolated to it and, with the extra circles, inflated into obstacles; the ERRT plan
+    (into the navigator's buffers, ``plan_info`` = [length, nodes, reached, straight,
+    escaped]) and its first leg; ruckig's inputs for it (``request``) and the xy trapezoid;
+    the orientation to turn to and the turn trapezoid (both through
+    :mod:`~keepout.control.ruckig_bridge`); :func:`finish_frame`; then the executed command
+    recorded at row ``n_commands`` of the tracker's buffers (landing at ``land``). A robot
+    that has arrived stops without an xy solve. Returns ``(0, 0)``, or which solve failed
+    and ruckig's result."""
+    means, times, opponent_rows = tracked.means, tracked.times, tracked.opponent_rows
+    command_times, commands, response = tracked.command_times, tracked.commands, tracked.response
+    opponent_radii, extra, pool, pad = arrays.opponent_radii, arrays.extra, arrays.pool, arrays.pad
+    bounds, settings, cache, counts = arrays.bounds, arrays.settings, arrays.cache, arrays.counts
+    nodes, parents, path, free_goal = arrays.nodes, arrays.parents, arrays.path, arrays.free_goal
+    goal, limits, motion, plan_info = arrays.goal, arrays.limits, arrays.motion, arrays.plan_info
+    request, wheel_matrix, wheel_pinv = arrays.request, arrays.wheel_matrix, arrays.wheel_pinv
+    max_wheel_speed = arrays.max_wheel_speed
     predict_mean_into(means, times, own_row, land, command_times, commands, n_commands, response,
                       predicted)
     px, py, theta, vx, vy = predicted[0], predicted[1], predicted[2], predicted[3], predicted[4]
@@ -302,13 +321,7 @@ class Agent:
         self._wheel_pinv = np.ascontiguousarray(kind.wheel_pinv)
         self._max_wheel_speed = float(kind.max_wheel_speed)
         self._holonomic = kind.holonomic
-        nav, motion = self.navigator, self.motion
-        self._frame_constants = (  # agent_frame's arguments that never change identity
-            self.tracker.response_numbers, nav.pad, nav.bounds, nav.settings, nav.cache_store,
-            nav.counts, nav.nodes, nav.parents, nav.path, self._free_goal, self._goal,
-            motion.limit_numbers, motion.setting_numbers, self._plan_info, self._request,
-            self._wheel_matrix, self._wheel_pinv, self._max_wheel_speed,
-        )
+        self._bundle: tuple | None = None  # frame_arrays(), and what it was built from
 
     def reset(self, rng: np.random.Generator | int | None = None) -> None:
         """Start afresh (a new trial): nothing tracked, planned, sent or aimed at, no extra
@@ -410,17 +423,32 @@ class Agent:
         """The arguments of :func:`agent_frame` for the frame at ``time`` (s), writing into
         ``predicted`` (6), ``wheels`` and ``executed`` (3); for callers that run the frame
         inside a compiled call of their own. Follow the call with :meth:`frame_done`."""
-        tracker, nav = self.tracker, self.navigator
+        tracker = self.tracker
         if len(self._opponent_radii) != len(tracker.opponent_rows):
             self._opponent_radii = np.array(
                 [self.radii.get(other, self.kind.radius) for other in tracker.opponents]
             )
-        nav.refill()
+        self.navigator.refill()
         slot = tracker.reserve_command()  # first: it may replace the command buffers
-        return (time + self.command_latency, tracker.means, tracker.times, tracker.own_row,
-                tracker.opponent_rows, self._opponent_radii, tracker.command_times,
-                tracker.commands, slot, self.obstacles, nav.pool, predicted, wheels, executed,
-                *self._frame_constants)
+        return (time + self.command_latency, tracker.own_row, slot, tracker.arrays(),
+                self.frame_arrays(), predicted, wheels, executed)
+
+    def frame_arrays(self) -> FrameArrays:
+        """:func:`agent_frame`'s arrays of this agent as one bundle, built again once one of
+        them has been replaced (new opponents or obstacles, a refilled random pool, a new
+        trial); the others never are."""
+        nav, held = self.navigator, self._bundle
+        if (held is None or self._opponent_radii is not held[1] or self.obstacles is not held[2]
+                or nav.pool is not held[3]):
+            motion = self.motion
+            bundle = frame_arrays(
+                self._opponent_radii, self.obstacles, nav.pool, nav.pad, nav.bounds,
+                nav.settings, nav.cache_store, nav.counts, nav.nodes, nav.parents, nav.path,
+                self._free_goal, self._goal, motion.limit_numbers, motion.setting_numbers,
+                self._plan_info, self._request, self._wheel_matrix, self._wheel_pinv,
+                self._max_wheel_speed)
+            held = self._bundle = (bundle, self._opponent_radii, self.obstacles, nav.pool)
+        return held[0]
 
     def frame_done(self, failed: int, result: int, predicted: np.ndarray,
                    executed: np.ndarray) -> None:

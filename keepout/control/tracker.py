@@ -27,7 +27,9 @@ from typing import TYPE_CHECKING, Protocol
 import numba
 import numpy as np
 from filterpy.kalman import KalmanFilter
+from numba.experimental import structref
 
+from keepout.compiled import BundleType
 from keepout.control.response import ResponseModel, advance
 
 if TYPE_CHECKING:
@@ -332,6 +334,33 @@ def forget_commands(times: np.ndarray, commands: np.ndarray, n: int, time: float
     return n - keep_from
 
 
+@structref.register
+class TrackerArraysType(BundleType):
+    """numba's type of :class:`TrackerArrays`."""
+
+
+class TrackerArrays(structref.StructRefProxy):
+    """A tracker's stacked arrays as one argument of a compiled call
+    (:mod:`keepout.compiled`), for the agent's frame and the fused keepout frames;
+    :meth:`Tracker.arrays` builds it."""
+
+
+structref.define_proxy(TrackerArrays, TrackerArraysType, (
+    "means", "covariances", "times", "process_sigmas", "pose_covariance", "response",
+    "command_times", "commands", "opponent_rows",
+))
+
+
+@numba.njit(cache=True)
+def tracker_arrays(
+    means: np.ndarray, covariances: np.ndarray, times: np.ndarray, process_sigmas: np.ndarray,
+    pose_covariance: np.ndarray, response: np.ndarray, command_times: np.ndarray,
+    commands: np.ndarray, opponent_rows: np.ndarray,
+) -> TrackerArrays:
+    return TrackerArrays(means, covariances, times, process_sigmas, pose_covariance, response,
+                         command_times, commands, opponent_rows)
+
+
 # -- filters -----------------------------------------------------------------------------------
 
 
@@ -427,6 +456,7 @@ class Tracker:
         self.commands = np.zeros((16, 3))  # body velocities [vx, vy, omega]
         self.n_commands = 0
         self.last_observation_time: float | None = None
+        self._bundle: tuple | None = None  # arrays(), and what it was built from
         # The last own prediction, for callers that ask again for the same instant (the
         # reference agent frame after a recording, say); any new input clears it.
         self._own_prediction: Estimate | None = None
@@ -498,6 +528,21 @@ class Tracker:
             self._observe_ball(np.asarray(observation.ball, dtype=float), t)
         self.last_observation_time = t
         self._own_prediction = None
+
+    def arrays(self) -> TrackerArrays:
+        """The stacked arrays and the commands in flight as one bundle, built again once
+        the tracker has replaced them (rows for more robots, a command buffer that grew, a
+        new opponent, a reset). ``means`` stands for the rows' arrays and ``commands`` for
+        the command buffers: each set is replaced together."""
+        held = self._bundle
+        if (held is None or self.means is not held[1] or self.commands is not held[2]
+                or self.opponent_rows is not held[3]):
+            bundle = tracker_arrays(
+                self.means, self.covariances, self.times, self.process_sigmas,
+                self.pose_covariance, self.response_numbers, self.command_times, self.commands,
+                self.opponent_rows)
+            held = self._bundle = (bundle, self.means, self.commands, self.opponent_rows)
+        return held[0]
 
     def layout(self, names: tuple[str, ...]) -> np.ndarray | None:
         """The rows of a frame's robots (``names``, in order) in the stacked arrays, once

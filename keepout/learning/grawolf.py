@@ -186,8 +186,8 @@ def _step_kernel(table: np.ndarray, trace_idx: np.ndarray, trace_coef: np.ndarra
 
 
 @numba.njit(cache=True)
-def _act_kernel(table: np.ndarray, features: np.ndarray, epsilon: float, u_explore: float,
-                u_pick: float, learn: bool, trace_idx: np.ndarray, trace_coef: np.ndarray,
+def act_kernel(features: np.ndarray, u_explore: float, u_pick: float, table: np.ndarray,
+                epsilon: float, learn: bool, trace_idx: np.ndarray, trace_coef: np.ndarray,
                 n_trace: int, log_keep: float, t: int, schedules: np.ndarray, gamma: float,
                 lam: float, tolerance: float, wolf_test: bool, always_winning: bool,
                 previous: np.ndarray, previous_action: int, reward: float, dt: float,
@@ -438,6 +438,11 @@ class GraWoLF:
         """A snapshot of the current actor that no longer learns (same exploration)."""
         return GibbsPolicy(self.theta, self.config.epsilon)
 
+    @property
+    def fast(self) -> bool:
+        """Whether the learner acts and steps in compiled calls (fixed for its life)."""
+        return self._fast
+
     def stats(self) -> LearnerStats:
         return LearnerStats(self.updates, self.winning_updates)
 
@@ -475,8 +480,14 @@ class GraWoLF:
         return action
 
     def _act_fast(self, f: np.ndarray, rng: np.random.Generator) -> int:
-        """:meth:`act` as one :func:`_act_kernel` call, with the same two draws."""
+        """:meth:`act` as one :func:`act_kernel` call, with the same two draws."""
         u_explore, u_pick = rng.random(), rng.random()
+        return self.acted(f, act_kernel(f, u_explore, u_pick, *self.act_arguments()))
+
+    def act_arguments(self) -> tuple:
+        """:func:`act_kernel`'s arguments after the features and the two uniforms, for
+        callers that act inside a compiled call of their own (the keepout trial's decision).
+        Follow the call with :meth:`acted`. Compiled learners only."""
         previous = self._features
         learn = previous is not None
         if learn:
@@ -484,14 +495,18 @@ class GraWoLF:
                 raise ValueError("act() called again before observe() reported a duration")
             self._reserve_trace(previous.shape[1])
         cfg = self.config
+        return (self._table, cfg.epsilon, learn, self._trace_idx, self._trace_coef,
+                self._trace_len, self._log_keep, self.updates, self._schedules, cfg.gamma,
+                cfg.lam, cfg.trace_tolerance, self._wolf_test, self._always_winning,
+                previous if learn else _NO_FEATURES, self._action, self._pending_reward,
+                self._pending_dt, self._time)
+
+    def acted(self, f: np.ndarray, result: tuple) -> int:
+        """Take in what :func:`act_kernel` returned for the features ``f``; returns the
+        action."""
         (action, explored, pi, h, self._trace_len, self._log_keep, td, winning, delta,
-         alpha) = _act_kernel(
-            self._table, f, cfg.epsilon, u_explore, u_pick, learn, self._trace_idx,
-            self._trace_coef, self._trace_len, self._log_keep, self.updates, self._schedules,
-            cfg.gamma, cfg.lam, cfg.trace_tolerance, self._wolf_test, self._always_winning,
-            previous if learn else _NO_FEATURES, self._action, self._pending_reward,
-            self._pending_dt, self._time)
-        if learn:
+         alpha) = result
+        if self._features is not None:
             self.updates += 1
             self.winning_updates += int(winning)
             self._last_step = (td, winning, delta, alpha)

@@ -25,9 +25,11 @@ from typing import TYPE_CHECKING
 
 import numba
 import numpy as np
+from numba.experimental import structref
 
-from keepout.control.agent import agent_frame
-from keepout.control.tracker import observe_robots
+from keepout.compiled import BundleType
+from keepout.control.agent import FrameArrays, agent_frame
+from keepout.control.tracker import TrackerArrays, observe_robots
 from keepout.sim.camera import capture_frame
 from keepout.sim.latency import pop_due_row, push_row
 from keepout.sim.world import gather_poses, push_command
@@ -37,71 +39,106 @@ if TYPE_CHECKING:
     from keepout.control.agent import Agent
     from keepout.task.trial import Trial
 
-_FRAME_ARGUMENTS = 32  # of agent_frame
+@structref.register
+class FusedArraysType(BundleType):
+    """numba's type of :class:`FusedArrays`."""
+
+
+class FusedArrays(structref.StructRefProxy):
+    """Everything both fused calls read and write, as one argument (:mod:`keepout.compiled`):
+    each agent's bundles (:meth:`Tracker.arrays`, :meth:`Agent.frame_arrays`), its output
+    buffers and its tracker's rows for the camera's robots; the world's poses, the camera's
+    noise and both delay lines."""
+
+
+structref.define_proxy(FusedArrays, FusedArraysType, (
+    "tracked_1", "arrays_1", "predicted_1", "wheels_1", "executed_1", "rows_1",
+    "tracked_2", "arrays_2", "predicted_2", "wheels_2", "executed_2", "rows_2",
+    "commands_due", "commands_rows", "commands_state", "qpos", "qpos_index", "noise", "drops",
+    "cursor", "sigma", "frame", "arrivals_due", "arrivals_rows", "arrivals_state",
+    "true_poses",
+))
 
 
 @numba.njit(cache=True)
-def command_frame(due: np.ndarray, rows: np.ndarray, state: np.ndarray, at: int,
-                  first_robot: int, second_robot: int, *frames) -> tuple[int, int, int]:
-    """Both agents' :func:`agent_frame` (``frames`` is the first's arguments, then the
-    second's), their wheel speeds into the command delay line, due at step ``at`` (the line
-    has room for both). Returns ``(agent, failed, result)``: which agent (1, 2) failed and
-    how, ``(agent, 0, 0)`` for wheel speeds that are not finite (the earlier agent's stay
-    queued, as with :meth:`World.send`), else ``(0, 0, 0)``."""
-    first, second = frames[:_FRAME_ARGUMENTS], frames[_FRAME_ARGUMENTS:]
-    failed, result = agent_frame(*first)
+def fused_arrays(
+    tracked_1: TrackerArrays, arrays_1: FrameArrays, predicted_1: np.ndarray,
+    wheels_1: np.ndarray, executed_1: np.ndarray, rows_1: np.ndarray,
+    tracked_2: TrackerArrays, arrays_2: FrameArrays, predicted_2: np.ndarray,
+    wheels_2: np.ndarray, executed_2: np.ndarray, rows_2: np.ndarray,
+    commands_due: np.ndarray, commands_rows: np.ndarray, commands_state: np.ndarray,
+    qpos: np.ndarray, qpos_index: np.ndarray, noise: np.ndarray, drops: np.ndarray,
+    cursor: np.ndarray, sigma: np.ndarray, frame: np.ndarray, arrivals_due: np.ndarray,
+    arrivals_rows: np.ndarray, arrivals_state: np.ndarray, true_poses: np.ndarray,
+) -> FusedArrays:
+    return FusedArrays(tracked_1, arrays_1, predicted_1, wheels_1, executed_1, rows_1,
+                       tracked_2, arrays_2, predicted_2, wheels_2, executed_2, rows_2,
+                       commands_due, commands_rows, commands_state, qpos, qpos_index, noise,
+                       drops, cursor, sigma, frame, arrivals_due, arrivals_rows,
+                       arrivals_state, true_poses)
+
+
+@numba.njit(cache=True)
+def command_frame(
+    fused: FusedArrays, at: int, robot_1: int, robot_2: int,
+    land_1: float, own_row_1: int, slot_1: int, land_2: float, own_row_2: int, slot_2: int,
+) -> tuple[int, int, int]:
+    """Both agents' :func:`agent_frame` (the land time, own row and command slot of each),
+    then their wheel speeds into the command delay line, due at step ``at`` (the line has
+    room for both). Returns ``(agent, failed, result)``: which agent (1, 2) failed and how,
+    ``(agent, 0, 0)`` for wheel speeds that are not finite (the earlier agent's stay queued,
+    as with :meth:`World.send`), else ``(0, 0, 0)``."""
+    failed, result = agent_frame(land_1, own_row_1, slot_1, fused.tracked_1, fused.arrays_1,
+                                 fused.predicted_1, fused.wheels_1, fused.executed_1)
     if failed:
         return 1, failed, result
-    failed, result = agent_frame(*second)
+    failed, result = agent_frame(land_2, own_row_2, slot_2, fused.tracked_2, fused.arrays_2,
+                                 fused.predicted_2, fused.wheels_2, fused.executed_2)
     if failed:
         return 2, failed, result
-    first_wheels, second_wheels = first[12], second[12]
-    if push_command(due, rows, state, at, first_robot, first_wheels) < 0:
+    due, rows, state = fused.commands_due, fused.commands_rows, fused.commands_state
+    if push_command(due, rows, state, at, robot_1, fused.wheels_1) < 0:
         return 1, 0, 0
-    if push_command(due, rows, state, at, second_robot, second_wheels) < 0:
+    if push_command(due, rows, state, at, robot_2, fused.wheels_2) < 0:
         return 2, 0, 0
     return 0, 0, 0
 
 
 @numba.njit(cache=True)
 def sense_frame(
-    qpos: np.ndarray, qpos_index: np.ndarray, noise: np.ndarray, drops: np.ndarray,
-    cursor: np.ndarray, sigma: np.ndarray, drop_probability: float, time: float,
-    frame: np.ndarray, due: np.ndarray, rows: np.ndarray, state: np.ndarray, at: int,
-    step: int, true_poses: np.ndarray,
-    a_means: np.ndarray, a_covariances: np.ndarray, a_times: np.ndarray, a_sigmas: np.ndarray,
-    a_pose_cov: np.ndarray, a_rows: np.ndarray, a_own_row: int, a_command_times: np.ndarray,
-    a_commands: np.ndarray, a_n_commands: int, a_response: np.ndarray, a_last: float,
-    b_means: np.ndarray, b_covariances: np.ndarray, b_times: np.ndarray, b_sigmas: np.ndarray,
-    b_pose_cov: np.ndarray, b_rows: np.ndarray, b_own_row: int, b_command_times: np.ndarray,
-    b_commands: np.ndarray, b_n_commands: int, b_response: np.ndarray, b_last: float,
+    fused: FusedArrays, drop_probability: float, time: float, at: int, step: int,
+    own_row_1: int, n_commands_1: int, last_1: float,
+    own_row_2: int, n_commands_2: int, last_2: float,
 ) -> tuple[int, int, float, float]:
-    """After the physics: the true poses into ``true_poses``; the camera's frame (no ball)
-    into the observation delay line at step ``at`` (it has room); then each frame due by
-    ``step``, oldest first, folded into trackers a and b as :meth:`Tracker.observe` does
-    (frames no newer than a tracker's last are skipped). Returns both trackers' commands in
-    flight and last capture times."""
-    true_poses[:, :] = gather_poses(qpos, qpos_index)
-    if capture_frame(qpos, qpos_index, -1, noise, drops, cursor, sigma, 0.0, drop_probability,
-                     time, frame):
+    """After the physics: the true poses into ``fused.true_poses``; the camera's frame (no
+    ball) into the observation delay line at step ``at`` (it has room); then each frame due
+    by ``step``, oldest first, folded into both agents' trackers as :meth:`Tracker.observe`
+    does (frames no newer than a tracker's last are skipped). Returns both trackers'
+    commands in flight and last capture times."""
+    qpos, qpos_index, frame = fused.qpos, fused.qpos_index, fused.frame
+    due, rows, state = fused.arrivals_due, fused.arrivals_rows, fused.arrivals_state
+    fused.true_poses[:, :] = gather_poses(qpos, qpos_index)
+    if capture_frame(qpos, qpos_index, -1, fused.noise, fused.drops, fused.cursor, fused.sigma,
+                     0.0, drop_probability, time, frame):
         push_row(due, rows, state, at, frame)
     n = qpos_index.shape[0]
+    a, b = fused.tracked_1, fused.tracked_2
     slot = pop_due_row(due, state, step)
     while slot >= 0:
         t = rows[slot, 0]
         poses = rows[slot, 1:1 + 3 * n].copy().reshape((n, 3))
-        if t > a_last:
-            a_n_commands = observe_robots(a_means, a_covariances, a_times, a_sigmas, a_pose_cov,
-                                          poses, a_rows, t, a_own_row, a_command_times,
-                                          a_commands, a_n_commands, a_response)
-            a_last = t
-        if t > b_last:
-            b_n_commands = observe_robots(b_means, b_covariances, b_times, b_sigmas, b_pose_cov,
-                                          poses, b_rows, t, b_own_row, b_command_times,
-                                          b_commands, b_n_commands, b_response)
-            b_last = t
+        if t > last_1:
+            n_commands_1 = observe_robots(a.means, a.covariances, a.times, a.process_sigmas,
+                                          a.pose_covariance, poses, fused.rows_1, t, own_row_1,
+                                          a.command_times, a.commands, n_commands_1, a.response)
+            last_1 = t
+        if t > last_2:
+            n_commands_2 = observe_robots(b.means, b.covariances, b.times, b.process_sigmas,
+                                          b.pose_covariance, poses, fused.rows_2, t, own_row_2,
+                                          b.command_times, b.commands, n_commands_2, b.response)
+            last_2 = t
         slot = pop_due_row(due, state, step)
-    return a_n_commands, b_n_commands, a_last, b_last
+    return n_commands_1, n_commands_2, last_1, last_2
 
 
 class FusedFrames:
@@ -136,6 +173,7 @@ class FusedFrames:
         self._true_poses = np.empty((len(names), 3))
         self._frame = np.empty(world.observations.rows.shape[1])  # the camera's, scratch
         self._pair = frozenset(agent.name for agent in self.agents)
+        self._bundle: tuple | None = None  # _fused_arrays(), and what it was built from
 
     def advance(self) -> Outcome | None:
         """One frame: both agents command, the physics runs, the referee judges (the outcome
@@ -146,37 +184,55 @@ class FusedFrames:
         time, line = world.time, world.commands
         if len(line) + 2 > len(line.due):
             line.grow()
+        one = first.frame_arguments(time, p1, w1, e1)
+        two = second.frame_arguments(time, p2, w2, e2)
         agent, failed, result = command_frame(
-            line.due, line.rows, line.state, world.step_count + line.delay_steps,
-            self._robots[0], self._robots[1],
-            *first.frame_arguments(time, p1, w1, e1), *second.frame_arguments(time, p2, w2, e2))
+            self._fused_arrays(one[3], one[4], two[3], two[4]),
+            world.step_count + line.delay_steps, self._robots[0], self._robots[1],
+            one[0], one[1], one[2], two[0], two[1], two[2])
         if agent:
             self._fail(agent, failed, result)
         first.frame_done(0, 0, p1, e1)
         second.frame_done(0, 0, p2, e2)
         world.advance(world.steps_per_frame)
         touching = self._pair in world.contacts()
-        camera, arrivals = world.camera, world.observations
-        camera.ready()
+        world.camera.ready()
+        arrivals = world.observations
         if len(arrivals) == len(arrivals.due):
             arrivals.grow()
         a, b = first.tracker, second.tracker
         a_last, b_last = a.last_observation_time, b.last_observation_time
         a_n, b_n, a_last, b_last = sense_frame(
-            world.qpos, world.qpos_index, camera.noise, camera.drops, camera.cursor,
-            camera.sigma, camera.drop_probability, world.time, self._frame,
-            arrivals.due, arrivals.rows, arrivals.state,
-            world.step_count + arrivals.delay_steps, world.step_count, self._true_poses,
-            a.means, a.covariances, a.times, a.process_sigmas, a.pose_covariance,
-            self._layouts[0], a.own_row, a.command_times, a.commands, a.n_commands,
-            a.response_numbers, -math.inf if a_last is None else a_last,
-            b.means, b.covariances, b.times, b.process_sigmas, b.pose_covariance,
-            self._layouts[1], b.own_row, b.command_times, b.commands, b.n_commands,
-            b.response_numbers, -math.inf if b_last is None else b_last)
+            self._fused_arrays(one[3], one[4], two[3], two[4]), world.camera.drop_probability,
+            world.time, world.step_count + arrivals.delay_steps, world.step_count,
+            a.own_row, a.n_commands, -math.inf if a_last is None else a_last,
+            b.own_row, b.n_commands, -math.inf if b_last is None else b_last)
         a.folded(None if a_last == -math.inf else a_last, a_n)
         b.folded(None if b_last == -math.inf else b_last, b_n)
         poses = self._true_poses.tolist()
         return judge(poses[0], poses[1], touching, world.time, self.trial.config)
+
+    def _fused_arrays(self, tracked_1: TrackerArrays, arrays_1: FrameArrays,
+                      tracked_2: TrackerArrays, arrays_2: FrameArrays) -> FusedArrays:
+        """The one bundle of both calls, around the agents' own bundles; built again when
+        one of those is new, the camera has drawn new noise (``noise`` and ``drops`` are
+        replaced together) or a delay line has grown (``due`` and ``rows`` are)."""
+        world, held = self.world, self._bundle
+        camera, line, arrivals = world.camera, world.commands, world.observations
+        if (held is None or tracked_1 is not held[1] or arrays_1 is not held[2]
+                or tracked_2 is not held[3] or arrays_2 is not held[4]
+                or camera.noise is not held[5] or line.due is not held[6]
+                or arrivals.due is not held[7]):
+            (p1, w1, e1), (p2, w2, e2) = self._buffers
+            bundle = fused_arrays(
+                tracked_1, arrays_1, p1, w1, e1, self._layouts[0],
+                tracked_2, arrays_2, p2, w2, e2, self._layouts[1],
+                line.due, line.rows, line.state, world.qpos, world.qpos_index, camera.noise,
+                camera.drops, camera.cursor, camera.sigma, self._frame, arrivals.due,
+                arrivals.rows, arrivals.state, self._true_poses)
+            held = self._bundle = (bundle, tracked_1, arrays_1, tracked_2, arrays_2,
+                                   camera.noise, line.due, arrivals.due)
+        return held[0]
 
     def _fail(self, agent: int, failed: int, result: int) -> None:
         """Raise what the reference frame raises for the failure :func:`command_frame`

@@ -17,6 +17,7 @@ import numpy as np
 
 from keepout.control.agent import Agent as RobotAgent
 from keepout.control.tracker import extrapolate_mean_into, predict_mean_into
+from keepout.learning.grawolf import GraWoLF, act_kernel
 from keepout.learning.policy import Agent as Player
 from keepout.learning.policy import Decision
 from keepout.learning.tiles import tiles_kernel
@@ -38,6 +39,7 @@ SIDES = (ATTACKER, DEFENDER)
 _BOTH = frozenset(SIDES)
 _XY_VELOCITY = np.array([0, 1, 3, 4])  # [x, y, vx, vy] of a tracked [x, y, theta, vx, vy, omega]
 _NO_TILES = np.zeros((0, 0), dtype=np.int64)  # a side's tiles before its first decision
+_UNIFORM_BLOCK = 64  # uniforms drawn at once for a compiled learner (two a decision)
 
 
 @dataclass
@@ -122,6 +124,35 @@ def decision_tiles(
     return tiles, unchanged
 
 
+@numba.njit(cache=True)
+def decide(
+    land: float, means: np.ndarray, times: np.ndarray, own_row: int, opponent_row: int,
+    command_times: np.ndarray, commands: np.ndarray, n_commands: int, response: np.ndarray,
+    own_is_attacker: bool, line_factor: float, offsets: np.ndarray, coordinates: np.ndarray,
+    state: np.ndarray, points: np.ndarray, inputs: np.ndarray, attacker_xy: np.ndarray,
+    previous: np.ndarray, tile_ints: np.ndarray, tile_floats: np.ndarray,
+    tile_words: np.ndarray, table_size: np.uint64, uniforms: np.ndarray, cursor: int,
+    limit_x: float, limit_y: float, act: tuple,
+) -> tuple:
+    """A compiled GraWoLF player's whole decision in one call: :func:`decision_tiles` (its
+    arguments first); unless the tiles are unchanged, :func:`act_kernel` on them with the
+    uniforms at ``cursor`` and ``act`` (:meth:`GraWoLF.act_arguments`), and the target of
+    the chosen point as :meth:`Trial.choose` makes it. Returns ``(tiles, unchanged, the
+    act's result, target x, target y)``; with the tiles unchanged, the rest is zeros."""
+    tiles, unchanged = decision_tiles(
+        land, means, times, own_row, opponent_row, command_times, commands, n_commands,
+        response, own_is_attacker, line_factor, offsets, coordinates, state, points, inputs,
+        attacker_xy, previous, tile_ints, tile_floats, tile_words, table_size)
+    if unchanged:
+        return tiles, True, (0, False, np.empty(0), 0.0, 0, 0.0, 0.0, False, 0.0, 0.0), 0.0, 0.0
+    result = act_kernel(tiles, uniforms[cursor], uniforms[cursor + 1], *act)
+    x, y = points[result[0], 0], points[result[0], 1]
+    if not own_is_attacker:  # the defender bisects the attacker and its point
+        x, y = (attacker_xy[0] + x) / 2, (attacker_xy[1] + y) / 2
+    return (tiles, False, result, min(max(x, -limit_x), limit_x),
+            min(max(y, -limit_y), limit_y))
+
+
 def start_poses(bearing: float, config: KeepoutConfig) -> dict[str, tuple[float, float, float]]:
     """Attacker ``start_distance`` from the centre at ``bearing``, defender half-way, both
     facing the centre and the attacker respectively (rad)."""
@@ -192,14 +223,7 @@ class KeepoutMatch:
             trial.sense()
             for side in SIDES:
                 if trial.decision_due(side):
-                    view = trial.views[side]
-                    tiles, unchanged = trial.decision_tiles(side)
-                    trial.decision_taken(side)
-                    if unchanged:
-                        continue  # the features have not changed: keep going
-                    action = players[side].act(tiles, trial.player_rngs[side])
-                    trial.choose(side, action, getattr(players[side], "last_decision", None))
-                    view.tiles = tiles
+                    trial.decide(side, players[side])
             outcome = trial.advance()
             for side in SIDES:
                 if trial.views[side].action is not None:
@@ -227,6 +251,9 @@ class Trial:
         for i, side in enumerate(SIDES):
             self.agents[side].reset(np.random.default_rng(side_seeds[2 * i]))
             self.player_rngs[side] = np.random.default_rng(side_seeds[2 * i + 1])
+        # a compiled player's uniforms, drawn a block at a time from its generator
+        self._uniforms = {side: np.empty(0) for side in SIDES}
+        self._cursors = dict.fromkeys(SIDES, 0)
         self.views = {side: SideView() for side in SIDES}
         self.frame_dt = world.frame_dt
         self.outcome: Outcome | None = None
@@ -297,20 +324,54 @@ class Trial:
         """The active tiles of ``side``'s decision state, and whether they are those of its
         last decision (``views[side].tiles``): :meth:`state` and the match's tile coding
         in one compiled call, filling the same fields of the side's view."""
+        return decision_tiles(*self._tile_arguments(side))
+
+    def _tile_arguments(self, side: str) -> tuple:
+        """:func:`decision_tiles`'s arguments for ``side`` now, with new arrays for the
+        fields of its view that it fills."""
         view, agent = self.views[side], self.agents[side]
         tracker = agent.tracker
         n = self.config.n_actions
         view.state, view.points = np.empty(STATE_DIMS), np.empty((n, 2))
         view.inputs, view.attacker = np.empty((n, STATE_DIMS + 1)), np.empty(2)
         other = DEFENDER if side == ATTACKER else ATTACKER
-        return decision_tiles(
-            self.world.time + agent.command_latency, tracker.means, tracker.times,
-            tracker.own_row, tracker.row(other), tracker.command_times, tracker.commands,
-            tracker.n_commands, tracker.response_numbers, side == ATTACKER,
-            self.config.line_factor, unit_offsets(n), action_coordinates(n), view.state,
-            view.points, view.inputs, view.attacker,
-            _NO_TILES if view.tiles is None else view.tiles, *self.match.coder.kernel_plan,
-        )
+        return (self.world.time + agent.command_latency, tracker.means, tracker.times,
+                tracker.own_row, tracker.row(other), tracker.command_times, tracker.commands,
+                tracker.n_commands, tracker.response_numbers, side == ATTACKER,
+                self.config.line_factor, unit_offsets(n), action_coordinates(n), view.state,
+                view.points, view.inputs, view.attacker,
+                _NO_TILES if view.tiles is None else view.tiles, *self.match.coder.kernel_plan)
+
+    def decide(self, side: str, player: Player) -> None:
+        """``side``'s decision (when :meth:`decision_due`): the tiles of its state and,
+        unless they are those of its last decision, its player's action and the move to its
+        point (:meth:`decision_tiles`, ``player.act``, :meth:`choose`).
+
+        A compiled :class:`GraWoLF` player in a fused match decides in one compiled call
+        (:func:`decide`). It takes its two uniforms from a block drawn from its generator:
+        the numbers its own draws would take, in the same order, so the trial is the same.
+        """
+        self.decision_taken(side)
+        if not (self.match.fused and isinstance(player, GraWoLF) and player.fast):
+            tiles, unchanged = self.decision_tiles(side)
+            if not unchanged:
+                action = player.act(tiles, self.player_rngs[side])
+                self.choose(side, action, getattr(player, "last_decision", None))
+                self.views[side].tiles = tiles
+            return
+        uniforms, cursor = self._uniforms[side], self._cursors[side]
+        if cursor == len(uniforms):
+            uniforms = self._uniforms[side] = self.player_rngs[side].random(_UNIFORM_BLOCK)
+            cursor = 0
+        tiles, unchanged, result, x, y = decide(
+            *self._tile_arguments(side), uniforms, cursor, *self._target_limit,
+            player.act_arguments())
+        if unchanged:
+            return
+        self._cursors[side] = cursor + 2
+        action = player.acted(tiles, result)
+        self._chose(side, action, np.array([x, y]), player.last_decision)
+        self.views[side].tiles = tiles
 
     def choose(self, side: str, action: int, decision: Decision | None = None) -> np.ndarray:
         """Send ``side`` to action point ``action`` of its latest :meth:`state`; returns the
@@ -325,12 +386,17 @@ class Trial:
             x, y = defender_target(view.attacker, (x, y))
         limit_x, limit_y = self._target_limit
         target = np.array([min(max(x, -limit_x), limit_x), min(max(y, -limit_y), limit_y)])
+        self._chose(side, action, target, decision)
+        return target
+
+    def _chose(self, side: str, action: int, target: np.ndarray,
+               decision: Decision | None) -> None:
         self.agents[side].set_target(target)
+        view = self.views[side]
         view.action, view.target = int(action), target
         view.probabilities = None if decision is None else decision.probabilities
         view.entropies.append(0.0 if decision is None else decision.entropy)
         view.decisions += 1
-        return target
 
     def advance(self) -> Outcome | None:
         """Both agents plan and command; the world runs one frame; the referee judges."""
