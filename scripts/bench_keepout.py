@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
 """Benchmark keepout training on one core: trials per minute and simulated seconds per wall
-second with both learners on, beside raw physics replaying the same motions (interleaved
-trial by trial, so both see the same machine load), and a profile of where the time goes.
+second with both learners on, beside raw physics replaying the same motions (interleaved a
+chunk of trials at a time, so both see the same machine load), and a profile of where the
+time goes.
 
-Usage: ``python scripts/bench_keepout.py [--trials 200] [--attacker wolf --defender wolf]``.
+Usage: ``python scripts/bench_keepout.py [--trials 200] [--chunk 25] [--attacker wolf
+--defender wolf]``.
 """
 
 from __future__ import annotations
@@ -39,9 +41,12 @@ CATEGORIES = (  # first match wins: (label, substring of the function's file or 
 )
 
 
-def interleaved(run: Run, trials: int) -> tuple[float, float, float]:
-    """Train ``trials`` trials (both players as configured), replaying each trial's motions
-    on raw MuJoCo straight after it, so that both see the same machine load.
+def interleaved(run: Run, trials: int, chunk: int) -> tuple[float, float, float]:
+    """Train ``trials`` trials (both players as configured), ``chunk`` at a time, replaying
+    each chunk's motions on raw MuJoCo straight after it, so that both see the same machine
+    load. A chunk of one trial puts raw MuJoCo between every two trials, which cools the
+    caches that training alone keeps warm (its kernels, tables and objects): chunks of a few
+    dozen trials (a fraction of a second) keep the pairing and time training as it runs.
 
     Returns (simulated s, wall s training, wall s raw physics). Raw physics writes the
     motors' set-points of each frame straight to ``ctrl`` and steps, nothing else.
@@ -49,19 +54,21 @@ def interleaved(run: Run, trials: int) -> tuple[float, float, float]:
     match, config = run.match, run.config
     world = match.world
     simulated = train_wall = raw_wall = 0.0
-    for k in range(trials):
-        controls = [np.zeros(world.model.nu)]  # the set-points each frame's steps run under
-
-        def record(trial, out: list[np.ndarray] = controls) -> None:
-            out.append(trial.world.data.ctrl.copy())
-
+    for first in range(0, trials, chunk):
+        motions = []  # (trial, the set-points each frame's steps ran under)
         start = time.perf_counter()
-        result = match.run_trial(run.players, [config.seed, k], on_frame=record)
+        for k in range(first, min(first + chunk, trials)):
+            controls = [np.zeros(world.model.nu)]
+
+            def record(trial, out: list[np.ndarray] = controls) -> None:
+                out.append(trial.world.data.ctrl.copy())
+
+            simulated += match.run_trial(run.players, [config.seed, k], on_frame=record).duration
+            motions.append((k, controls))
         train_wall += time.perf_counter() - start
-        simulated += result.duration
-        bearing = match.begin([config.seed, k]).bearing
-        world.reset(start_poses(bearing, config.keepout))
-        raw_wall += replay_raw(world, controls[:-1])  # the last come after the last frame
+        for k, controls in motions:
+            world.reset(start_poses(match.begin([config.seed, k]).bearing, config.keepout))
+            raw_wall += replay_raw(world, controls[:-1])  # the last come after the last frame
     return simulated, train_wall, raw_wall
 
 
@@ -80,15 +87,17 @@ def main() -> None:
     parser.add_argument("--attacker", default="wolf")
     parser.add_argument("--defender", default="wolf")
     parser.add_argument("--profile-trials", type=int, default=40)
+    parser.add_argument("--chunk", type=int, default=25,
+                        help="trials trained between raw replays (see interleaved)")
     args = parser.parse_args()
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
     with tempfile.TemporaryDirectory() as folder:
         config = TrainConfig(attacker=args.attacker, defender=args.defender,
                              trials=args.trials, checkpoint_every=10**9)
-        interleaved(Run(config, Path(folder) / "warm-up"), 3)  # numba kernels, caches
+        interleaved(Run(config, Path(folder) / "warm-up"), 3, 3)  # numba kernels, caches
         run = Run(config, Path(folder) / "timed")
-        simulated, wall, raw_wall = interleaved(run, args.trials)
+        simulated, wall, raw_wall = interleaved(run, args.trials, args.chunk)
         profiled = Run(TrainConfig(attacker=args.attacker, defender=args.defender,
                                    trials=args.profile_trials, checkpoint_every=10**9, seed=7),
                        Path(folder) / "profiled")
@@ -101,7 +110,7 @@ def main() -> None:
           f"({args.trials / wall * 60:.0f} trials/min), {simulated:.0f} simulated s, "
           f"mean trial {simulated / args.trials:.2f} s")
     print(f"training: {speed:.1f} simulated s per wall s; raw physics of the same motions, "
-          f"interleaved trial by trial: {raw:.1f}; ratio {speed / raw:.2f}")
+          f"interleaved {args.chunk} trials at a time: {raw:.1f}; ratio {speed / raw:.2f}")
     print(f"4,000 trials of this length would take {4000 * wall / args.trials / 60:.1f} min")
     totals = categorise(pstats.Stats(profiler))
     whole = sum(totals.values())

@@ -349,17 +349,20 @@ class Agent:
             goal[_HAS_TARGET], goal[_HEADING], goal[_HOLD] = 0.0, math.nan, math.nan
             return
         target = np.asarray(xy, dtype=float)
-        if target.shape != (2,) or not math.isfinite(target[0] + target[1]):
+        if target.shape != (2,):
             raise ValueError(f"target must be two finite numbers (m), got {xy!r}")
-        if not self.field.contains(target):
+        x, y = target.tolist()
+        if not math.isfinite(x + y):
+            raise ValueError(f"target must be two finite numbers (m), got {xy!r}")
+        if not self.field.contains((x, y)):
             raise ValueError(
-                f"target {target.tolist()} lies outside the field "
+                f"target {[x, y]} lies outside the field "
                 f"(|x| <= {self.field.half_length}, |y| <= {self.field.half_width})"
             )
         if heading is not None and not math.isfinite(heading):
             raise ValueError(f"heading must be finite, got {heading!r}")
         self.target, self.heading = target, heading
-        goal[_HAS_TARGET], goal[_TX], goal[_TY] = 1.0, target[0], target[1]
+        goal[_HAS_TARGET], goal[_TX], goal[_TY] = 1.0, x, y
         goal[_HEADING] = math.nan if heading is None else heading
         goal[_HOLD] = math.nan  # the heading an omni robot keeps: taken at the next frame
 

@@ -522,7 +522,8 @@ class GraWoLF:
             raise ValueError("observe() called with no action in progress; call act() first")
         if dt <= 0.0:
             raise ValueError(f"dt must be positive, got {dt}")
-        self._pending_reward += self.config.gamma ** self._pending_dt * float(reward)
+        if reward:  # most frames pay nothing: adding 0.0 would change nothing
+            self._pending_reward += self.config.gamma ** self._pending_dt * float(reward)
         self._pending_dt += float(dt)
         if done:
             self._learn(self._features, self._action, self._pending_reward, self._pending_dt,

@@ -13,9 +13,8 @@ from __future__ import annotations
 
 import math
 from bisect import bisect_right
-from dataclasses import dataclass
 from itertools import accumulate
-from typing import Protocol
+from typing import NamedTuple, Protocol
 
 import numba
 import numpy as np
@@ -94,9 +93,9 @@ def sample_epsilon_greedy(probabilities: np.ndarray, epsilon: float,
     return min(bisect_right(cumulative, u_pick * cumulative[-1]), n - 1), False
 
 
-@dataclass(frozen=True)
-class Decision:
-    """What an agent chose at one decision, for logging.
+class Decision(NamedTuple):
+    """What an agent chose at one decision, for logging (a named tuple: one is made at every
+    decision, and a frozen dataclass takes twice as long to build).
 
     Attributes:
         action: index of the chosen action (row of the features).

@@ -4,18 +4,19 @@ Through the objects' methods (:meth:`Trial.sense`, :meth:`Agent.step`,
 :meth:`World.step_frame`) one frame makes some twenty calls from Python into compiled code,
 and Python's cost around them exceeds the arithmetic. Once both trackers have seen both
 robots, :class:`FusedFrames` runs the same frame as two calls of the same kernels on the
-same arrays:
+same arrays, handed over as one bundle (:class:`FusedArrays`, :mod:`keepout.compiled`):
 
 * :func:`command_frame`: both agents' frames (:func:`agent_frame`) and their wheel commands
   into the world's command delay line; then the physics (:meth:`World.advance`) and the
-  referee's contact test, in Python;
-* :func:`sense_frame`: the true poses for the referee, the camera's frame into the
-  observation delay line (:func:`capture_frame`), and every frame that has arrived folded
-  into both trackers (:func:`observe_robots`). That fold starts the next frame in the
-  reference; here it closes this one, which changes nothing the trial computes.
+  contact test, in Python;
+* :func:`sense_frame`: the true poses and the referee's ruling on them
+  (:func:`~keepout.task.rules.referee`), the camera's frame into the observation delay line
+  (:func:`capture_frame`), and every frame that has arrived folded into both trackers
+  (:func:`observe_robots`). That fold starts the next frame in the reference; here it
+  closes this one, which changes nothing the trial computes.
 
-The decisions stay in Python between frames, as in the reference. A test holds trials run
-this way to the reference (outcomes, durations, the learners' tables) bit for bit.
+The decisions stay between frames, as in the reference (:meth:`Trial.decide`). A test holds
+trials run this way to the reference (outcomes, durations, the learners' tables) bit for bit.
 """
 
 from __future__ import annotations
@@ -33,7 +34,7 @@ from keepout.control.tracker import TrackerArrays, observe_robots
 from keepout.sim.camera import capture_frame
 from keepout.sim.latency import pop_due_row, push_row
 from keepout.sim.world import gather_poses, push_command
-from keepout.task.rules import Outcome, judge
+from keepout.task.rules import OUTCOMES, Outcome, referee
 
 if TYPE_CHECKING:
     from keepout.control.agent import Agent
@@ -109,15 +110,20 @@ def sense_frame(
     fused: FusedArrays, drop_probability: float, time: float, at: int, step: int,
     own_row_1: int, n_commands_1: int, last_1: float,
     own_row_2: int, n_commands_2: int, last_2: float,
-) -> tuple[int, int, float, float]:
-    """After the physics: the true poses into ``fused.true_poses``; the camera's frame (no
+    touching: bool, circle_radius: float, collision_rule: bool, time_limit: float,
+) -> tuple[int, int, int, float, float]:
+    """After the physics: the true poses into ``fused.true_poses`` and the referee's ruling
+    on them (:func:`referee`: the world's first robot is the attacker); the camera's frame (no
     ball) into the observation delay line at step ``at`` (it has room); then each frame due
     by ``step``, oldest first, folded into both agents' trackers as :meth:`Tracker.observe`
-    does (frames no newer than a tracker's last are skipped). Returns both trackers'
-    commands in flight and last capture times."""
+    does (frames no newer than a tracker's last are skipped). Returns the ruling, then both
+    trackers' commands in flight and last capture times."""
     qpos, qpos_index, frame = fused.qpos, fused.qpos_index, fused.frame
     due, rows, state = fused.arrivals_due, fused.arrivals_rows, fused.arrivals_state
-    fused.true_poses[:, :] = gather_poses(qpos, qpos_index)
+    poses = gather_poses(qpos, qpos_index)
+    fused.true_poses[:, :] = poses
+    ruling = referee(poses[0, 0], poses[0, 1], poses[1, 0], poses[1, 1], touching, time,
+                     circle_radius, collision_rule, time_limit)
     if capture_frame(qpos, qpos_index, -1, fused.noise, fused.drops, fused.cursor, fused.sigma,
                      0.0, drop_probability, time, frame):
         push_row(due, rows, state, at, frame)
@@ -126,19 +132,19 @@ def sense_frame(
     slot = pop_due_row(due, state, step)
     while slot >= 0:
         t = rows[slot, 0]
-        poses = rows[slot, 1:1 + 3 * n].copy().reshape((n, 3))
+        seen = rows[slot, 1:1 + 3 * n].copy().reshape((n, 3))
         if t > last_1:
             n_commands_1 = observe_robots(a.means, a.covariances, a.times, a.process_sigmas,
-                                          a.pose_covariance, poses, fused.rows_1, t, own_row_1,
+                                          a.pose_covariance, seen, fused.rows_1, t, own_row_1,
                                           a.command_times, a.commands, n_commands_1, a.response)
             last_1 = t
         if t > last_2:
             n_commands_2 = observe_robots(b.means, b.covariances, b.times, b.process_sigmas,
-                                          b.pose_covariance, poses, fused.rows_2, t, own_row_2,
+                                          b.pose_covariance, seen, fused.rows_2, t, own_row_2,
                                           b.command_times, b.commands, n_commands_2, b.response)
             last_2 = t
         slot = pop_due_row(due, state, step)
-    return n_commands_1, n_commands_2, last_1, last_2
+    return ruling, n_commands_1, n_commands_2, last_1, last_2
 
 
 class FusedFrames:
@@ -173,6 +179,8 @@ class FusedFrames:
         self._true_poses = np.empty((len(names), 3))
         self._frame = np.empty(world.observations.rows.shape[1])  # the camera's, scratch
         self._pair = frozenset(agent.name for agent in self.agents)
+        config = trial.config
+        self._rules = (config.circle_radius, config.collision_rule, config.time_limit)
         self._bundle: tuple | None = None  # _fused_arrays(), and what it was built from
 
     def advance(self) -> Outcome | None:
@@ -202,15 +210,15 @@ class FusedFrames:
             arrivals.grow()
         a, b = first.tracker, second.tracker
         a_last, b_last = a.last_observation_time, b.last_observation_time
-        a_n, b_n, a_last, b_last = sense_frame(
+        ruling, a_n, b_n, a_last, b_last = sense_frame(
             self._fused_arrays(one[3], one[4], two[3], two[4]), world.camera.drop_probability,
             world.time, world.step_count + arrivals.delay_steps, world.step_count,
             a.own_row, a.n_commands, -math.inf if a_last is None else a_last,
-            b.own_row, b.n_commands, -math.inf if b_last is None else b_last)
+            b.own_row, b.n_commands, -math.inf if b_last is None else b_last,
+            touching, *self._rules)
         a.folded(None if a_last == -math.inf else a_last, a_n)
         b.folded(None if b_last == -math.inf else b_last, b_n)
-        poses = self._true_poses.tolist()
-        return judge(poses[0], poses[1], touching, world.time, self.trial.config)
+        return OUTCOMES[ruling]
 
     def _fused_arrays(self, tracked_1: TrackerArrays, arrays_1: FrameArrays,
                       tracked_2: TrackerArrays, arrays_2: FrameArrays) -> FusedArrays:

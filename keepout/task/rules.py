@@ -9,6 +9,7 @@ import enum
 import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from keepout.task.config import KeepoutConfig
@@ -48,15 +49,28 @@ def judge(
     touching robots end the trial when the defender is nearer the centre than the attacker
     (it stands between the attacker and the circle).
     """
-    attacker_distance = math.hypot(attacker_xy[0], attacker_xy[1])
-    if attacker_distance <= config.circle_radius:
-        return Outcome.SCORED
-    if config.collision_rule and touching:
-        if math.hypot(defender_xy[0], defender_xy[1]) < attacker_distance:
-            return Outcome.COLLISION
-    if time >= config.time_limit - 1e-9:
-        return Outcome.TIMEOUT
-    return None
+    return OUTCOMES[referee(float(attacker_xy[0]), float(attacker_xy[1]), float(defender_xy[0]),
+                            float(defender_xy[1]), bool(touching), float(time),
+                            config.circle_radius, config.collision_rule, config.time_limit)]
+
+
+OUTCOMES = (None, Outcome.SCORED, Outcome.COLLISION, Outcome.TIMEOUT)  # by :func:`referee` code
+
+
+@numba.njit(cache=True)
+def referee(attacker_x: float, attacker_y: float, defender_x: float, defender_y: float,
+            touching: bool, time: float, circle_radius: float, collision_rule: bool,
+            time_limit: float) -> int:
+    """:func:`judge`'s ruling as an index into ``OUTCOMES``, for compiled callers (the fused
+    frames), so that both paths rule with the same arithmetic (positions m, time s)."""
+    attacker_distance = math.hypot(attacker_x, attacker_y)
+    if attacker_distance <= circle_radius:
+        return 1
+    if collision_rule and touching and math.hypot(defender_x, defender_y) < attacker_distance:
+        return 2
+    if time >= time_limit - 1e-9:
+        return 3
+    return 0
 
 
 def discounted_return(outcome: Outcome, time: float, config: KeepoutConfig) -> float:
