@@ -41,12 +41,15 @@ CATEGORIES = (  # first match wins: (label, substring of the function's file or 
 )
 
 
-def interleaved(run: Run, trials: int, chunk: int) -> tuple[float, float, float]:
+def interleaved(run: Run, twin: Run, trials: int, chunk: int) -> tuple[float, float, float]:
     """Train ``trials`` trials (both players as configured), ``chunk`` at a time, replaying
     each chunk's motions on raw MuJoCo straight after it, so that both see the same machine
-    load. A chunk of one trial puts raw MuJoCo between every two trials, which cools the
-    caches that training alone keeps warm (its kernels, tables and objects): chunks of a few
-    dozen trials (a fraction of a second) keep the pairing and time training as it runs.
+    load. ``twin`` (the same configuration) plays each chunk first, untimed, recording the
+    motors' set-points every frame: a recording hook would make the timed run stop after
+    every frame, and training is deterministic, so the twin's motions are the timed run's.
+    A chunk of one trial would put raw MuJoCo between every two trials, cooling the caches
+    that training alone keeps warm; chunks of a few dozen (a fraction of a second) keep the
+    pairing and time training as it runs.
 
     Returns (simulated s, wall s training, wall s raw physics). Raw physics writes the
     motors' set-points of each frame straight to ``ctrl`` and steps, nothing else.
@@ -55,18 +58,24 @@ def interleaved(run: Run, trials: int, chunk: int) -> tuple[float, float, float]
     world = match.world
     simulated = train_wall = raw_wall = 0.0
     for first in range(0, trials, chunk):
-        motions = []  # (trial, the set-points each frame's steps ran under)
-        start = time.perf_counter()
-        for k in range(first, min(first + chunk, trials)):
+        chunk_trials = range(first, min(first + chunk, trials))
+        motions = []  # (trial, duration, the set-points each frame's steps ran under)
+        for k in chunk_trials:
             controls = [np.zeros(world.model.nu)]
 
             def record(trial, out: list[np.ndarray] = controls) -> None:
                 out.append(trial.world.data.ctrl.copy())
 
-            simulated += match.run_trial(run.players, [config.seed, k], on_frame=record).duration
-            motions.append((k, controls))
+            duration = twin.match.run_trial(twin.players, [config.seed, k], on_frame=record)
+            motions.append((k, duration.duration, controls))
+        start = time.perf_counter()
+        durations = [match.run_trial(run.players, [config.seed, k]).duration
+                     for k in chunk_trials]
         train_wall += time.perf_counter() - start
-        for k, controls in motions:
+        if durations != [duration for _, duration, _ in motions]:
+            raise AssertionError("the twin run played other trials than the timed run")
+        simulated += sum(durations)
+        for k, _, controls in motions:
             world.reset(start_poses(match.begin([config.seed, k]).bearing, config.keepout))
             raw_wall += replay_raw(world, controls[:-1])  # the last come after the last frame
     return simulated, train_wall, raw_wall
@@ -95,9 +104,10 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as folder:
         config = TrainConfig(attacker=args.attacker, defender=args.defender,
                              trials=args.trials, checkpoint_every=10**9)
-        interleaved(Run(config, Path(folder) / "warm-up"), 3, 3)  # numba kernels, caches
-        run = Run(config, Path(folder) / "timed")
-        simulated, wall, raw_wall = interleaved(run, args.trials, args.chunk)
+        interleaved(Run(config, Path(folder) / "warm-up"), Run(config, Path(folder) / "twin-0"),
+                    3, 3)  # numba kernels, caches
+        run, twin = Run(config, Path(folder) / "timed"), Run(config, Path(folder) / "twin")
+        simulated, wall, raw_wall = interleaved(run, twin, args.trials, args.chunk)
         profiled = Run(TrainConfig(attacker=args.attacker, defender=args.defender,
                                    trials=args.profile_trials, checkpoint_every=10**9, seed=7),
                        Path(folder) / "profiled")

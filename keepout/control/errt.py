@@ -429,6 +429,11 @@ class Navigator:
         self.pool = np.empty((0, 4))
         self._last_safe_cursor = -1
 
+    @property
+    def refill_after(self) -> int:
+        """The pool cursor (``counts[1]``) past which :meth:`refill` draws a new pool."""
+        return self._last_safe_cursor
+
     def refill(self) -> None:
         """Make sure the pool of uniform numbers holds enough for one more plan.
 

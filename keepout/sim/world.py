@@ -10,7 +10,7 @@ the world's seed.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 
 import mujoco
 import numba
@@ -21,6 +21,7 @@ from keepout.assets import BALL_XML, FIELD_XML, robot_xml
 from keepout.sim.camera import Camera, Observation, capture_frame, wrap_angle
 from keepout.sim.config import FieldGeometry, WorldConfig
 from keepout.sim.latency import DelayLine, pop_due_row, push_row
+from keepout.sim.native import MJ_STEP
 from keepout.sim.robots import RobotKind, robot_kind
 
 MAX_ROBOTS = 10  # 5 v 5
@@ -28,17 +29,24 @@ BALL_RADIUS = 0.0215  # m
 Pose = Sequence[float]  # [x, y, theta] in m, m, rad
 
 
-def build_model(robots: Sequence[tuple[str, str]], ball: bool) -> mjcf.RootElement:
-    """Compose the field, the robots (each name-scoped as ``name/...``) and the ball."""
+def build_model(robots: Sequence[tuple[str, str]], ball: bool,
+                touch_pairs: Sequence[tuple[str, str]] = ()) -> mjcf.RootElement:
+    """Compose the field, the robots (each name-scoped as ``name/...``) and the ball, with a
+    contact sensor per pair (``touch_<i>`` for pair ``i``: contacts found between the two)."""
     arena = mjcf.from_path(str(FIELD_XML))
+    bodies = {}
     for name, kind in robots:
         robot = mjcf.from_path(str(robot_xml(kind)))
         robot.model = name
+        (bodies[name],) = robot.worldbody.body  # a robot is the subtree of one body
         arena.attach(robot)
     if ball:
         ball_model = mjcf.from_path(str(BALL_XML))
         ball_model.model = "ball"
         arena.attach(ball_model).add("freejoint", name="ball_free")
+    for i, (a, b) in enumerate(touch_pairs):
+        arena.sensor.add("contact", name=f"touch_{i}", subtree1=bodies[a], subtree2=bodies[b],
+                         data="found")
     return arena
 
 
@@ -92,6 +100,25 @@ def apply_due_commands(due: np.ndarray, rows: np.ndarray, state: np.ndarray, ste
     return due[state[0]] if state[1] else -1
 
 
+@numba.njit(cache=True)
+def advance_steps(mj_step: Callable, model: int, data: int, due: np.ndarray, rows: np.ndarray,
+                  state: np.ndarray, step: int, n_steps: int, ctrl: np.ndarray,
+                  wheel_ids: np.ndarray) -> int:
+    """:meth:`World.advance` in one compiled call: ``n_steps`` physics steps from ``step``
+    (``mj_step`` is :data:`~keepout.sim.native.MJ_STEP`, ``model`` and ``data`` the
+    addresses of the world's), switching commands at the steps they fall due; returns the
+    step it ends at."""
+    end = step + n_steps
+    next_due = apply_due_commands(due, rows, state, step, ctrl, wheel_ids)
+    while step < end:
+        stop = end if next_due < 0 else min(next_due, end)
+        while step < stop:
+            mj_step(model, data)
+            step += 1
+        next_due = apply_due_commands(due, rows, state, step, ctrl, wheel_ids)
+    return step
+
+
 class World:
     """Field, robots and (optionally) ball, seen through a noisy, latent camera.
 
@@ -102,6 +129,9 @@ class World:
         seed: seeds the one Generator behind camera noise and frame drops.
         poses: initial ``[x, y, theta]`` per robot (default: a circle round the centre).
         ball_position: initial ball ``[x, y]`` (default: the centre spot).
+        touch_pairs: pairs of robots whose contact a sensor counts at every step
+            (``sensordata[touch_sensors[frozenset(pair)]]``), for compiled callers that
+            cannot read :meth:`contacts`.
     """
 
     def __init__(
@@ -113,6 +143,7 @@ class World:
         seed: int | None = 0,
         poses: Mapping[str, Pose] | None = None,
         ball_position: Sequence[float] | None = None,
+        touch_pairs: Sequence[tuple[str, str]] = (),
     ) -> None:
         self.config = config if config is not None else WorldConfig()
         self.field = FieldGeometry()
@@ -132,13 +163,24 @@ class World:
         self._kinds: dict[str, RobotKind] = {name: robot_kind(kind) for name, kind in robots}
         self._n_wheels = {name: kind.n_wheels for name, kind in self._kinds.items()}
         self.has_ball = ball
+        touch_pairs = [tuple(pair) for pair in touch_pairs]
+        for pair in touch_pairs:
+            if len(pair) != 2 or pair[0] == pair[1] or not set(pair) <= set(names):
+                raise ValueError(f"a touch pair is two robots of this world, got {pair!r}")
 
-        self.mjcf_model = build_model(robots, ball)
+        self.mjcf_model = build_model(robots, ball, touch_pairs)
         self.physics = mjcf.Physics.from_mjcf_model(self.mjcf_model)
         self.model: mujoco.MjModel = self.physics.model.ptr
         self.data: mujoco.MjData = self.physics.data.ptr
         self.model.opt.timestep = self.config.physics_dt
-        self.qpos, self._ctrl = self.data.qpos, self.data.ctrl  # views, fetched once
+        self.qpos, self.ctrl = self.data.qpos, self.data.ctrl  # views, fetched once
+        self.model_address, self.data_address = self.model._address, self.data._address
+        self.sensordata = self.data.sensordata
+        #: the sensordata address of each touch pair's contact count
+        self.touch_sensors = {
+            frozenset(pair): int(self.model.sensor(f"touch_{i}").adr[0])
+            for i, pair in enumerate(touch_pairs)
+        }
         self._resolve_ids()
 
         self.camera = Camera(
@@ -295,17 +337,10 @@ class World:
 
     def advance(self, n_steps: int) -> None:
         """Run the physics ``n_steps`` steps, switching commands at the steps they fall due."""
-        end = self.step_count + n_steps
-        model, data, ctrl, wheel_ids = self.model, self.data, self._ctrl, self.wheel_ids
         line = self.commands
-        due = apply_due_commands(line.due, line.rows, line.state, self.step_count, ctrl,
-                                 wheel_ids)
-        while self.step_count < end:
-            chunk = (end if due < 0 else min(due, end)) - self.step_count
-            mujoco.mj_step(model, data, nstep=chunk)
-            self.step_count += chunk
-            due = apply_due_commands(line.due, line.rows, line.state, self.step_count, ctrl,
-                                     wheel_ids)
+        self.step_count = advance_steps(MJ_STEP, self.model_address, self.data_address,
+                                        line.due, line.rows, line.state, self.step_count,
+                                        n_steps, self.ctrl, self.wheel_ids)
 
     def capture(self) -> None:
         """The camera takes a frame of the state now; it enters the observation delay line

@@ -1,27 +1,33 @@
-"""A keepout trial's frame in two compiled calls, for the trainer's loop.
+"""A keepout trial's frames as compiled calls, for the trainer's loop.
 
 Through the objects' methods (:meth:`Trial.sense`, :meth:`Agent.step`,
 :meth:`World.step_frame`) one frame makes some twenty calls from Python into compiled code,
 and Python's cost around them exceeds the arithmetic. Once both trackers have seen both
-robots, :class:`FusedFrames` runs the same frame as two calls of the same kernels on the
-same arrays, handed over as one bundle (:class:`FusedArrays`, :mod:`keepout.compiled`):
+robots, :class:`FusedFrames` runs the same frames in one compiled call, :func:`run_frames`,
+on the same arrays, handed over as one bundle (:class:`FusedArrays`, :mod:`keepout.compiled`).
+Each frame there is what the reference does:
 
-* :func:`command_frame`: both agents' frames (:func:`agent_frame`) and their wheel commands
-  into the world's command delay line; then the physics (:meth:`World.advance`) and the
-  contact test, in Python;
+* both agents' frames (:func:`agent_frame`) and their wheel commands into the world's
+  command delay line;
+* the physics (:func:`~keepout.sim.world.advance_steps`, MuJoCo's own ``mj_step``) and the
+  pair's contact sensor;
 * :func:`sense_frame`: the true poses and the referee's ruling on them
   (:func:`~keepout.task.rules.referee`), the camera's frame into the observation delay line
   (:func:`capture_frame`), and every frame that has arrived folded into both trackers
   (:func:`observe_robots`). That fold starts the next frame in the reference; here it
   closes this one, which changes nothing the trial computes.
 
-The decisions stay between frames, as in the reference (:meth:`Trial.decide`). A test holds
-trials run this way to the reference (outcomes, durations, the learners' tables) bit for bit.
+One call runs frames until the trial ends, the frames asked for are done (the next decision
+is due) or something needs Python first: a navigator's random pool or the camera's noise to
+refill, a buffer to grow. The decisions stay between calls (:meth:`Trial.decide`). A test
+holds trials run this way to the reference (outcomes, durations, the learners' tables) bit
+for bit.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 import numba
@@ -31,14 +37,16 @@ from numba.experimental import structref
 from keepout.compiled import BundleType
 from keepout.control.agent import FrameArrays, agent_frame
 from keepout.control.tracker import TrackerArrays, observe_robots
-from keepout.sim.camera import capture_frame
+from keepout.sim.camera import Camera, capture_frame
 from keepout.sim.latency import pop_due_row, push_row
-from keepout.sim.world import gather_poses, push_command
+from keepout.sim.native import MJ_STEP
+from keepout.sim.world import advance_steps, gather_poses, push_command
 from keepout.task.rules import OUTCOMES, Outcome, referee
 
 if TYPE_CHECKING:
     from keepout.control.agent import Agent
     from keepout.task.trial import Trial
+
 
 @structref.register
 class FusedArraysType(BundleType):
@@ -46,18 +54,18 @@ class FusedArraysType(BundleType):
 
 
 class FusedArrays(structref.StructRefProxy):
-    """Everything both fused calls read and write, as one argument (:mod:`keepout.compiled`):
-    each agent's bundles (:meth:`Tracker.arrays`, :meth:`Agent.frame_arrays`), its output
-    buffers and its tracker's rows for the camera's robots; the world's poses, the camera's
-    noise and both delay lines."""
+    """Everything :func:`run_frames` reads and writes, as one argument
+    (:mod:`keepout.compiled`): each agent's bundles (:meth:`Tracker.arrays`,
+    :meth:`Agent.frame_arrays`), its output buffers and its tracker's rows for the camera's
+    robots; the world's poses, motors, sensors, camera noise and both delay lines."""
 
 
 structref.define_proxy(FusedArrays, FusedArraysType, (
     "tracked_1", "arrays_1", "predicted_1", "wheels_1", "executed_1", "rows_1",
     "tracked_2", "arrays_2", "predicted_2", "wheels_2", "executed_2", "rows_2",
-    "commands_due", "commands_rows", "commands_state", "qpos", "qpos_index", "noise", "drops",
-    "cursor", "sigma", "frame", "arrivals_due", "arrivals_rows", "arrivals_state",
-    "true_poses",
+    "commands_due", "commands_rows", "commands_state", "qpos", "qpos_index", "ctrl",
+    "wheel_ids", "sensordata", "noise", "drops", "cursor", "sigma", "frame", "arrivals_due",
+    "arrivals_rows", "arrivals_state", "true_poses",
 ))
 
 
@@ -68,41 +76,85 @@ def fused_arrays(
     tracked_2: TrackerArrays, arrays_2: FrameArrays, predicted_2: np.ndarray,
     wheels_2: np.ndarray, executed_2: np.ndarray, rows_2: np.ndarray,
     commands_due: np.ndarray, commands_rows: np.ndarray, commands_state: np.ndarray,
-    qpos: np.ndarray, qpos_index: np.ndarray, noise: np.ndarray, drops: np.ndarray,
-    cursor: np.ndarray, sigma: np.ndarray, frame: np.ndarray, arrivals_due: np.ndarray,
-    arrivals_rows: np.ndarray, arrivals_state: np.ndarray, true_poses: np.ndarray,
+    qpos: np.ndarray, qpos_index: np.ndarray, ctrl: np.ndarray, wheel_ids: np.ndarray,
+    sensordata: np.ndarray, noise: np.ndarray, drops: np.ndarray, cursor: np.ndarray,
+    sigma: np.ndarray, frame: np.ndarray, arrivals_due: np.ndarray, arrivals_rows: np.ndarray,
+    arrivals_state: np.ndarray, true_poses: np.ndarray,
 ) -> FusedArrays:
     return FusedArrays(tracked_1, arrays_1, predicted_1, wheels_1, executed_1, rows_1,
                        tracked_2, arrays_2, predicted_2, wheels_2, executed_2, rows_2,
-                       commands_due, commands_rows, commands_state, qpos, qpos_index, noise,
-                       drops, cursor, sigma, frame, arrivals_due, arrivals_rows,
-                       arrivals_state, true_poses)
+                       commands_due, commands_rows, commands_state, qpos, qpos_index, ctrl,
+                       wheel_ids, sensordata, noise, drops, cursor, sigma, frame, arrivals_due,
+                       arrivals_rows, arrivals_state, true_poses)
 
 
 @numba.njit(cache=True)
-def command_frame(
-    fused: FusedArrays, at: int, robot_1: int, robot_2: int,
-    land_1: float, own_row_1: int, slot_1: int, land_2: float, own_row_2: int, slot_2: int,
-) -> tuple[int, int, int]:
-    """Both agents' :func:`agent_frame` (the land time, own row and command slot of each),
-    then their wheel speeds into the command delay line, due at step ``at`` (the line has
-    room for both). Returns ``(agent, failed, result)``: which agent (1, 2) failed and how,
-    ``(agent, 0, 0)`` for wheel speeds that are not finite (the earlier agent's stay queued,
-    as with :meth:`World.send`), else ``(0, 0, 0)``."""
-    failed, result = agent_frame(land_1, own_row_1, slot_1, fused.tracked_1, fused.arrays_1,
-                                 fused.predicted_1, fused.wheels_1, fused.executed_1)
-    if failed:
-        return 1, failed, result
-    failed, result = agent_frame(land_2, own_row_2, slot_2, fused.tracked_2, fused.arrays_2,
-                                 fused.predicted_2, fused.wheels_2, fused.executed_2)
-    if failed:
-        return 2, failed, result
-    due, rows, state = fused.commands_due, fused.commands_rows, fused.commands_state
-    if push_command(due, rows, state, at, robot_1, fused.wheels_1) < 0:
-        return 1, 0, 0
-    if push_command(due, rows, state, at, robot_2, fused.wheels_2) < 0:
-        return 2, 0, 0
-    return 0, 0, 0
+def needs_python(fused: FusedArrays, n_commands_1: int, n_commands_2: int,
+                 refill_after_1: int, refill_after_2: int, block: int) -> bool:
+    """Whether the next frame needs Python first (what :meth:`FusedFrames._prepare` does):
+    a navigator's pool past its refill point, a full command buffer, no room in a delay
+    line, or the camera's block of noise used up."""
+    return (fused.arrays_1.counts[1] > refill_after_1
+            or fused.arrays_2.counts[1] > refill_after_2
+            or n_commands_1 == fused.tracked_1.command_times.shape[0]
+            or n_commands_2 == fused.tracked_2.command_times.shape[0]
+            or fused.commands_state[1] + 2 > fused.commands_due.shape[0]
+            or fused.arrivals_state[1] == fused.arrivals_due.shape[0]
+            or fused.cursor[0] == block)
+
+
+@numba.njit(cache=True)
+def run_frames(
+    fused: FusedArrays, mj_step: Callable, model: int, data: int, frames: int, step: int,
+    steps_per_frame: int, physics_dt: float, command_delay: int, observation_delay: int,
+    robot_1: int, latency_1: float, own_row_1: int, n_commands_1: int, last_1: float,
+    refill_after_1: int,
+    robot_2: int, latency_2: float, own_row_2: int, n_commands_2: int, last_2: float,
+    refill_after_2: int,
+    block: int, touch_sensor: int, drop_probability: float, circle_radius: float,
+    collision_rule: bool, time_limit: float,
+) -> tuple[int, int, int, int, int, int, int, int, float, float]:
+    """Up to ``frames`` frames from physics step ``step`` (the first must not need Python,
+    :func:`needs_python`); each agent's own row, commands in flight and last capture time,
+    its command latency (s) and its navigator's refill point. Stops after a frame the
+    referee ends (``touch_sensor`` counts the robots' contacts), before one that needs
+    Python, or when an agent fails.
+
+    Returns ``(frames run, step, ruling, agent, failed, result, n_commands_1,
+    n_commands_2, last_1, last_2)``: ``agent`` (1, 2) failed in its last frame, ``failed``
+    and ``result`` as :func:`agent_frame` reports them (0, 0: its wheel speeds were not
+    finite), else ``agent`` is 0.
+    """
+    for k in range(frames):
+        if k and needs_python(fused, n_commands_1, n_commands_2, refill_after_1,
+                              refill_after_2, block):
+            return k, step, 0, 0, 0, 0, n_commands_1, n_commands_2, last_1, last_2
+        time = step * physics_dt
+        failed, result = agent_frame(time + latency_1, own_row_1, n_commands_1, fused.tracked_1,
+                                     fused.arrays_1, fused.predicted_1, fused.wheels_1,
+                                     fused.executed_1)
+        if failed:
+            return k + 1, step, 0, 1, failed, result, n_commands_1, n_commands_2, last_1, last_2
+        failed, result = agent_frame(time + latency_2, own_row_2, n_commands_2, fused.tracked_2,
+                                     fused.arrays_2, fused.predicted_2, fused.wheels_2,
+                                     fused.executed_2)
+        if failed:
+            return k + 1, step, 0, 2, failed, result, n_commands_1, n_commands_2, last_1, last_2
+        n_commands_1, n_commands_2 = n_commands_1 + 1, n_commands_2 + 1
+        due, rows, state = fused.commands_due, fused.commands_rows, fused.commands_state
+        if push_command(due, rows, state, step + command_delay, robot_1, fused.wheels_1) < 0:
+            return k + 1, step, 0, 1, 0, 0, n_commands_1, n_commands_2, last_1, last_2
+        if push_command(due, rows, state, step + command_delay, robot_2, fused.wheels_2) < 0:
+            return k + 1, step, 0, 2, 0, 0, n_commands_1, n_commands_2, last_1, last_2
+        step = advance_steps(mj_step, model, data, due, rows, state, step, steps_per_frame,
+                             fused.ctrl, fused.wheel_ids)
+        ruling, n_commands_1, n_commands_2, last_1, last_2 = sense_frame(
+            fused, drop_probability, step * physics_dt, step + observation_delay, step,
+            own_row_1, n_commands_1, last_1, own_row_2, n_commands_2, last_2,
+            fused.sensordata[touch_sensor] > 0, circle_radius, collision_rule, time_limit)
+        if ruling:
+            return k + 1, step, ruling, 0, 0, 0, n_commands_1, n_commands_2, last_1, last_2
+    return frames, step, 0, 0, 0, 0, n_commands_1, n_commands_2, last_1, last_2
 
 
 @numba.njit(cache=True)
@@ -148,12 +200,12 @@ def sense_frame(
 
 
 class FusedFrames:
-    """Runs a trial's frames through :func:`command_frame` and :func:`sense_frame`.
+    """Runs a trial's frames through :func:`run_frames`.
 
     Build it once both trackers have seen both robots (:meth:`Trial.ready`), right after
     :meth:`Trial.sense`; from then on :meth:`advance` replaces :meth:`Trial.advance` followed
     by the next frame's :meth:`Trial.sense`. Needs compiled agents and trackers, and a world
-    without a ball.
+    without a ball that has a touch sensor for the two robots.
     """
 
     def __init__(self, trial: Trial) -> None:
@@ -174,57 +226,75 @@ class FusedFrames:
             if layout is None:
                 raise ValueError(f"{agent.name!r}'s tracker has not seen every robot yet")
             self._layouts.append(layout)
+        pair = frozenset(agent.name for agent in self.agents)
+        if pair not in world.touch_sensors:
+            raise ValueError(f"fused frames need a touch sensor for {sorted(pair)}")
+        self._touch_sensor = world.touch_sensors[pair]
         self._buffers = [(np.empty(6), np.empty(len(agent.kind.wheel_matrix)), np.empty(3))
                          for agent in self.agents]
         self._true_poses = np.empty((len(names), 3))
         self._frame = np.empty(world.observations.rows.shape[1])  # the camera's, scratch
-        self._pair = frozenset(agent.name for agent in self.agents)
         config = trial.config
         self._rules = (config.circle_radius, config.collision_rule, config.time_limit)
         self._bundle: tuple | None = None  # _fused_arrays(), and what it was built from
 
-    def advance(self) -> Outcome | None:
-        """One frame: both agents command, the physics runs, the referee judges (the outcome
-        is returned, not stored), and the camera frames that arrive by its end go into both
-        trackers."""
+    def advance(self, frames: int = 1) -> tuple[int, Outcome | None]:
+        """Up to ``frames`` frames, each: both agents command, the physics runs, the referee
+        judges, and the camera frames that arrive by its end go into both trackers. Returns
+        how many ran and the outcome (not stored) of the last, which ends the trial unless
+        None."""
         world, (first, second) = self.world, self.agents
-        (p1, w1, e1), (p2, w2, e2) = self._buffers
-        time, line = world.time, world.commands
+        a, b = first.tracker, second.tracker
+        config = world.config
+        done = 0
+        while done < frames:
+            fused = self._prepare()
+            ran, world.step_count, ruling, agent, failed, result, a_n, b_n, a_last, b_last = (
+                run_frames(
+                    fused, MJ_STEP, world.model_address, world.data_address, frames - done,
+                    world.step_count, world.steps_per_frame, config.physics_dt,
+                    world.commands.delay_steps, world.observations.delay_steps,
+                    self._robots[0], first.command_latency, a.own_row, a.n_commands,
+                    -math.inf if a.last_observation_time is None else a.last_observation_time,
+                    first.navigator.refill_after,
+                    self._robots[1], second.command_latency, b.own_row, b.n_commands,
+                    -math.inf if b.last_observation_time is None else b.last_observation_time,
+                    second.navigator.refill_after,
+                    Camera.BLOCK, self._touch_sensor, world.camera.drop_probability,
+                    *self._rules))
+            done += ran
+            if agent:
+                self._fail(agent, failed, result)
+            for agent_, (predicted, _, executed) in zip(self.agents, self._buffers, strict=True):
+                agent_.frame_done(0, 0, predicted, executed)
+            a.folded(None if a_last == -math.inf else a_last, a_n)
+            b.folded(None if b_last == -math.inf else b_last, b_n)
+            if ruling:
+                return done, OUTCOMES[ruling]
+        return done, None
+
+    def _prepare(self) -> FusedArrays:
+        """What the next frame needs of Python (:func:`needs_python`): room in both delay
+        lines, each agent's command slot and random pool, the camera's noise; then the
+        bundle, built again when any array in it has been replaced."""
+        world = self.world
+        line, arrivals = world.commands, world.observations
         if len(line) + 2 > len(line.due):
             line.grow()
-        one = first.frame_arguments(time, p1, w1, e1)
-        two = second.frame_arguments(time, p2, w2, e2)
-        agent, failed, result = command_frame(
-            self._fused_arrays(one[3], one[4], two[3], two[4]),
-            world.step_count + line.delay_steps, self._robots[0], self._robots[1],
-            one[0], one[1], one[2], two[0], two[1], two[2])
-        if agent:
-            self._fail(agent, failed, result)
-        first.frame_done(0, 0, p1, e1)
-        second.frame_done(0, 0, p2, e2)
-        world.advance(world.steps_per_frame)
-        touching = self._pair in world.contacts()
-        world.camera.ready()
-        arrivals = world.observations
         if len(arrivals) == len(arrivals.due):
             arrivals.grow()
-        a, b = first.tracker, second.tracker
-        a_last, b_last = a.last_observation_time, b.last_observation_time
-        ruling, a_n, b_n, a_last, b_last = sense_frame(
-            self._fused_arrays(one[3], one[4], two[3], two[4]), world.camera.drop_probability,
-            world.time, world.step_count + arrivals.delay_steps, world.step_count,
-            a.own_row, a.n_commands, -math.inf if a_last is None else a_last,
-            b.own_row, b.n_commands, -math.inf if b_last is None else b_last,
-            touching, *self._rules)
-        a.folded(None if a_last == -math.inf else a_last, a_n)
-        b.folded(None if b_last == -math.inf else b_last, b_n)
-        return OUTCOMES[ruling]
+        world.camera.ready()
+        one, two = self.agents
+        (p1, w1, e1), (p2, w2, e2) = self._buffers
+        bundles = (one.frame_arguments(world.time, p1, w1, e1)[3:5]
+                   + two.frame_arguments(world.time, p2, w2, e2)[3:5])
+        return self._fused_arrays(*bundles)
 
     def _fused_arrays(self, tracked_1: TrackerArrays, arrays_1: FrameArrays,
                       tracked_2: TrackerArrays, arrays_2: FrameArrays) -> FusedArrays:
-        """The one bundle of both calls, around the agents' own bundles; built again when
-        one of those is new, the camera has drawn new noise (``noise`` and ``drops`` are
-        replaced together) or a delay line has grown (``due`` and ``rows`` are)."""
+        """The bundle around the agents' own bundles; built again when one of those is new,
+        the camera has drawn new noise (``noise`` and ``drops`` are replaced together) or a
+        delay line has grown (``due`` and ``rows`` are)."""
         world, held = self.world, self._bundle
         camera, line, arrivals = world.camera, world.commands, world.observations
         if (held is None or tracked_1 is not held[1] or arrays_1 is not held[2]
@@ -235,15 +305,16 @@ class FusedFrames:
             bundle = fused_arrays(
                 tracked_1, arrays_1, p1, w1, e1, self._layouts[0],
                 tracked_2, arrays_2, p2, w2, e2, self._layouts[1],
-                line.due, line.rows, line.state, world.qpos, world.qpos_index, camera.noise,
-                camera.drops, camera.cursor, camera.sigma, self._frame, arrivals.due,
-                arrivals.rows, arrivals.state, self._true_poses)
+                line.due, line.rows, line.state, world.qpos, world.qpos_index, world.ctrl,
+                world.wheel_ids, world.sensordata, camera.noise, camera.drops, camera.cursor,
+                camera.sigma, self._frame, arrivals.due, arrivals.rows, arrivals.state,
+                self._true_poses)
             held = self._bundle = (bundle, tracked_1, arrays_1, tracked_2, arrays_2,
                                    camera.noise, line.due, arrivals.due)
         return held[0]
 
     def _fail(self, agent: int, failed: int, result: int) -> None:
-        """Raise what the reference frame raises for the failure :func:`command_frame`
+        """Raise what the reference frame raises for the failure :func:`run_frames`
         reported."""
         culprit, (predicted, wheels, _) = self.agents[agent - 1], self._buffers[agent - 1]
         if failed:

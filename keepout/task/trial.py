@@ -186,6 +186,7 @@ class KeepoutMatch:
             [(ATTACKER, self.config.attacker_kind), (DEFENDER, self.config.defender_kind)],
             config=world_config,
             ball=False,
+            touch_pairs=[(ATTACKER, DEFENDER)],
         )
         if self.config.start_distance > max_start_distance(self.world):
             raise ValueError(
@@ -224,11 +225,14 @@ class KeepoutMatch:
             for side in SIDES:
                 if trial.decision_due(side):
                     trial.decide(side, players[side])
-            outcome = trial.advance()
+            frames, outcome = trial.run_frames(1 if on_frame else trial.frames_to_decision())
             for side in SIDES:
                 if trial.views[side].action is not None:
+                    player = players[side]
+                    for _ in range(frames - 1):
+                        player.observe(0.0, trial.frame_dt)
                     reward = 0.0 if outcome is None else getattr(PAYOFFS[outcome], side)
-                    players[side].observe(reward, trial.frame_dt, done=outcome is not None)
+                    player.observe(reward, trial.frame_dt, done=outcome is not None)
             if on_frame is not None:
                 on_frame(trial)
         return trial.result()
@@ -398,14 +402,37 @@ class Trial:
         view.entropies.append(0.0 if decision is None else decision.entropy)
         view.decisions += 1
 
+    def frames_to_decision(self) -> int:
+        """Frames until the next decision falls due for either side (at least one)."""
+        since, period = self._since_decision, self.match.frames_per_decision
+        return max(1, period - max(since[ATTACKER], since[DEFENDER]))
+
     def advance(self) -> Outcome | None:
         """Both agents plan and command; the world runs one frame; the referee judges."""
-        since = self._since_decision
-        since[ATTACKER] += 1
-        since[DEFENDER] += 1
-        if self._fused is not None:
-            self.outcome = self._fused.advance()
-            return self.outcome
+        return self.run_frames(1)[1]
+
+    def run_frames(self, frames: int) -> tuple[int, Outcome | None]:
+        """Up to ``frames`` frames of :meth:`advance`, with no decisions between them (the
+        fused frames run them in one compiled call); stops at the outcome. Returns how many
+        ran and the outcome."""
+        if frames < 1:
+            raise ValueError(f"frames must be at least 1, got {frames}")
+        since, ran = self._since_decision, 0
+        while ran < frames and self.outcome is None:
+            if ran:
+                self.sense()  # the driver sensed before the first
+            if self._fused is not None:
+                fused, self.outcome = self._fused.advance(frames - ran)
+                ran += fused
+            else:
+                self.outcome = self._reference_frame()
+                ran += 1
+        since[ATTACKER] += ran
+        since[DEFENDER] += ran
+        return ran, self.outcome
+
+    def _reference_frame(self) -> Outcome | None:
+        """One frame through the objects' methods."""
         world = self.world
         time = world.time
         agents = self.agents
@@ -414,8 +441,7 @@ class Trial:
         self._observations = world.step_frame(commands)
         poses = world.true_poses().tolist()
         touching = _BOTH in world.contacts()
-        self.outcome = judge(poses[0], poses[1], touching, world.time, self.config)
-        return self.outcome
+        return judge(poses[0], poses[1], touching, world.time, self.config)
 
     def result(self) -> TrialResult:
         if self.outcome is None:

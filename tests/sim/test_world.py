@@ -214,6 +214,27 @@ def test_contacts_report_robots_walls_and_ball():
     assert frozenset({"a", "wall"}) in seen
 
 
+
+def test_touch_sensor_counts_exactly_the_contacts_between_its_pair():
+    """The compiled frames read a pair's contact sensor where Python reads contacts()."""
+    world = World([("a", "omni"), ("b", "diff"), ("c", "omni")], config=QUIET, ball=False,
+                  poses={"a": (0.0, -0.5, 0.0), "b": (0.0, 0.5, 0.0), "c": (0.9, 0.0, 0.0)},
+                  touch_pairs=[("a", "b")])
+    sensor = world.touch_sensors[frozenset({"a", "b"})]
+    kind = world.kind("a")
+    toward = {"a": kind.body_to_wheels([0, 1.0, 0]), "c": kind.body_to_wheels([1.0, 0, 0])}
+    touching = []
+    for _ in range(60):
+        world.send(toward)
+        for _ in range(world.steps_per_frame):
+            world.advance(1)
+            touching.append(frozenset({"a", "b"}) in world.contacts())
+            assert (world.sensordata[sensor] > 0) == touching[-1]
+    assert any(touching) and not all(touching)
+    with pytest.raises(ValueError, match="touch pair"):
+        World([("a", "omni")], ball=False, touch_pairs=[("a", "a")])
+
+
 def test_ball_bounces_off_a_wall():
     world = World([("a", "omni")], config=QUIET, poses={"a": (-1.0, -0.8, 0.0)},
                   ball_position=(1.0, 0.0))

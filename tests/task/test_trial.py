@@ -115,19 +115,23 @@ def test_every_robot_kind_plays_a_finite_repeatable_trial(attacker_kind, defende
     [("omni", "omni", None), ("diff", "omni", None), ("omni", "diff", 0.05), ("omni", "omni", 0.0)],
 )
 def test_fused_frames_play_the_reference_trials_bit_for_bit(
-    attacker_kind, defender_kind, command_latency
+    attacker_kind, defender_kind, command_latency, monkeypatch
 ):
-    """The trainer's fused frames (two compiled calls) and the frame through the objects'
+    """The trainer's fused frames (compiled calls) and the frame through the objects'
     methods give the same motions, outcomes and learnt tables, to the last bit; also with a
-    command latency that falls inside a frame (0.05 s) or none at all."""
+    command latency that falls inside a frame (0.05 s) or none at all. With a hook the fused
+    frames run one a call; without, up to the next decision a call, stopping for Python to
+    refill the camera's noise (every 16 frames here, not 128, so that trials cross it)."""
     from keepout.sim import WorldConfig
+    from keepout.sim.camera import Camera
     from keepout.task.players import make_player
 
+    monkeypatch.setattr(Camera, "BLOCK", 16)
     config = KeepoutConfig(attacker_kind=attacker_kind, defender_kind=defender_kind)
     world_config = None if command_latency is None else WorldConfig(
         command_latency=command_latency, observation_latency=0.1 - command_latency)
     runs = []
-    for fused in (True, False):
+    for fused, hooked in ((True, True), (False, True), (True, False)):
         match = KeepoutMatch(config, world_config, fused=fused)
         players = {side: make_player("wolf", side, config) for side in (ATTACKER, DEFENDER)}
         frames = []
@@ -138,9 +142,11 @@ def test_fused_frames_play_the_reference_trials_bit_for_bit(
                         trial.agents[DEFENDER].predicted.tobytes()
                         if trial.agents[DEFENDER].predicted is not None else None))
 
-        results = [match.run_trial(players, [4, k], on_frame=record) for k in range(5)]
+        results = [match.run_trial(players, [4, k], on_frame=record if hooked else None)
+                   for k in range(5)]
         tables = [players[side]._table.tobytes() for side in (ATTACKER, DEFENDER)]
-        runs.append((results, frames, tables))
-    assert runs[0][0] == runs[1][0]
+        runs.append((results, frames, tables, match.world.true_poses().tobytes()))
+    assert runs[0][0] == runs[1][0] == runs[2][0]
     assert len(runs[0][1]) > 100 and runs[0][1] == runs[1][1]
-    assert runs[0][2] == runs[1][2]
+    assert runs[0][2] == runs[1][2] == runs[2][2]
+    assert runs[0][3] == runs[1][3] == runs[2][3]
