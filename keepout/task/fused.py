@@ -105,20 +105,21 @@ def needs_python(fused: FusedArrays, n_commands_1: int, n_commands_2: int,
 
 @numba.njit(cache=True)
 def run_frames(
-    fused: FusedArrays, mj_step: Callable, model: int, data: int, frames: int, step: int,
-    steps_per_frame: int, physics_dt: float, command_delay: int, observation_delay: int,
-    robot_1: int, latency_1: float, own_row_1: int, n_commands_1: int, last_1: float,
-    refill_after_1: int,
-    robot_2: int, latency_2: float, own_row_2: int, n_commands_2: int, last_2: float,
-    refill_after_2: int,
-    block: int, touch_sensor: int, drop_probability: float, circle_radius: float,
-    collision_rule: bool, time_limit: float,
+    fused: FusedArrays, mj_step: Callable, model: int, data: int, steps_per_frame: int,
+    physics_dt: float, command_delay: int, observation_delay: int,
+    robot_1: int, latency_1: float, own_row_1: int, robot_2: int, latency_2: float,
+    own_row_2: int, block: int, touch_sensor: int, drop_probability: float,
+    circle_radius: float, collision_rule: bool, time_limit: float,
+    frames: int, step: int, n_commands_1: int, last_1: float, refill_after_1: int,
+    n_commands_2: int, last_2: float, refill_after_2: int,
 ) -> tuple[int, int, int, int, int, int, int, int, float, float]:
-    """Up to ``frames`` frames from physics step ``step`` (the first must not need Python,
-    :func:`needs_python`); each agent's own row, commands in flight and last capture time,
-    its command latency (s) and its navigator's refill point. Stops after a frame the
-    referee ends (``touch_sensor`` counts the robots' contacts), before one that needs
-    Python, or when an agent fails.
+    """Up to ``frames`` frames from physics step ``step``. The arguments before ``frames``
+    hold for the whole trial: the stepping, each robot's row in the world, its agent's
+    command latency (s) and its tracker's own row, the camera's block, the robots' contact
+    sensor, the camera's drop rate and the rules. After it: each agent's commands in
+    flight, last capture time and navigator's refill point. Stops after a frame the referee
+    ends, before one that needs Python (:func:`needs_python`, the first included), or when
+    an agent fails.
 
     Returns ``(frames run, step, ruling, agent, failed, result, n_commands_1,
     n_commands_2, last_1, last_2)``: ``agent`` (1, 2) failed in its last frame, ``failed``
@@ -126,8 +127,8 @@ def run_frames(
     finite), else ``agent`` is 0.
     """
     for k in range(frames):
-        if k and needs_python(fused, n_commands_1, n_commands_2, refill_after_1,
-                              refill_after_2, block):
+        if needs_python(fused, n_commands_1, n_commands_2, refill_after_1, refill_after_2,
+                        block):
             return k, step, 0, 0, 0, 0, n_commands_1, n_commands_2, last_1, last_2
         time = step * physics_dt
         failed, result = agent_frame(time + latency_1, own_row_1, n_commands_1, fused.tracked_1,
@@ -229,14 +230,22 @@ class FusedFrames:
         pair = frozenset(agent.name for agent in self.agents)
         if pair not in world.touch_sensors:
             raise ValueError(f"fused frames need a touch sensor for {sorted(pair)}")
-        self._touch_sensor = world.touch_sensors[pair]
         self._buffers = [(np.empty(6), np.empty(len(agent.kind.wheel_matrix)), np.empty(3))
                          for agent in self.agents]
         self._true_poses = np.empty((len(names), 3))
         self._frame = np.empty(world.observations.rows.shape[1])  # the camera's, scratch
-        config = trial.config
-        self._rules = (config.circle_radius, config.collision_rule, config.time_limit)
+        config, stepping = trial.config, world.config
+        first, second = self.agents
+        self._trial_arguments = (  # run_frames's arguments that hold for the trial
+            MJ_STEP, world.model_address, world.data_address, world.steps_per_frame,
+            stepping.physics_dt, world.commands.delay_steps, world.observations.delay_steps,
+            self._robots[0], first.command_latency, first.tracker.own_row,
+            self._robots[1], second.command_latency, second.tracker.own_row,
+            Camera.BLOCK, world.touch_sensors[pair], world.camera.drop_probability,
+            config.circle_radius, config.collision_rule, config.time_limit,
+        )
         self._bundle: tuple | None = None  # _fused_arrays(), and what it was built from
+        self._prepare()
 
     def advance(self, frames: int = 1) -> tuple[int, Outcome | None]:
         """Up to ``frames`` frames, each: both agents command, the physics runs, the referee
@@ -245,23 +254,23 @@ class FusedFrames:
         None."""
         world, (first, second) = self.world, self.agents
         a, b = first.tracker, second.tracker
-        config = world.config
-        done = 0
+        done, prepared = 0, False
         while done < frames:
-            fused = self._prepare()
             ran, world.step_count, ruling, agent, failed, result, a_n, b_n, a_last, b_last = (
                 run_frames(
-                    fused, MJ_STEP, world.model_address, world.data_address, frames - done,
-                    world.step_count, world.steps_per_frame, config.physics_dt,
-                    world.commands.delay_steps, world.observations.delay_steps,
-                    self._robots[0], first.command_latency, a.own_row, a.n_commands,
+                    self._bundle[0], *self._trial_arguments, frames - done, world.step_count,
+                    a.n_commands,
                     -math.inf if a.last_observation_time is None else a.last_observation_time,
-                    first.navigator.refill_after,
-                    self._robots[1], second.command_latency, b.own_row, b.n_commands,
+                    first.navigator.refill_after, b.n_commands,
                     -math.inf if b.last_observation_time is None else b.last_observation_time,
-                    second.navigator.refill_after,
-                    Camera.BLOCK, self._touch_sensor, world.camera.drop_probability,
-                    *self._rules))
+                    second.navigator.refill_after))
+            if not ran:  # the next frame needs Python first
+                if prepared:
+                    raise AssertionError("run_frames still needs Python after _prepare")
+                self._prepare()
+                prepared = True
+                continue
+            prepared = False
             done += ran
             if agent:
                 self._fail(agent, failed, result)
@@ -273,10 +282,11 @@ class FusedFrames:
                 return done, OUTCOMES[ruling]
         return done, None
 
-    def _prepare(self) -> FusedArrays:
-        """What the next frame needs of Python (:func:`needs_python`): room in both delay
-        lines, each agent's command slot and random pool, the camera's noise; then the
-        bundle, built again when any array in it has been replaced."""
+    def _prepare(self) -> None:
+        """What the next frame needs of Python (:func:`needs_python` says when): room in both
+        delay lines, each agent's command slot and random pool, the camera's noise, as the
+        reference frame sees to them at every frame; then the bundle, built again if any
+        array in it has been replaced."""
         world = self.world
         line, arrivals = world.commands, world.observations
         if len(line) + 2 > len(line.due):
@@ -288,13 +298,13 @@ class FusedFrames:
         (p1, w1, e1), (p2, w2, e2) = self._buffers
         bundles = (one.frame_arguments(world.time, p1, w1, e1)[3:5]
                    + two.frame_arguments(world.time, p2, w2, e2)[3:5])
-        return self._fused_arrays(*bundles)
+        self._fused_arrays(*bundles)
 
     def _fused_arrays(self, tracked_1: TrackerArrays, arrays_1: FrameArrays,
-                      tracked_2: TrackerArrays, arrays_2: FrameArrays) -> FusedArrays:
-        """The bundle around the agents' own bundles; built again when one of those is new,
-        the camera has drawn new noise (``noise`` and ``drops`` are replaced together) or a
-        delay line has grown (``due`` and ``rows`` are)."""
+                      tracked_2: TrackerArrays, arrays_2: FrameArrays) -> None:
+        """The bundle (``_bundle[0]``) around the agents' own bundles; built again when one
+        of those is new, the camera has drawn new noise (``noise`` and ``drops`` are
+        replaced together) or a delay line has grown (``due`` and ``rows`` are)."""
         world, held = self.world, self._bundle
         camera, line, arrivals = world.camera, world.commands, world.observations
         if (held is None or tracked_1 is not held[1] or arrays_1 is not held[2]
@@ -309,9 +319,8 @@ class FusedFrames:
                 world.wheel_ids, world.sensordata, camera.noise, camera.drops, camera.cursor,
                 camera.sigma, self._frame, arrivals.due, arrivals.rows, arrivals.state,
                 self._true_poses)
-            held = self._bundle = (bundle, tracked_1, arrays_1, tracked_2, arrays_2,
-                                   camera.noise, line.due, arrivals.due)
-        return held[0]
+            self._bundle = (bundle, tracked_1, arrays_1, tracked_2, arrays_2, camera.noise,
+                            line.due, arrivals.due)
 
     def _fail(self, agent: int, failed: int, result: int) -> None:
         """Raise what the reference frame raises for the failure :func:`run_frames`
