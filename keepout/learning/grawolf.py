@@ -481,18 +481,22 @@ class GraWoLF:
 
     def _act_fast(self, f: np.ndarray, rng: np.random.Generator) -> int:
         """:meth:`act` as one :func:`act_kernel` call, with the same two draws."""
+        arguments = self.act_arguments()
+        if arguments is None:
+            raise ValueError("act() called again before observe() reported a duration")
         u_explore, u_pick = rng.random(), rng.random()
-        return self.acted(f, act_kernel(f, u_explore, u_pick, *self.act_arguments()))
+        return self.acted(f, act_kernel(f, u_explore, u_pick, *arguments))
 
-    def act_arguments(self) -> tuple:
+    def act_arguments(self) -> tuple | None:
         """:func:`act_kernel`'s arguments after the features and the two uniforms, for
-        callers that act inside a compiled call of their own (the keepout trial's decision).
-        Follow the call with :meth:`acted`. Compiled learners only."""
+        callers that act inside a compiled call of their own (the keepout trial's decision);
+        None when acting now is an error (no duration observed since the last act). Follow
+        the call with :meth:`acted`. Compiled learners only."""
         previous = self._features
         learn = previous is not None
         if learn:
             if self._pending_dt <= 0.0:
-                raise ValueError("act() called again before observe() reported a duration")
+                return None
             self._reserve_trace(previous.shape[1])
         cfg = self.config
         return (self._table, cfg.epsilon, learn, self._trace_idx, self._trace_coef,

@@ -356,7 +356,9 @@ class Trial:
         the numbers its own draws would take, in the same order, so the trial is the same.
         """
         self.decision_taken(side)
-        if not (self.match.fused and isinstance(player, GraWoLF) and player.fast):
+        compiled = self.match.fused and isinstance(player, GraWoLF) and player.fast
+        arguments = player.act_arguments() if compiled else None
+        if arguments is None:  # (also when acting now is an error: the reference says so)
             tiles, unchanged = self.decision_tiles(side)
             if not unchanged:
                 action = player.act(tiles, self.player_rngs[side])
@@ -364,12 +366,11 @@ class Trial:
                 self.views[side].tiles = tiles
             return
         uniforms, cursor = self._uniforms[side], self._cursors[side]
-        if cursor == len(uniforms):
+        if cursor == len(uniforms):  # (an unchanged decision may follow: store both)
             uniforms = self._uniforms[side] = self.player_rngs[side].random(_UNIFORM_BLOCK)
-            cursor = 0
+            cursor = self._cursors[side] = 0
         tiles, unchanged, result, x, y = decide(
-            *self._tile_arguments(side), uniforms, cursor, *self._target_limit,
-            player.act_arguments())
+            *self._tile_arguments(side), uniforms, cursor, *self._target_limit, arguments)
         if unchanged:
             return
         self._cursors[side] = cursor + 2

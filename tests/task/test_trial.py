@@ -150,3 +150,39 @@ def test_fused_frames_play_the_reference_trials_bit_for_bit(
     assert len(runs[0][1]) > 100 and runs[0][1] == runs[1][1]
     assert runs[0][2] == runs[1][2] == runs[2][2]
     assert runs[0][3] == runs[1][3] == runs[2][3]
+
+
+def test_a_compiled_decision_takes_its_generators_uniforms_in_order(monkeypatch):
+    """The fused decision draws a learner's uniforms a block at a time; across a block's end
+    and a decision whose tiles are unchanged (no act, no draw) it must still act on the
+    numbers the reference's own draws take. Exploring always (epsilon 1), each action is
+    ``int(u_pick * 7)``: a skipped or repeated uniform shows."""
+    from dataclasses import replace
+
+    import keepout.task.trial as trial_module
+    from keepout.learning.grawolf import GraWoLF
+    from keepout.task.players import make_learner
+
+    monkeypatch.setattr(trial_module, "_UNIFORM_BLOCK", 2)  # a block ends at every act
+    config = KeepoutConfig()
+    actions = []
+    for fused in (True, False):
+        match = KeepoutMatch(config, fused=fused)
+        player = make_learner("wolf", config, ATTACKER)
+        player = GraWoLF(replace(player.config, epsilon=1.0))
+        trial = match.begin([3, 1])
+        while not trial.ready(ATTACKER):
+            trial.sense()
+            trial.advance()
+        taken = []
+        for _ in range(6):
+            trial.sense()
+            trial.decide(ATTACKER, player)
+            taken.append(trial.views[ATTACKER].action)
+            player.observe(0.0, trial.frame_dt)
+            trial.decide(ATTACKER, player)  # the same state: its tiles are unchanged
+            trial.advance()
+            player.observe(0.0, trial.frame_dt)
+        actions.append(taken)
+    assert actions[0] == actions[1]
+    assert len(set(actions[0])) > 2  # the test sees the uniforms
