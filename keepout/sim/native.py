@@ -1,10 +1,12 @@
 """MuJoCo's ``mj_step`` as a C function that compiled code can call.
 
 The Python binding's ``mujoco.mj_step`` costs a Python call per chunk of steps; a frame
-that switches commands mid-frame makes several. Called through ``ctypes`` from a numba
-kernel instead, the same C function steps the same ``mjModel``/``mjData`` (their addresses:
-``model._address``, ``data._address``) to the same bits. Pass :data:`MJ_STEP` to the kernel
-as an argument (numba types it from its ``argtypes``), so that the kernel stays cacheable.
+that switches commands mid-frame makes several. Called from a numba kernel instead (through
+:func:`call_mj_step`, on the function's address :data:`MJ_STEP`), the same C function steps
+the same ``mjModel``/``mjData`` (their addresses: ``model._address``, ``data._address``) to
+the same bits. The address is an argument, not a constant, so that the kernels stay
+cacheable; an int argument also costs numba nothing to type, where a ``ctypes`` function
+object costs about 1 us a call.
 
 MuJoCo's fatal errors (``mju_error``) cannot cross a compiled frame as Python exceptions;
 the worlds here never raise them (their arena is sized for every robot), and MuJoCo's
@@ -18,6 +20,9 @@ import glob
 import os
 
 import mujoco
+from llvmlite import ir
+from numba import types
+from numba.extending import intrinsic
 
 
 def _library() -> ctypes.CDLL:
@@ -31,6 +36,22 @@ def _library() -> ctypes.CDLL:
     return ctypes.CDLL(found[0])
 
 
-MJ_STEP = _library().mj_step  #: ``mj_step(model address, data address)``
-MJ_STEP.argtypes = [ctypes.c_uint64, ctypes.c_uint64]
-MJ_STEP.restype = None
+#: the address of ``void mj_step(const mjModel*, mjData*)`` in the library the binding uses
+MJ_STEP = ctypes.cast(_library().mj_step, ctypes.c_void_p).value
+
+
+@intrinsic
+def call_mj_step(typingctx, function, model, data):  # noqa: ARG001 (numba's signature)
+    """``mj_step(model, data)`` through the function at address ``function`` (all three
+    are addresses, as ints), inside compiled code."""
+    signature = types.void(types.int64, types.int64, types.int64)
+
+    def codegen(context, builder, sig, args):
+        pointer = ir.IntType(8).as_pointer()
+        step_type = ir.FunctionType(ir.VoidType(), [pointer, pointer])
+        step = builder.inttoptr(args[0], step_type.as_pointer())
+        builder.call(step, [builder.inttoptr(args[1], pointer),
+                            builder.inttoptr(args[2], pointer)])
+        return context.get_dummy_value()
+
+    return signature, codegen

@@ -10,7 +10,7 @@ the world's seed.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 
 import mujoco
 import numba
@@ -21,7 +21,7 @@ from keepout.assets import BALL_XML, FIELD_XML, robot_xml
 from keepout.sim.camera import Camera, Observation, capture_frame, wrap_angle
 from keepout.sim.config import FieldGeometry, WorldConfig
 from keepout.sim.latency import DelayLine, pop_due_row, push_row
-from keepout.sim.native import MJ_STEP
+from keepout.sim.native import MJ_STEP, call_mj_step
 from keepout.sim.robots import RobotKind, robot_kind
 
 MAX_ROBOTS = 10  # 5 v 5
@@ -101,19 +101,19 @@ def apply_due_commands(due: np.ndarray, rows: np.ndarray, state: np.ndarray, ste
 
 
 @numba.njit(cache=True)
-def advance_steps(mj_step: Callable, model: int, data: int, due: np.ndarray, rows: np.ndarray,
+def advance_steps(mj_step: int, model: int, data: int, due: np.ndarray, rows: np.ndarray,
                   state: np.ndarray, step: int, n_steps: int, ctrl: np.ndarray,
                   wheel_ids: np.ndarray) -> int:
     """:meth:`World.advance` in one compiled call: ``n_steps`` physics steps from ``step``
     (``mj_step`` is :data:`~keepout.sim.native.MJ_STEP`, ``model`` and ``data`` the
-    addresses of the world's), switching commands at the steps they fall due; returns the
-    step it ends at."""
+    addresses of the world's: all three ints), switching commands at the steps they fall
+    due; returns the step it ends at."""
     end = step + n_steps
     next_due = apply_due_commands(due, rows, state, step, ctrl, wheel_ids)
     while step < end:
         stop = end if next_due < 0 else min(next_due, end)
         while step < stop:
-            mj_step(model, data)
+            call_mj_step(mj_step, model, data)
             step += 1
         next_due = apply_due_commands(due, rows, state, step, ctrl, wheel_ids)
     return step

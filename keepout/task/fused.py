@@ -27,7 +27,6 @@ for bit.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 import numba
@@ -105,7 +104,7 @@ def needs_python(fused: FusedArrays, n_commands_1: int, n_commands_2: int,
 
 @numba.njit(cache=True)
 def run_frames(
-    fused: FusedArrays, mj_step: Callable, model: int, data: int, steps_per_frame: int,
+    fused: FusedArrays, mj_step: int, model: int, data: int, steps_per_frame: int,
     physics_dt: float, command_delay: int, observation_delay: int,
     robot_1: int, latency_1: float, own_row_1: int, robot_2: int, latency_2: float,
     own_row_2: int, block: int, touch_sensor: int, drop_probability: float,
