@@ -401,9 +401,10 @@ class Tracker:
 
     The stacked arrays behind the filters are public for the compiled agent frame, which
     reads them directly; they are reallocated as robots and commands are added, so read
-    them afresh at every call and never keep them: ``means`` (rows, 6), ``covariances``
-    (rows, 6, 6), ``times`` (the
-    capture time each row stands at, s), ``process_sigmas`` (rows, 3), ``own_row``,
+    them afresh at every call and never keep them (or take them as one bundle,
+    :meth:`arrays`, which is built again when they are): ``means`` (rows, 6),
+    ``covariances`` (rows, 6, 6), ``times`` (the capture time each row stands at, s),
+    ``process_sigmas`` (rows, 3), ``own_row``,
     ``opponent_rows``; the commands in flight are ``command_times[:n_commands]`` (when each
     takes effect, s) and ``commands[:n_commands]`` (body velocities); ``response_numbers``
     is the response model as ``[acceleration, angular_acceleration, time_constant,
