@@ -66,8 +66,8 @@ def interleaved(run: Run, twin: Run, trials: int, chunk: int) -> tuple[float, fl
             def record(trial, out: list[np.ndarray] = controls) -> None:
                 out.append(trial.world.data.ctrl.copy())
 
-            duration = twin.match.run_trial(twin.players, [config.seed, k], on_frame=record)
-            motions.append((k, duration.duration, controls))
+            played = twin.match.run_trial(twin.players, [config.seed, k], on_frame=record)
+            motions.append((k, played.duration, controls))
         start = time.perf_counter()
         durations = [match.run_trial(run.players, [config.seed, k]).duration
                      for k in chunk_trials]

@@ -427,14 +427,20 @@ class Agent:
         ``predicted`` (6), ``wheels`` and ``executed`` (3); for callers that run the frame
         inside a compiled call of their own. Follow the call with :meth:`frame_done`."""
         tracker = self.tracker
+        slot = self.prepare_frame()  # first: it may replace arrays the bundles hold
+        return (time + self.command_latency, tracker.own_row, slot, tracker.arrays(),
+                self.frame_arrays(), predicted, wheels, executed)
+
+    def prepare_frame(self) -> int:
+        """What a frame needs before the compiled call: the opponents' radii, a random pool
+        with room for a plan, a free command slot (returned; the buffers may be replaced)."""
+        tracker = self.tracker
         if len(self._opponent_radii) != len(tracker.opponent_rows):
             self._opponent_radii = np.array(
                 [self.radii.get(other, self.kind.radius) for other in tracker.opponents]
             )
         self.navigator.refill()
-        slot = tracker.reserve_command()  # first: it may replace the command buffers
-        return (time + self.command_latency, tracker.own_row, slot, tracker.arrays(),
-                self.frame_arrays(), predicted, wheels, executed)
+        return tracker.reserve_command()
 
     def frame_arrays(self) -> FrameArrays:
         """:func:`agent_frame`'s arrays of this agent as one bundle, built again once one of

@@ -64,7 +64,7 @@ structref.define_proxy(FusedArrays, FusedArraysType, (
     "tracked_2", "arrays_2", "predicted_2", "wheels_2", "executed_2", "rows_2",
     "commands_due", "commands_rows", "commands_state", "qpos", "qpos_index", "ctrl",
     "wheel_ids", "sensordata", "noise", "drops", "cursor", "sigma", "frame", "arrivals_due",
-    "arrivals_rows", "arrivals_state", "true_poses",
+    "arrivals_rows", "arrivals_state",
 ))
 
 
@@ -78,13 +78,13 @@ def fused_arrays(
     qpos: np.ndarray, qpos_index: np.ndarray, ctrl: np.ndarray, wheel_ids: np.ndarray,
     sensordata: np.ndarray, noise: np.ndarray, drops: np.ndarray, cursor: np.ndarray,
     sigma: np.ndarray, frame: np.ndarray, arrivals_due: np.ndarray, arrivals_rows: np.ndarray,
-    arrivals_state: np.ndarray, true_poses: np.ndarray,
+    arrivals_state: np.ndarray,
 ) -> FusedArrays:
     return FusedArrays(tracked_1, arrays_1, predicted_1, wheels_1, executed_1, rows_1,
                        tracked_2, arrays_2, predicted_2, wheels_2, executed_2, rows_2,
                        commands_due, commands_rows, commands_state, qpos, qpos_index, ctrl,
                        wheel_ids, sensordata, noise, drops, cursor, sigma, frame, arrivals_due,
-                       arrivals_rows, arrivals_state, true_poses)
+                       arrivals_rows, arrivals_state)
 
 
 @numba.njit(cache=True)
@@ -164,16 +164,15 @@ def sense_frame(
     own_row_2: int, n_commands_2: int, last_2: float,
     touching: bool, circle_radius: float, collision_rule: bool, time_limit: float,
 ) -> tuple[int, int, int, float, float]:
-    """After the physics: the true poses into ``fused.true_poses`` and the referee's ruling
-    on them (:func:`referee`: the world's first robot is the attacker); the camera's frame (no
-    ball) into the observation delay line at step ``at`` (it has room); then each frame due
-    by ``step``, oldest first, folded into both agents' trackers as :meth:`Tracker.observe`
-    does (frames no newer than a tracker's last are skipped). Returns the ruling, then both
-    trackers' commands in flight and last capture times."""
+    """After the physics: the referee's ruling on the true poses (:func:`referee`: the
+    world's first robot is the attacker); the camera's frame (no ball) into the observation
+    delay line at step ``at`` (it has room); then each frame due by ``step``, oldest first,
+    folded into both agents' trackers as :meth:`Tracker.observe` does (frames no newer than
+    a tracker's last are skipped). Returns the ruling, then both trackers' commands in
+    flight and last capture times."""
     qpos, qpos_index, frame = fused.qpos, fused.qpos_index, fused.frame
     due, rows, state = fused.arrivals_due, fused.arrivals_rows, fused.arrivals_state
     poses = gather_poses(qpos, qpos_index)
-    fused.true_poses[:, :] = poses
     ruling = referee(poses[0, 0], poses[0, 1], poses[1, 0], poses[1, 1], touching, time,
                      circle_radius, collision_rule, time_limit)
     if capture_frame(qpos, qpos_index, -1, fused.noise, fused.drops, fused.cursor, fused.sigma,
@@ -231,7 +230,6 @@ class FusedFrames:
             raise ValueError(f"fused frames need a touch sensor for {sorted(pair)}")
         self._buffers = [(np.empty(6), np.empty(len(agent.kind.wheel_matrix)), np.empty(3))
                          for agent in self.agents]
-        self._true_poses = np.empty((len(names), 3))
         self._frame = np.empty(world.observations.rows.shape[1])  # the camera's, scratch
         config, stepping = trial.config, world.config
         first, second = self.agents
@@ -294,10 +292,10 @@ class FusedFrames:
             arrivals.grow()
         world.camera.ready()
         one, two = self.agents
-        (p1, w1, e1), (p2, w2, e2) = self._buffers
-        bundles = (one.frame_arguments(world.time, p1, w1, e1)[3:5]
-                   + two.frame_arguments(world.time, p2, w2, e2)[3:5])
-        self._fused_arrays(*bundles)
+        one.prepare_frame()
+        two.prepare_frame()
+        self._fused_arrays(one.tracker.arrays(), one.frame_arrays(), two.tracker.arrays(),
+                           two.frame_arrays())
 
     def _fused_arrays(self, tracked_1: TrackerArrays, arrays_1: FrameArrays,
                       tracked_2: TrackerArrays, arrays_2: FrameArrays) -> None:
@@ -316,8 +314,7 @@ class FusedFrames:
                 tracked_2, arrays_2, p2, w2, e2, self._layouts[1],
                 line.due, line.rows, line.state, world.qpos, world.qpos_index, world.ctrl,
                 world.wheel_ids, world.sensordata, camera.noise, camera.drops, camera.cursor,
-                camera.sigma, self._frame, arrivals.due, arrivals.rows, arrivals.state,
-                self._true_poses)
+                camera.sigma, self._frame, arrivals.due, arrivals.rows, arrivals.state)
             self._bundle = (bundle, tracked_1, arrays_1, tracked_2, arrays_2, camera.noise,
                             line.due, arrivals.due)
 

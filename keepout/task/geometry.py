@@ -61,10 +61,22 @@ def unit_offsets(n_actions: int) -> np.ndarray:
     return offsets
 
 
+@numba.njit(cache=True)
 def defender_target(attacker_xy: np.ndarray, point: np.ndarray) -> tuple[float, float]:
     """The defender drives to the point bisecting the attacker and its chosen action point."""
-    return ((float(attacker_xy[0]) + float(point[0])) / 2,
-            (float(attacker_xy[1]) + float(point[1])) / 2)
+    return (attacker_xy[0] + point[0]) / 2, (attacker_xy[1] + point[1]) / 2
+
+
+@numba.njit(cache=True)
+def navigation_target(points: np.ndarray, action: int, attacker_xy: np.ndarray,
+                      defender: bool, limit_x: float, limit_y: float) -> tuple[float, float]:
+    """Where a side drives for action point ``action`` (a row of ``points``): the point, or
+    for the defender :func:`defender_target`, held within ``|x| <= limit_x``, ``|y| <=
+    limit_y`` (m)."""
+    x, y = points[action, 0], points[action, 1]
+    if defender:
+        x, y = defender_target(attacker_xy, points[action])
+    return min(max(x, -limit_x), limit_x), min(max(y, -limit_y), limit_y)
 
 
 def make_tile_coder(config: KeepoutConfig) -> TileCoder:

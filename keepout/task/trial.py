@@ -28,7 +28,7 @@ from keepout.task.geometry import (
     STATE_DIMS,
     action_coordinates,
     decision_geometry,
-    defender_target,
+    navigation_target,
     make_tile_coder,
     unit_offsets,
 )
@@ -137,7 +137,7 @@ def decide(
     """A compiled GraWoLF player's whole decision in one call: :func:`decision_tiles` (its
     arguments first); unless the tiles are unchanged, :func:`act_kernel` on them with the
     uniforms at ``cursor`` and ``act`` (:meth:`GraWoLF.act_arguments`), and the target of
-    the chosen point as :meth:`Trial.choose` makes it. Returns ``(tiles, unchanged, the
+    the chosen point (:func:`navigation_target`). Returns ``(tiles, unchanged, the
     act's result, target x, target y)``; with the tiles unchanged, the rest is zeros."""
     tiles, unchanged = decision_tiles(
         land, means, times, own_row, opponent_row, command_times, commands, n_commands,
@@ -146,11 +146,9 @@ def decide(
     if unchanged:
         return tiles, True, (0, False, np.empty(0), 0.0, 0, 0.0, 0.0, False, 0.0, 0.0), 0.0, 0.0
     result = act_kernel(tiles, uniforms[cursor], uniforms[cursor + 1], *act)
-    x, y = points[result[0], 0], points[result[0], 1]
-    if not own_is_attacker:  # the defender bisects the attacker and its point
-        x, y = (attacker_xy[0] + x) / 2, (attacker_xy[1] + y) / 2
-    return (tiles, False, result, min(max(x, -limit_x), limit_x),
-            min(max(y, -limit_y), limit_y))
+    x, y = navigation_target(points, result[0], attacker_xy, not own_is_attacker, limit_x,
+                             limit_y)
+    return tiles, False, result, x, y
 
 
 def start_poses(bearing: float, config: KeepoutConfig) -> dict[str, tuple[float, float, float]]:
@@ -386,11 +384,8 @@ class Trial:
             self.state(side)
         if not 0 <= action < self.config.n_actions:
             raise ValueError(f"action must lie in 0..{self.config.n_actions - 1}, got {action!r}")
-        x, y = view.points[action].tolist()
-        if side == DEFENDER:
-            x, y = defender_target(view.attacker, (x, y))
-        limit_x, limit_y = self._target_limit
-        target = np.array([min(max(x, -limit_x), limit_x), min(max(y, -limit_y), limit_y)])
+        target = np.array(navigation_target(view.points, int(action), view.attacker,
+                                            side == DEFENDER, *self._target_limit))
         self._chose(side, action, target, decision)
         return target
 
