@@ -6,3 +6,7 @@ alone and knows nothing of MuJoCo.
 """
 
 __version__ = "0.1.0"
+
+from keepout.kernel_cache import configure as _configure_kernel_cache
+
+KERNEL_CACHE = _configure_kernel_cache()

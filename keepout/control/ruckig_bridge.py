@@ -7,9 +7,9 @@ ruckig wheel). Both solve a fresh time-optimal trapezoid and sample it one contr
 along; the tests hold them equal (the binding is this kernel's reference).
 
 Kernels that call :func:`trapezoid` cache to disk as usual: the function is found by name
-when they load. After changing ``_ruckig.cpp`` or this file, rebuild (``pip install -e .``)
-and clear numba's cache (``find keepout -name '*.nbi' -delete``), since the cached callers
-hold the old calling convention.
+when they load. After changing ``_ruckig.cpp``, rebuild (``pip install -e .``); the cache
+folder is keyed on this file and the built library (:mod:`keepout.kernel_cache`), so the
+callers then compile afresh with the new calling convention.
 """
 
 from __future__ import annotations

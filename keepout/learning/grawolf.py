@@ -65,17 +65,6 @@ def _row_sums(x: np.ndarray) -> np.ndarray:
 
 
 @numba.njit(cache=True)
-def _softmax(logits: np.ndarray) -> np.ndarray:
-    """:func:`softmax`, compiled.
-
-    Defined here rather than shared with policy.py: numba's on-disk cache of a kernel does
-    not notice edits to the compiled functions it calls from other files.
-    """
-    z = np.exp(logits - logits.max())
-    return z / z.sum()
-
-
-@numba.njit(cache=True)
 def _check(features: np.ndarray, action: int, table_size: int) -> None:
     """Raise for an action or index the step would read out of bounds (numba checks none)."""
     if action < 0 or action >= features.shape[0]:
@@ -158,13 +147,13 @@ def _step_kernel(table: np.ndarray, trace_idx: np.ndarray, trace_coef: np.ndarra
             logit += theta
             bar_logit += bar[a, j]
         q[a], logits[a], bar_logits[a] = q_a, logit, bar_logit
-    pi = _softmax(logits)
+    pi = softmax(logits)
     v = 0.0
     for a in range(n_actions):
         v += pi[a] * q[a]
     winning = always_winning
     if wolf_test:
-        pi_bar = _softmax(bar_logits)
+        pi_bar = softmax(bar_logits)
         v_bar = 0.0
         for a in range(n_actions):
             v_bar += pi_bar[a] * q[a]

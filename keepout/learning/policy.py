@@ -6,7 +6,8 @@ returns for the points of every action). A repeated index counts twice, as in a 
 vector ``phi_sa``. The Gibbs policy is ``pi(s, a) ∝ exp(theta · phi_sa)`` (§6.2.1).
 
 Acting runs once per decision of every robot, so :func:`gibbs` is compiled with numba;
-:func:`softmax` and :func:`entropy` remain the numpy definitions it agrees with to round-off.
+:func:`softmax` is compiled too (GraWoLF's kernels call it); :func:`entropy` is the numpy
+definition :func:`gibbs` agrees with to round-off.
 """
 
 from __future__ import annotations
@@ -38,8 +39,9 @@ def as_features(features: np.ndarray) -> np.ndarray:
     return f
 
 
+@numba.njit(cache=True)
 def softmax(logits: np.ndarray) -> np.ndarray:
-    """Numerically stable softmax of a 1-D array."""
+    """Numerically stable softmax of a 1-D float array (compiled: the learners' kernels call it)."""
     z = np.exp(logits - logits.max())
     return z / z.sum()
 
