@@ -1,4 +1,4 @@
 """Control stack of one robot: tracker -> ERRT navigator -> trapezoidal motion control.
 
-See DESIGN.md, Control. :class:`Agent` runs the column for one robot once a camera frame.
+See docs/design.md, Control. :class:`Agent` runs the column for one robot once a camera frame.
 """

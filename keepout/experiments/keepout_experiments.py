@@ -442,7 +442,7 @@ def curve_claims(cfg: KeepoutExperimentConfig, rows: list[dict]) -> list[Claim]:
 # -- experiments ---------------------------------------------------------------------------
 NOTES = (
     "All values are the attacker's expected discounted reward (discount 0.8 per second). "
-    "Protocol: §6.3 and §6.4.2 of the thesis and the Evaluation section of DESIGN.md.",
+    "Protocol: §6.3 and §6.4.2 of the thesis and the Evaluation section of docs/design.md.",
     "Differences from the thesis: our simulator has a collision model (the collision rule "
     "is switchable: see `keepout.collision_rule` in the configuration); the keepout "
     "circle's radius is our measured default.",

@@ -13,7 +13,7 @@ The rules, with ``phi_sa`` the sparse features of the pair (s, a):
   else ``delta_l``; then ``theta_bar <- (1 - beta) theta_bar + beta theta``. Fast always
   uses ``delta_l`` (the challenger's rule), Slow always ``delta_w``.
 
-**Step sizes** (DESIGN.md): ``alpha`` and ``delta`` are divided by the number of active
+**Step sizes** (docs/design.md): ``alpha`` and ``delta`` are divided by the number of active
 tiles ``m`` of one state-action pair, so a step moves a value or a logit by about the stated
 amount; :func:`effective_rates` is the one place this happens.
 
