@@ -4,7 +4,13 @@
      the floor, so floor friction cannot cap their speed). -->
 <mujoco model="field">
   <compiler angle="radian"/>
-  <option timestep="0.0016666666666666668" integrator="implicitfast" cone="elliptic"/>
+  <!-- The implicit integrator, not implicitfast: the robots' wheel and grip servos are stiff
+       dampers along the robot's own axes, which couple the field-frame x and y joints when a
+       robot faces off an axis. implicitfast adds the servos' damping to the mass matrix only
+       where that matrix has entries, and a robot's mass matrix (slide x, slide y, hinge z)
+       is diagonal, so it dropped the coupling: a diff robot facing 45 degrees accelerated at
+       half its rate, as if damped sideways and forwards at once. implicit keeps it. -->
+  <option timestep="0.0016666666666666668" integrator="implicit" cone="elliptic"/>
   <visual>
     <global offwidth="640" offheight="480"/>
   </visual>

@@ -36,14 +36,20 @@ def _library() -> ctypes.CDLL:
     return ctypes.CDLL(found[0])
 
 
+_LIBRARY = _library()
 #: the address of ``void mj_step(const mjModel*, mjData*)`` in the library the binding uses
-MJ_STEP = ctypes.cast(_library().mj_step, ctypes.c_void_p).value
+MJ_STEP = ctypes.cast(_LIBRARY.mj_step, ctypes.c_void_p).value
+#: the addresses of ``mj_step1`` and ``mj_step2`` (the two halves of ``mj_step``, to the same
+#: bits: between them the motor firmware sets the torque ranges, :mod:`keepout.sim.motors`)
+MJ_STEP1 = ctypes.cast(_LIBRARY.mj_step1, ctypes.c_void_p).value
+MJ_STEP2 = ctypes.cast(_LIBRARY.mj_step2, ctypes.c_void_p).value
 
 
 @intrinsic
 def call_mj_step(typingctx, function, model, data):  # noqa: ARG001 (numba's signature)
-    """``mj_step(model, data)`` through the function at address ``function`` (all three
-    are addresses, as ints), inside compiled code."""
+    """``mj_step(model, data)`` (or ``mj_step1``, ``mj_step2``: any ``void f(const mjModel*,
+    mjData*)``) through the function at address ``function`` (all three are addresses, as
+    ints), inside compiled code."""
     signature = types.void(types.int64, types.int64, types.int64)
 
     def codegen(context, builder, sig, args):

@@ -21,7 +21,8 @@ from keepout.assets import BALL_XML, FIELD_XML, robot_xml
 from keepout.sim.camera import Camera, Observation, capture_frame, wrap_angle
 from keepout.sim.config import FieldGeometry, WorldConfig
 from keepout.sim.latency import DelayLine, pop_due_row, push_row
-from keepout.sim.native import MJ_STEP, call_mj_step
+from keepout.sim.motors import Motors, motors_of, restore_torque, set_speeds, share_torque
+from keepout.sim.native import MJ_STEP1, MJ_STEP2, call_mj_step
 from keepout.sim.robots import RobotKind, robot_kind
 
 MAX_ROBOTS = 10  # 5 v 5
@@ -86,36 +87,36 @@ def push_command(due: np.ndarray, rows: np.ndarray, state: np.ndarray, at: int, 
 
 @numba.njit(cache=True)
 def apply_due_commands(due: np.ndarray, rows: np.ndarray, state: np.ndarray, step: int,
-                       ctrl: np.ndarray, wheel_ids: np.ndarray) -> int:
-    """Pop the commands due by ``step`` (rows ``[robot, wheel speeds...]``) into the motors'
-    set-points ``ctrl[wheel_ids[robot]]`` (-1 pads a robot with fewer wheels), oldest first;
-    returns the step the next one falls due, or -1 when none waits."""
+                       motors: Motors) -> int:
+    """Pop the commands due by ``step`` (rows ``[robot, wheel speeds...]``, zero-padded) into
+    the motors' set-points (:func:`~keepout.sim.motors.set_speeds`), oldest first; returns the
+    step the next one falls due, or -1 when none waits."""
     slot = pop_due_row(due, state, step)
     while slot >= 0:
-        robot = int(rows[slot, 0])
-        for j in range(wheel_ids.shape[1]):
-            if wheel_ids[robot, j] >= 0:
-                ctrl[wheel_ids[robot, j]] = rows[slot, 1 + j]
+        set_speeds(motors, int(rows[slot, 0]), rows[slot, 1:])
         slot = pop_due_row(due, state, step)
     return due[state[0]] if state[1] else -1
 
 
 @numba.njit(cache=True)
-def advance_steps(mj_step: int, model: int, data: int, due: np.ndarray, rows: np.ndarray,
-                  state: np.ndarray, step: int, n_steps: int, ctrl: np.ndarray,
-                  wheel_ids: np.ndarray) -> int:
+def advance_steps(mj_step1: int, mj_step2: int, model: int, data: int, due: np.ndarray,
+                  rows: np.ndarray, state: np.ndarray, step: int, n_steps: int,
+                  motors: Motors) -> int:
     """:meth:`World.advance` in one compiled call: ``n_steps`` physics steps from ``step``
-    (``mj_step`` is :data:`~keepout.sim.native.MJ_STEP`, ``model`` and ``data`` the
-    addresses of the world's: all three ints), switching commands at the steps they fall
-    due; returns the step it ends at."""
+    (``mj_step1``, ``mj_step2`` are :data:`~keepout.sim.native.MJ_STEP1` and ``MJ_STEP2``,
+    ``model`` and ``data`` the addresses of the world's: all ints), switching commands at
+    the steps they fall due, the motor firmware between each step's halves
+    (:func:`~keepout.sim.motors.share_torque`); returns the step it ends at."""
     end = step + n_steps
-    next_due = apply_due_commands(due, rows, state, step, ctrl, wheel_ids)
+    next_due = apply_due_commands(due, rows, state, step, motors)
     while step < end:
         stop = end if next_due < 0 else min(next_due, end)
         while step < stop:
-            call_mj_step(mj_step, model, data)
+            call_mj_step(mj_step1, model, data)
+            share_torque(motors)
+            call_mj_step(mj_step2, model, data)
             step += 1
-        next_due = apply_due_commands(due, rows, state, step, ctrl, wheel_ids)
+        next_due = apply_due_commands(due, rows, state, step, motors)
     return step
 
 
@@ -222,6 +223,8 @@ class World:
         self.wheel_ids = np.full((len(self.robot_names), max(self._n_wheels.values())), -1)
         for row, name in enumerate(self.robot_names):
             self.wheel_ids[row, : self._n_wheels[name]] = self._wheel_ids[name]
+        #: the wheels' firmware (:mod:`keepout.sim.motors`): set-points, speeds, torque ranges
+        self.motors = motors_of(model, self.data, self.wheel_ids)
         #: the qpos address of the ball's x (its y follows), -1 without a ball
         self.ball_qpos = -1
         if self.has_ball:
@@ -282,6 +285,7 @@ class World:
         if seed is not None:
             self.camera.rng = np.random.default_rng(seed)
         mujoco.mj_resetData(self.model, self.data)
+        restore_torque(self.motors)
         for row, name in enumerate(self.robot_names):
             self.data.qpos[self.qpos_index[row]] = full[name]
         if self.has_ball:
@@ -314,7 +318,9 @@ class World:
         return name
 
     def send(self, commands: Mapping[str, np.ndarray]) -> None:
-        """Queue wheel speeds (rad/s) per robot; each takes effect ``command_latency`` later."""
+        """Queue wheel speeds (rad/s) per robot; each takes effect ``command_latency`` later,
+        scaled down as a whole if any wheel's exceeds the motors' limit
+        (:mod:`keepout.sim.motors`)."""
         line, at = self.commands, self.step_count + self.commands.delay_steps
         for name, wheels in commands.items():
             n_wheels = self._n_wheels.get(name)
@@ -338,9 +344,9 @@ class World:
     def advance(self, n_steps: int) -> None:
         """Run the physics ``n_steps`` steps, switching commands at the steps they fall due."""
         line = self.commands
-        self.step_count = advance_steps(MJ_STEP, self.model_address, self.data_address,
-                                        line.due, line.rows, line.state, self.step_count,
-                                        n_steps, self.ctrl, self.wheel_ids)
+        self.step_count = advance_steps(MJ_STEP1, MJ_STEP2, self.model_address,
+                                        self.data_address, line.due, line.rows, line.state,
+                                        self.step_count, n_steps, self.motors)
 
     def capture(self) -> None:
         """The camera takes a frame of the state now; it enters the observation delay line
@@ -394,7 +400,8 @@ class World:
         return self.data.qvel[self._ball_qvel : self._ball_qvel + 2].copy()
 
     def wheel_commands(self, name: str) -> np.ndarray:
-        """The wheel speeds (rad/s) the motors of ``name`` are executing right now."""
+        """The wheel speeds (rad/s) the motors of ``name`` are executing right now (the last
+        command in effect, as the speed limit scaled it)."""
         return self.data.ctrl[self._wheel_ids[self._check_name(name)]].copy()
 
     def contacts(self) -> set[frozenset[str]]:

@@ -38,7 +38,8 @@ from keepout.control.agent import FrameArrays, agent_frame
 from keepout.control.tracker import TrackerArrays, observe_robots
 from keepout.sim.camera import Camera, capture_frame
 from keepout.sim.latency import pop_due_row, push_row
-from keepout.sim.native import MJ_STEP
+from keepout.sim.motors import Motors
+from keepout.sim.native import MJ_STEP1, MJ_STEP2
 from keepout.sim.world import advance_steps, gather_poses, push_command
 from keepout.task.rules import OUTCOMES, Outcome, referee
 
@@ -62,8 +63,8 @@ class FusedArrays(structref.StructRefProxy):
 structref.define_proxy(FusedArrays, FusedArraysType, (
     "tracked_1", "arrays_1", "predicted_1", "wheels_1", "executed_1", "rows_1",
     "tracked_2", "arrays_2", "predicted_2", "wheels_2", "executed_2", "rows_2",
-    "commands_due", "commands_rows", "commands_state", "qpos", "qpos_index", "ctrl",
-    "wheel_ids", "sensordata", "noise", "drops", "cursor", "sigma", "frame", "arrivals_due",
+    "commands_due", "commands_rows", "commands_state", "qpos", "qpos_index", "motors",
+    "sensordata", "noise", "drops", "cursor", "sigma", "frame", "arrivals_due",
     "arrivals_rows", "arrivals_state",
 ))
 
@@ -75,15 +76,15 @@ def fused_arrays(
     tracked_2: TrackerArrays, arrays_2: FrameArrays, predicted_2: np.ndarray,
     wheels_2: np.ndarray, executed_2: np.ndarray, rows_2: np.ndarray,
     commands_due: np.ndarray, commands_rows: np.ndarray, commands_state: np.ndarray,
-    qpos: np.ndarray, qpos_index: np.ndarray, ctrl: np.ndarray, wheel_ids: np.ndarray,
-    sensordata: np.ndarray, noise: np.ndarray, drops: np.ndarray, cursor: np.ndarray,
-    sigma: np.ndarray, frame: np.ndarray, arrivals_due: np.ndarray, arrivals_rows: np.ndarray,
+    qpos: np.ndarray, qpos_index: np.ndarray, motors: Motors, sensordata: np.ndarray,
+    noise: np.ndarray, drops: np.ndarray, cursor: np.ndarray, sigma: np.ndarray,
+    frame: np.ndarray, arrivals_due: np.ndarray, arrivals_rows: np.ndarray,
     arrivals_state: np.ndarray,
 ) -> FusedArrays:
     return FusedArrays(tracked_1, arrays_1, predicted_1, wheels_1, executed_1, rows_1,
                        tracked_2, arrays_2, predicted_2, wheels_2, executed_2, rows_2,
-                       commands_due, commands_rows, commands_state, qpos, qpos_index, ctrl,
-                       wheel_ids, sensordata, noise, drops, cursor, sigma, frame, arrivals_due,
+                       commands_due, commands_rows, commands_state, qpos, qpos_index, motors,
+                       sensordata, noise, drops, cursor, sigma, frame, arrivals_due,
                        arrivals_rows, arrivals_state)
 
 
@@ -104,8 +105,8 @@ def needs_python(fused: FusedArrays, n_commands_1: int, n_commands_2: int,
 
 @numba.njit(cache=True)
 def run_frames(
-    fused: FusedArrays, mj_step: int, model: int, data: int, steps_per_frame: int,
-    physics_dt: float, command_delay: int, observation_delay: int,
+    fused: FusedArrays, mj_step1: int, mj_step2: int, model: int, data: int,
+    steps_per_frame: int, physics_dt: float, command_delay: int, observation_delay: int,
     robot_1: int, latency_1: float, own_row_1: int, robot_2: int, latency_2: float,
     own_row_2: int, block: int, touch_sensor: int, drop_probability: float,
     circle_radius: float, collision_rule: bool, time_limit: float,
@@ -146,8 +147,8 @@ def run_frames(
             return k + 1, step, 0, 1, 0, 0, n_commands_1, n_commands_2, last_1, last_2
         if push_command(due, rows, state, step + command_delay, robot_2, fused.wheels_2) < 0:
             return k + 1, step, 0, 2, 0, 0, n_commands_1, n_commands_2, last_1, last_2
-        step = advance_steps(mj_step, model, data, due, rows, state, step, steps_per_frame,
-                             fused.ctrl, fused.wheel_ids)
+        step = advance_steps(mj_step1, mj_step2, model, data, due, rows, state, step,
+                             steps_per_frame, fused.motors)
         ruling, n_commands_1, n_commands_2, last_1, last_2 = sense_frame(
             fused, drop_probability, step * physics_dt, step + observation_delay, step,
             own_row_1, n_commands_1, last_1, own_row_2, n_commands_2, last_2,
@@ -234,7 +235,7 @@ class FusedFrames:
         config, stepping = trial.config, world.config
         first, second = self.agents
         self._trial_arguments = (  # run_frames's arguments that hold for the trial
-            MJ_STEP, world.model_address, world.data_address, world.steps_per_frame,
+            MJ_STEP1, MJ_STEP2, world.model_address, world.data_address, world.steps_per_frame,
             stepping.physics_dt, world.commands.delay_steps, world.observations.delay_steps,
             self._robots[0], first.command_latency, first.tracker.own_row,
             self._robots[1], second.command_latency, second.tracker.own_row,
@@ -312,8 +313,8 @@ class FusedFrames:
             bundle = fused_arrays(
                 tracked_1, arrays_1, p1, w1, e1, self._layouts[0],
                 tracked_2, arrays_2, p2, w2, e2, self._layouts[1],
-                line.due, line.rows, line.state, world.qpos, world.qpos_index, world.ctrl,
-                world.wheel_ids, world.sensordata, camera.noise, camera.drops, camera.cursor,
+                line.due, line.rows, line.state, world.qpos, world.qpos_index, world.motors,
+                world.sensordata, camera.noise, camera.drops, camera.cursor,
                 camera.sigma, self._frame, arrivals.due, arrivals.rows, arrivals.state)
             self._bundle = (bundle, tracked_1, arrays_1, tracked_2, arrays_2, camera.noise,
                             line.due, arrivals.due)
