@@ -176,7 +176,7 @@ def predict_mean_into(
         out[:] = means[row]
     else:
         advance(means[row], start, time, command_times[:n_commands], commands[:n_commands],
-                response[0], response[1], response[2], response[3], out)
+                response, out)
 
 
 @numba.njit(cache=True)
@@ -295,8 +295,7 @@ def observe_robots(
             continue
         use_prior = i == own_row
         if use_prior:
-            advance(xs[i], times[i], t, in_flight_times, in_flight, response[0], response[1],
-                    response[2], response[3], prior)
+            advance(xs[i], times[i], t, in_flight_times, in_flight, response, prior)
         kalman_step(xs[i], ps[i], t - times[i], sigmas[i], r, z, prior, use_prior, _ANGLE_AXIS)
         times[i] = t
     # keep what the own filter will still replay: it stands at t unless its pose was missing
@@ -407,8 +406,7 @@ class Tracker:
     ``process_sigmas`` (rows, 3), ``own_row``,
     ``opponent_rows``; the commands in flight are ``command_times[:n_commands]`` (when each
     takes effect, s) and ``commands[:n_commands]`` (body velocities); ``response_numbers``
-    is the response model as ``[acceleration, angular_acceleration, time_constant,
-    max_substep]``.
+    is the response model as one array (:attr:`ResponseModel.numbers`).
     """
 
     def __init__(
@@ -433,10 +431,7 @@ class Tracker:
         c = self.config
         self._pose_r = np.array([c.position_noise, c.position_noise, c.angle_noise])
         self.pose_covariance = np.diag(self._pose_r**2)
-        self.response_numbers = np.array([
-            self.response.acceleration, self.response.angular_acceleration,
-            self.response.time_constant, self.response.max_substep,
-        ])
+        self.response_numbers = self.response.numbers
         self.filters: dict[str, KalmanFilter] = {}
         self.opponent_rows = np.zeros(0, dtype=np.int64)
         self._row: dict[str, int] = {}

@@ -36,6 +36,11 @@ class RobotKind:
     rated_acceleration: float  # m/s^2
     rated_angular_speed: float  # rad/s
     rated_angular_acceleration: float  # rad/s^2
+    servo_gain: float  # wheel servo's kv: torque per wheel-speed error, N m s/rad
+    yaw_inertia: float  # about the vertical axis, kg m^2
+    linear_damping: float  # of the planar slide joints, N s/m
+    angular_damping: float  # of the yaw hinge, N m s/rad
+    grip_gain: float  # lateral grip's damping, N s/m (0: none, the robot may strafe)
 
     @functools.cached_property
     def wheel_matrix(self) -> np.ndarray:
@@ -117,10 +122,12 @@ def _load_kind(name: str) -> RobotKind:
         directions.append([np.cos(yaw), np.sin(yaw)])
     first = wheels[0]
     numeric = {n.name: float(n.data[0]) for n in model.custom.numeric}
+    grip = model.find("actuator", "grip")
+    mass, radius = float(hull.mass), float(hull.size[0])
     return RobotKind(
         name=name,
-        radius=float(hull.size[0]),
-        mass=float(hull.mass),
+        radius=radius,
+        mass=mass,
         wheel_positions=np.array(positions),
         wheel_directions=np.array(directions),
         wheel_radius=1.0 / float(first.gear[0]),
@@ -130,6 +137,11 @@ def _load_kind(name: str) -> RobotKind:
         rated_acceleration=numeric["rated_acceleration"],
         rated_angular_speed=numeric["rated_angular_speed"],
         rated_angular_acceleration=numeric["rated_angular_acceleration"],
+        servo_gain=float(np.ravel(first.kv)[0]),
+        yaw_inertia=mass * radius**2 / 2,  # the hull, a solid cylinder, carries all the mass
+        linear_damping=float(np.ravel(model.find("joint", "x").damping)[0]),
+        angular_damping=float(np.ravel(model.find("joint", "yaw").damping)[0]),
+        grip_gain=0.0 if grip is None else float(np.ravel(grip.kv)[0]),
     )
 
 
