@@ -142,26 +142,18 @@ def test_compiled_filter_matches_filterpy():
     assert fast.estimate("me").state[2] > np.pi
 
 
-def test_response_kernel_matches_reference():
-    model = ResponseModel.of(robot_kind("diff"))
+@pytest.mark.parametrize("kind_name", ["omni", "diff"])
+def test_response_kernel_matches_reference(kind_name):
+    model = ResponseModel.of(robot_kind(kind_name))
     state = np.array([0.1, -0.2, 0.4, 0.3, 0.1, -1.0])
     times = np.array([0.01, 0.03, 0.07])
-    cmds = np.array([[1.0, 0.0, 2.0], [-0.5, 0.0, 0.0], [0.2, 0.0, -3.0]])
-    args = (
-        state,
-        0.0,
-        0.1,
-        times,
-        cmds,
-        model.acceleration,
-        model.angular_acceleration,
-        model.time_constant,
-        model.max_substep,
-    )
+    cmds = np.array([[1.0, 0.4, 2.0], [-0.5, 0.0, 0.0], [0.2, -0.3, -3.0]])
+    args = (state, 0.0, 0.1, times, cmds, model.numbers)
     fast, slow = np.empty(6), np.empty(6)
     advance(*args, fast)
     advance.py_func(*args, slow)
     np.testing.assert_allclose(fast, slow, atol=1e-12)
+    assert not np.allclose(fast, state)  # it moved
 
 
 def test_bad_input():
@@ -228,4 +220,6 @@ def test_a_missing_own_pose_keeps_the_commands_its_replay_needs():
                                  "poses": np.array([[x, 0.0, 0.0]])})()
             tracker.observe(ob)
         predictions[missing] = tracker.predict_own(15 * dt + latency).state[0]
-    assert abs(predictions[True] - predictions[False]) < 1e-6  # 4 mm short when dropped
+    # 4 mm short when dropped; the filters differ by less than 0.1 mm otherwise (the
+    # response model's joint damping slows the robot 0.4 mm/s below this drag-free one's)
+    assert abs(predictions[True] - predictions[False]) < 1e-4
