@@ -51,8 +51,8 @@ def drive(start, target, parked, seed: int) -> tuple[float, set, float]:
 
 
 #: still failing on the fixed physics: the diff's path following, not its drive. Through a
-#: 0.2 m-wide gap (0.1 m each side of the hull) it enters at an angle and touches a parked
-#: robot; heading fast into a corner it swings 6 cm wide of the straight plan and touches the
+#: 0.38 m gap between two parked hulls (0.1 m to spare each side) it enters at an angle and
+#: touches one; heading fast into a corner it swings 6 cm wide of the straight plan and touches the
 #: east wall. Both failed on the old physics too (with four more of these scenarios).
 KNOWN_FAILURES = {"through a gap", "into the north-east corner"}
 
