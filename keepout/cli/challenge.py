@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from keepout.cli import numbers
 from keepout.cli.train import add_task_options, keepout_config
 
 SIDES = ("attacker", "defender")
@@ -20,9 +21,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("policy", metavar="POLICY", help="a saved policy (.npz)")
     parser.add_argument("--side", choices=SIDES, required=True,
                         help="the side POLICY plays; the challenger plays the other")
-    parser.add_argument("--trials", type=int, default=4000, help="challenger training trials")
-    parser.add_argument("--eval-trials", type=int, default=1000)
-    parser.add_argument("--checkpoint-every", type=int, default=500, metavar="N")
+    parser.add_argument("--trials", type=numbers.count, default=4000,
+                        help="challenger training trials")
+    parser.add_argument("--eval-trials", type=numbers.count, default=1000)
+    parser.add_argument("--checkpoint-every", type=numbers.count, default=500, metavar="N")
     parser.add_argument("--out", default=None,
                         help="challenger folder (default: beside POLICY)")
     parser.add_argument("--resume", action="store_true",

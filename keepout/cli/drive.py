@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+from keepout.cli import numbers
+
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
@@ -23,13 +25,17 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         default=None,
         help="robot kind to drive (repeatable; default both)",
     )
-    parser.add_argument("--seconds", type=float, default=6.0, help="simulated time per drive, s")
-    parser.add_argument("--noise", type=float, default=0.002, help="camera position noise σ, m")
+    parser.add_argument("--seconds", type=numbers.positive, default=6.0,
+                        help="simulated time per drive, s")
+    parser.add_argument("--noise", type=numbers.non_negative, default=0.002,
+                        help="camera position noise σ, m")
     parser.add_argument(
-        "--latency", type=float, default=0.1, help="total latency, s (2/3 observation, 1/3 command)"
+        "--latency", type=numbers.non_negative, default=0.1,
+        help="total latency, s (2/3 observation, 1/3 command)"
     )
-    parser.add_argument("--drop", type=float, default=0.0, help="frame-drop probability")
-    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--drop", type=numbers.probability, default=0.0,
+                        help="frame-drop probability")
+    parser.add_argument("--seed", type=numbers.seed, default=0)
     parser.set_defaults(func=run)
 
 
@@ -39,8 +45,6 @@ def run(args: argparse.Namespace) -> int:
     from keepout.control.drive import drive_around
     from keepout.sim import WorldConfig
 
-    if not np.isfinite(args.seconds) or args.seconds <= 0:
-        raise ValueError(f"--seconds must be positive, got {args.seconds}")
     config = WorldConfig(
         position_noise=args.noise,
         angle_noise=float(np.deg2rad(1.0)) if args.noise > 0 else 0.0,

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import json
 
+from keepout.cli import numbers
+
 EXPERIMENTS = ("challengers", "improvement", "learning-curve")
 GAMES = ("keepout", "goofspiel")
 
@@ -36,14 +38,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="one setting (value as JSON, else a string); dotted keys reach "
                              "nested ones, e.g. keepout.collision_rule=false; repeatable")
-    parser.add_argument("--runs", type=int, help="independent runs per algorithm")
-    parser.add_argument("--seed", type=int, help="base seed of the sweep")
+    parser.add_argument("--runs", type=numbers.count, help="independent runs per algorithm")
+    parser.add_argument("--seed", type=numbers.seed, help="base seed of the sweep")
     parser.add_argument("--algorithms", help="comma-separated, of wolf,fast,slow")
     parser.add_argument("--out", help="sweep folder (default: runs/experiments/<game>)")
     parser.add_argument("--address", help="join a Ray cluster (auto, ray://host:10001); "
                                           "the folder must be on a shared filesystem")
-    parser.add_argument("--num-cpus", type=int, help="CPUs of the local Ray instance")
-    parser.add_argument("--max-retries", type=int, default=3,
+    parser.add_argument("--num-cpus", type=numbers.count, help="CPUs of the local Ray instance")
+    parser.add_argument("--max-retries", type=numbers.count0, default=3,
                         help="times a task whose worker died is run again")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.set_defaults(func=run_experiment_command)

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import argparse
 
+from keepout.cli import numbers
+
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     games = subparsers.add_parser("games", help="learners on the thesis's small games")
@@ -20,39 +22,39 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         choices=["matching-pennies", "rps", "coordination", "bach-stravinsky",
                                  "blotto", "three-pennies"])
     matrix.add_argument("--learner", default="wolf-phc", choices=["wolf-phc", "phc", "q"])
-    matrix.add_argument("--steps", type=int, default=1_000_000)
-    matrix.add_argument("--ratio", type=float, default=2.0, help="delta_l / delta_w")
-    matrix.add_argument("--seed", type=int, default=0)
+    matrix.add_argument("--steps", type=numbers.count, default=1_000_000)
+    matrix.add_argument("--ratio", type=numbers.positive, default=2.0, help="delta_l / delta_w")
+    matrix.add_argument("--seed", type=numbers.seed, default=0)
     matrix.set_defaults(func=_matrix)
 
     goof = sub.add_parser("goofspiel", help="GraWoLF self-play, then v. random and challenger")
-    goof.add_argument("--cards", type=int, default=4)
+    goof.add_argument("--cards", type=numbers.at_least(2), default=4)
     goof.add_argument("--variant", default="wolf", choices=["wolf", "fast", "slow"])
-    goof.add_argument("--games", type=int, default=40_000)
-    goof.add_argument("--challenger-games", type=int, default=10_000)
-    goof.add_argument("--eval-games", type=int, default=1_000)
-    goof.add_argument("--seed", type=int, default=0)
+    goof.add_argument("--games", type=numbers.count, default=40_000)
+    goof.add_argument("--challenger-games", type=numbers.count, default=10_000)
+    goof.add_argument("--eval-games", type=numbers.count, default=1_000)
+    goof.add_argument("--seed", type=numbers.seed, default=0)
     goof.set_defaults(func=_goofspiel)
 
     soccer = sub.add_parser("gridsoccer", help="self-play then Q-learning challengers")
     soccer.add_argument("--learner", default="WoLF", choices=["WoLF", "PHC(L)", "PHC(W)"])
-    soccer.add_argument("--steps", type=int, default=1_000_000)
-    soccer.add_argument("--extra-steps", type=int, default=250_000)
-    soccer.add_argument("--every", type=int, default=50_000)
-    soccer.add_argument("--challenger-steps", type=int, default=100_000)
-    soccer.add_argument("--eval-steps", type=int, default=100_000)
-    soccer.add_argument("--seed", type=int, default=0)
+    soccer.add_argument("--steps", type=numbers.count, default=1_000_000)
+    soccer.add_argument("--extra-steps", type=numbers.count, default=250_000)
+    soccer.add_argument("--every", type=numbers.count, default=50_000)
+    soccer.add_argument("--challenger-steps", type=numbers.count, default=100_000)
+    soccer.add_argument("--eval-steps", type=numbers.count, default=100_000)
+    soccer.add_argument("--seed", type=numbers.seed, default=0)
     soccer.set_defaults(func=_gridsoccer)
 
     nav = sub.add_parser("gridnav", help="Hu's grid navigation in self-play (§4.4.2)")
     nav.add_argument("--learner", default="wolf-phc", choices=["wolf-phc", "phc", "q"])
-    nav.add_argument("--steps", type=int, default=100_000)
-    nav.add_argument("--seed", type=int, default=0)
+    nav.add_argument("--steps", type=numbers.count, default=100_000)
+    nav.add_argument("--seed", type=numbers.seed, default=0)
     nav.set_defaults(func=_gridnav)
 
     validate = sub.add_parser("validate", help="table of our results beside the thesis's")
     validate.add_argument("--full", action="store_true", help="thesis-sized runs (long)")
-    validate.add_argument("--seeds", type=int, default=1, help="runs per experiment")
+    validate.add_argument("--seeds", type=numbers.count, default=1, help="runs per experiment")
     validate.add_argument("--only", choices=["matrix", "gridnav", "goofspiel", "gridsoccer"],
                           action="append", help="restrict to these families")
     validate.set_defaults(func=_validate)

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+from keepout.cli import numbers
+
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
@@ -21,8 +23,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                              "(wolf, fast, slow: learns while recorded) or a saved policy .npz")
     parser.add_argument("--defender", default="random", metavar="POLICY",
                         help="as --attacker (scripted: midpoint)")
-    parser.add_argument("--trials", type=int, default=3, help="trials to record")
-    parser.add_argument("--seed", type=int, default=0, help="trial k is seeded by [SEED, k]")
+    parser.add_argument("--trials", type=numbers.count, default=3, help="trials to record")
+    parser.add_argument("--seed", type=numbers.seed, default=0,
+                        help="trial k is seeded by [SEED, k]")
     parser.add_argument("--out", default="keepout.rrd", metavar="FILE.rrd",
                         help="recording to write (its folder must exist)")
     parser.set_defaults(func=run)

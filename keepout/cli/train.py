@@ -4,13 +4,15 @@ from __future__ import annotations
 
 import argparse
 
+from keepout.cli import numbers
+
 PLAYER_HELP = ("wolf, fast, slow, challenger, random, straight, midpoint, zigzag, faker, "
                "or a saved policy (.npz, frozen)")
 
 
 def add_task_options(parser: argparse.ArgumentParser) -> None:
     """Options shared by every command that plays keepout."""
-    parser.add_argument("--radius", type=float, default=None,
+    parser.add_argument("--radius", type=numbers.positive, default=None,
                         help="keepout circle radius, m (default: the measured default)")
     parser.add_argument("--attacker-kind", default="omni", help="omni or diff")
     parser.add_argument("--defender-kind", default="omni", help="omni or diff")
@@ -19,8 +21,9 @@ def add_task_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--critic-start", choices=("lowest", "zero"), default="lowest",
                         help="learners' critics start at their side's lowest reward (default) "
                              "or at zero, as in the thesis (optimistic for the defender)")
-    parser.add_argument("--latency", type=float, default=0.1, help="total latency, s")
-    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--latency", type=numbers.non_negative, default=0.1,
+                        help="total latency, s")
+    parser.add_argument("--seed", type=numbers.seed, default=0)
 
 
 def keepout_config(args: argparse.Namespace):
@@ -41,14 +44,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "and checkpointing atomically.")
     train.add_argument("--attacker", default="wolf", help=PLAYER_HELP)
     train.add_argument("--defender", default="wolf", help=PLAYER_HELP)
-    train.add_argument("--trials", type=int, default=300)
+    train.add_argument("--trials", type=numbers.count, default=300)
     train.add_argument("--out", default=None,
                        help="output folder (default: the first free runs/keepout, "
                             "runs/keepout-2, ...)")
-    train.add_argument("--checkpoint-every", type=int, default=100, metavar="N")
+    train.add_argument("--checkpoint-every", type=numbers.count, default=100, metavar="N")
     train.add_argument("--resume", action="store_true",
                        help="continue the run in --out from its last checkpoint")
-    train.add_argument("--record", type=int, default=3, metavar="N",
+    train.add_argument("--record", type=numbers.count0, default=3, metavar="N",
                        help="trials of the final players to record to <out>/final.rrd "
                             "(0: none)")
     train.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -61,7 +64,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "discounted reward with a 95% confidence interval.")
     evaluate.add_argument("--attacker", default="random", help=PLAYER_HELP)
     evaluate.add_argument("--defender", default="random", help=PLAYER_HELP)
-    evaluate.add_argument("--trials", type=int, default=200)
+    evaluate.add_argument("--trials", type=numbers.count, default=200)
     evaluate.add_argument("--quiet", action="store_true", help="no progress bar")
     add_task_options(evaluate)
     evaluate.set_defaults(func=run_eval)

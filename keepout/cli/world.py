@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+from keepout.cli import numbers
+
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
@@ -18,17 +20,21 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--robot", action="append", metavar="NAME:KIND", default=None,
                         help="a robot (repeatable); KIND is omni or diff "
                              "(default: attacker:omni defender:diff)")
-    parser.add_argument("--teams", type=int, metavar="N", help="N v N (blue omni, yellow diff)")
+    parser.add_argument("--teams", type=numbers.count, metavar="N",
+                        help="N v N (blue omni, yellow diff)")
     parser.add_argument("--no-ball", action="store_true", help="leave the ball off the field")
-    parser.add_argument("--seconds", type=float, default=5.0, help="simulated time, s")
+    parser.add_argument("--seconds", type=numbers.positive, default=5.0, help="simulated time, s")
     parser.add_argument("--wheels", action="append", metavar="NAME=W0,W1[,W2]", default=[],
                         help="hold these wheel speeds (rad/s) for NAME; others get random ones")
-    parser.add_argument("--hold", type=float, default=0.5,
+    parser.add_argument("--hold", type=numbers.positive, default=0.5,
                         help="how long each random command is held, s")
-    parser.add_argument("--noise", type=float, default=0.002, help="camera position noise σ, m")
-    parser.add_argument("--latency", type=float, default=0.1, help="total latency, s")
-    parser.add_argument("--drop", type=float, default=0.0, help="frame-drop probability")
-    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--noise", type=numbers.non_negative, default=0.002,
+                        help="camera position noise σ, m")
+    parser.add_argument("--latency", type=numbers.non_negative, default=0.1,
+                        help="total latency, s")
+    parser.add_argument("--drop", type=numbers.probability, default=0.0,
+                        help="frame-drop probability")
+    parser.add_argument("--seed", type=numbers.seed, default=0)
     parser.set_defaults(func=run)
 
 
@@ -44,8 +50,6 @@ def run(args: argparse.Namespace) -> int:
         robots = teams(args.teams)
     else:
         robots = [parse_robot(r) for r in (args.robot or ["attacker:omni", "defender:diff"])]
-    if args.seconds <= 0:
-        raise ValueError(f"--seconds must be positive, got {args.seconds}")
     config = WorldConfig(
         position_noise=args.noise,
         observation_latency=args.latency * 2 / 3,
@@ -59,7 +63,7 @@ def run(args: argparse.Namespace) -> int:
         if not sep:
             raise ValueError(f"--wheels must look like NAME=W0,W1,W2, got {text!r}")
         world.kind(name)  # names the robot if it does not exist
-        held[name] = np.array([float(v) for v in values.split(",")])
+        held[name] = wheel_speeds(text, values)
 
     print(f"world: {len(robots)} robots, ball {'on' if world.has_ball else 'off'}, "
           f"physics dt {config.physics_dt * 1e3:.3f} ms, camera {config.camera_rate:g} Hz, "
@@ -101,3 +105,18 @@ def run(args: argparse.Namespace) -> int:
     else:
         print("contacts: none")
     return 0
+
+
+def wheel_speeds(option: str, text: str):
+    """The finite wheel speeds of one ``--wheels`` value, or an error naming it."""
+    import math
+
+    import numpy as np
+
+    try:
+        speeds = [float(v) for v in text.split(",")]
+    except ValueError:
+        speeds = [math.nan]
+    if not all(math.isfinite(v) for v in speeds):
+        raise ValueError(f"--wheels {option!r}: wheel speeds must be finite numbers (rad/s)")
+    return np.array(speeds)

@@ -37,6 +37,7 @@ from keepout.experiments.experiment import Experiment
 from keepout.experiments.plots import LABEL, Bars, Curves, bar_figure, curve_figure
 from keepout.experiments.runner import Report, Task
 from keepout.experiments.stats import Claim, Sample, claim, constant, group, sample
+from keepout.settings import check_fields, from_spec, require, require_all
 
 ALGORITHMS = ("wolf", "fast", "slow")
 
@@ -74,15 +75,16 @@ class GoofspielExperimentConfig:
     table_size: int = 1_000_000
 
     def __post_init__(self) -> None:
-        if set(self.algorithms) - set(ALGORITHMS) or not self.algorithms:
-            raise ValueError(f"algorithms are wolf, fast, slow; got {list(self.algorithms)}")
-        if not self.sizes or min(self.sizes) < 2 or self.curve_size < 2:
-            raise ValueError("goofspiel needs at least 2 cards per suit")
-        for name in ("runs", "train_games", "snapshot_every", "challenger_games",
-                     "eval_games", "curve_runs", "curve_every", "curve_eval_games",
-                     "table_size"):
-            if getattr(self, name) < 1:
-                raise ValueError(f"{name} must be at least 1")
+        check_fields(self)
+        require(self, "algorithms", bool(self.algorithms)
+                and set(self.algorithms) <= set(ALGORITHMS), "a list of wolf, fast, slow")
+        require(self, "sizes", bool(self.sizes) and min(self.sizes) >= 2,
+                "a list of cards per suit, each at least 2")
+        require(self, "curve_size", self.curve_size >= 2, "at least 2 cards per suit")
+        require(self, "seed", self.seed >= 0, "a non-negative integer")
+        require_all(self, ("runs", "train_games", "snapshot_every", "challenger_games",
+                           "eval_games", "curve_runs", "curve_every", "curve_eval_games",
+                           "table_size"), lambda n: n >= 1, "at least 1")
 
     def to_dict(self) -> dict:
         spec = dataclasses.asdict(self)
@@ -91,14 +93,7 @@ class GoofspielExperimentConfig:
 
     @classmethod
     def from_dict(cls, spec: dict) -> GoofspielExperimentConfig:
-        spec = dict(spec)
-        unknown = sorted(set(spec) - set(cls.__dataclass_fields__))
-        if unknown:
-            raise ValueError(f"unknown goofspiel experiment settings: {', '.join(unknown)}")
-        for name in ("sizes", "algorithms"):
-            if name in spec:
-                spec[name] = tuple(spec[name])
-        return cls(**spec)
+        return from_spec(cls, spec, "goofspiel experiment")
 
     def snapshots(self) -> list[int]:
         return [*range(0, self.train_games, self.snapshot_every), self.train_games]

@@ -32,6 +32,7 @@ from keepout.experiments.experiment import Experiment
 from keepout.experiments.plots import LABEL, Bars, Curves, bar_figure, curve_figure
 from keepout.experiments.runner import Report, Task
 from keepout.experiments.stats import Claim, claim, group, sample
+from keepout.settings import check_fields, from_spec, require, require_all
 from keepout.task.config import KeepoutConfig
 
 SIDES = ("attacker", "defender")
@@ -70,15 +71,17 @@ class KeepoutExperimentConfig:
     position_noise: float = 0.002
 
     def __post_init__(self) -> None:
-        unknown = set(self.algorithms) - {"wolf", "fast", "slow"}
-        if unknown or not self.algorithms:
-            raise ValueError(f"algorithms are wolf, fast, slow; got {list(self.algorithms)}")
-        for name in ("runs", "train_trials", "challenger_trials", "eval_trials", "block",
-                     "checkpoint_every"):
-            if getattr(self, name) < 1:
-                raise ValueError(f"{name} must be at least 1")
-        if not self.freeze_at or not all(0 < k <= self.train_trials for k in self.freeze_at):
-            raise ValueError(f"freeze_at must lie in 1..train_trials ({self.train_trials})")
+        check_fields(self)
+        require(self, "algorithms", bool(self.algorithms)
+                and set(self.algorithms) <= {"wolf", "fast", "slow"},
+                "a list of wolf, fast, slow")
+        require_all(self, ("runs", "train_trials", "challenger_trials", "eval_trials", "block",
+                           "checkpoint_every"), lambda n: n >= 1, "at least 1")
+        require(self, "seed", self.seed >= 0, "a non-negative integer")
+        require_all(self, ("latency", "position_noise"), lambda x: x >= 0, "non-negative")
+        require(self, "freeze_at", bool(self.freeze_at)
+                and all(0 < k <= self.train_trials for k in self.freeze_at),
+                f"a list of trial counts in 1..train_trials ({self.train_trials})")
 
     def to_dict(self) -> dict:
         spec = dataclasses.asdict(self)
@@ -88,16 +91,7 @@ class KeepoutExperimentConfig:
 
     @classmethod
     def from_dict(cls, spec: dict) -> KeepoutExperimentConfig:
-        spec = dict(spec)
-        unknown = sorted(set(spec) - set(cls.__dataclass_fields__))
-        if unknown:
-            raise ValueError(f"unknown keepout experiment settings: {', '.join(unknown)}")
-        if "keepout" in spec:
-            spec["keepout"] = KeepoutConfig.from_dict(spec["keepout"])
-        for name in ("algorithms", "freeze_at"):
-            if name in spec:
-                spec[name] = tuple(spec[name])
-        return cls(**spec)
+        return from_spec(cls, spec, "keepout experiment")
 
     def train_config(self, attacker: str, defender: str, trials: int, seed: int) -> dict:
         """A :class:`keepout.task.training.TrainConfig` as JSON, for a task's params."""

@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from keepout.experiments.files import write_json_atomic
+from keepout.settings import check_fields, require
 
 Report = Callable[[int], None]
 TaskFn = Callable[[dict, Path, Report, dict[str, dict]], dict]
@@ -60,6 +61,12 @@ class RayOptions:
     address: str | None = None
     num_cpus: int | None = None
     max_retries: int = 3
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+        require(self, "num_cpus", self.num_cpus is None or self.num_cpus >= 1, "at least 1")
+        require(self, "max_retries", self.max_retries >= 0,
+                "a non-negative integer (Ray reads -1 as retry forever)")
 
 
 def connect(options: RayOptions) -> None:

@@ -6,6 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from keepout.settings import check_fields
+
 #: Default physics step: 1/600 s, so one 30 Hz camera frame is exactly 20 steps.
 DEFAULT_PHYSICS_DT = 1.0 / 600.0
 #: Total latency from an observed change to the robot's response (Bowling §6.1.2), s.
@@ -58,6 +60,7 @@ class WorldConfig:
     command_latency: float = DEFAULT_TOTAL_LATENCY / 3
 
     def __post_init__(self) -> None:
+        check_fields(self)
         for name in ("physics_dt", "camera_rate"):
             value = getattr(self, name)
             if not np.isfinite(value) or value <= 0:

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass
 
-from keepout.sim.robots import robot_kind
+from keepout.settings import check_fields, from_spec, require, require_all
+from keepout.sim.robots import ROBOT_KINDS
 
 #: Default keepout-circle radius, m. The thesis leaves it open; fixed by measurement on the
 #: full stack (README, "Choosing the circle's radius"; ``scripts/measure_radius.py``).
@@ -54,35 +55,25 @@ class KeepoutConfig:
     critic_start: str = "lowest"
 
     def __post_init__(self) -> None:
-        robot_kind(self.attacker_kind)
-        robot_kind(self.defender_kind)
-        positive = ("circle_radius", "start_distance", "time_limit", "decision_period",
-                    "line_factor", "distance_tile", "velocity_tile")
-        for name in positive:
-            if not getattr(self, name) > 0:
-                raise ValueError(f"{name} must be positive, got {getattr(self, name)!r}")
-        if not 0 < self.discount <= 1:
-            raise ValueError(f"discount must lie in (0, 1], got {self.discount!r}")
-        if self.n_actions < 2:
-            raise ValueError(f"n_actions must be at least 2, got {self.n_actions}")
-        if self.circle_radius >= self.start_distance / 2:
-            raise ValueError(
-                f"circle_radius {self.circle_radius} m must be under half the start distance "
-                f"({self.start_distance / 2} m), where the defender starts"
-            )
-        if self.tilings < 1 or self.table_size < 1:
-            raise ValueError("tilings and table_size must be positive")
-        if self.critic_start not in CRITIC_STARTS:
-            raise ValueError(f"critic_start must be one of {', '.join(CRITIC_STARTS)}, "
-                             f"got {self.critic_start!r}")
+        check_fields(self)
+        for name in ("attacker_kind", "defender_kind"):
+            require(self, name, getattr(self, name) in ROBOT_KINDS,
+                    f"one of {', '.join(ROBOT_KINDS)}")
+        require_all(self, ("circle_radius", "start_distance", "time_limit", "decision_period",
+                           "line_factor", "distance_tile", "velocity_tile"),
+                    lambda value: value > 0, "positive")
+        require(self, "discount", 0 < self.discount <= 1, "in (0, 1]")
+        require(self, "n_actions", self.n_actions >= 2, "at least 2")
+        require(self, "circle_radius", self.circle_radius < self.start_distance / 2,
+                f"under half the start distance ({self.start_distance / 2} m), where the "
+                f"defender starts")
+        require_all(self, ("tilings", "table_size"), lambda value: value >= 1, "at least 1")
+        require(self, "critic_start", self.critic_start in CRITIC_STARTS,
+                f"one of {', '.join(CRITIC_STARTS)}")
 
     def to_dict(self) -> dict:
         return asdict(self)
 
     @classmethod
     def from_dict(cls, spec: dict) -> KeepoutConfig:
-        known = set(cls.__dataclass_fields__)
-        unknown = sorted(set(spec) - known)
-        if unknown:
-            raise ValueError(f"unknown keepout settings: {', '.join(unknown)}")
-        return cls(**spec)
+        return from_spec(cls, spec, "keepout")

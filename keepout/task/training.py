@@ -24,6 +24,7 @@ from pathlib import Path
 from keepout.atomic import write_json_atomic, write_text_atomic
 from keepout.learning import GraWoLF
 from keepout.learning.policy import Agent as Player
+from keepout.settings import check_fields, from_spec, require, require_all
 from keepout.sim import WorldConfig
 from keepout.task.config import KeepoutConfig
 from keepout.task.players import is_learner, make_player, policy_header
@@ -57,10 +58,11 @@ class TrainConfig:
     position_noise: float = 0.002
 
     def __post_init__(self) -> None:
-        if self.trials < 1:
-            raise ValueError(f"trials must be at least 1, got {self.trials}")
-        if self.checkpoint_every < 1:
-            raise ValueError(f"checkpoint_every must be at least 1, got {self.checkpoint_every}")
+        check_fields(self)
+        require_all(self, ("attacker", "defender"), bool, "a player's name or a policy's path")
+        require_all(self, ("trials", "checkpoint_every"), lambda n: n >= 1, "at least 1")
+        require(self, "seed", self.seed >= 0, "a non-negative integer")
+        require_all(self, ("latency", "position_noise"), lambda x: x >= 0, "non-negative")
 
     def world_config(self) -> WorldConfig:
         return WorldConfig(position_noise=self.position_noise,
@@ -74,12 +76,7 @@ class TrainConfig:
 
     @classmethod
     def from_dict(cls, spec: dict) -> TrainConfig:
-        spec = dict(spec)
-        spec["keepout"] = KeepoutConfig.from_dict(spec.get("keepout", {}))
-        unknown = sorted(set(spec) - set(cls.__dataclass_fields__))
-        if unknown:
-            raise ValueError(f"unknown training settings: {', '.join(unknown)}")
-        return cls(**spec)
+        return from_spec(cls, spec, "training")
 
 
 @dataclass(frozen=True)
