@@ -3,7 +3,8 @@
 Every module in this package that defines ``register(subparsers)`` adds one subcommand;
 the subcommand's parser sets ``func`` to a callable taking the parsed namespace and
 returning an exit code. Heavy imports belong inside those callables so that
-``keepout --help`` stays fast.
+``keepout --help`` stays fast. A ``ValueError`` (bad input) or an ``OSError`` (a full disk,
+a read-only folder) ends the command with one line naming the problem, not a traceback.
 """
 
 from __future__ import annotations
@@ -39,6 +40,19 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as error:
         print(f"keepout {args.command}: error: {error}", file=sys.stderr)
         return 2
+    except OSError as error:  # disk full, no permission, a missing file, a file for a folder
+        print(f"keepout {args.command}: error: {os_error_message(error)}", file=sys.stderr)
+        return 1
+
+
+def os_error_message(error: OSError) -> str:
+    """One line: the path and the cause (``runs/x/config.json: No space left on device``)."""
+    cause = error.strerror or str(error)
+    if error.filename is None:
+        return cause
+    if error.filename2 is not None:
+        return f"{error.filename} -> {error.filename2}: {cause}"
+    return f"{error.filename}: {cause}"
 
 
 if __name__ == "__main__":

@@ -37,12 +37,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def run_challenge(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from tqdm import tqdm
-
-    from keepout.task.evaluate import evaluate
-    from keepout.task.players import load_policy, make_player
+    from keepout.task.players import load_policy
     from keepout.task.training import Run, TrainConfig
-    from keepout.task.trial import KeepoutMatch
 
     policy = Path(args.policy)
     config = keepout_config(args)
@@ -54,17 +50,8 @@ def run_challenge(args: argparse.Namespace) -> int:
                         trials=args.trials, seed=args.seed,
                         checkpoint_every=args.checkpoint_every, keepout=config,
                         latency=args.latency)
-    run = Run(train, folder, resume=args.resume)
-    total = args.trials + args.eval_trials
-    with tqdm(total=total, initial=run.done, unit="trial", disable=args.quiet,
-              desc="challenge") as bar:
-        summary = run.train(lambda _k, _record: bar.update(1))
-        challenger = summary.policies[other]
-        match = KeepoutMatch(config, train.world_config())
-        pair = {args.side: make_player(str(policy), args.side, config),
-                other: make_player(str(challenger), other, config)}
-        result = evaluate(match, pair, args.eval_trials, args.seed + 1,
-                          lambda _r: bar.update(1))
+    with Run(train, folder, resume=args.resume) as run:
+        result, challenger = train_and_evaluate(run, args, policy, other)
     better = "lower" if args.side == "defender" else "higher"
     print(f"{policy} ({args.side}, frozen) v its challenger ({other}, {args.trials} trials "
           f"at the fixed rate delta_l), {args.eval_trials} evaluation trials:")
@@ -73,3 +60,25 @@ def run_challenge(args: argparse.Namespace) -> int:
     print(f"attacker success rate: {result.success}")
     print(f"challenger: {challenger}")
     return 0
+
+
+def train_and_evaluate(run, args: argparse.Namespace, policy, other: str):
+    """Train the (locked) challenger run, then evaluate it against the frozen policy."""
+    from tqdm import tqdm
+
+    from keepout.task.evaluate import evaluate
+    from keepout.task.players import make_player
+    from keepout.task.trial import KeepoutMatch
+
+    config = run.config.keepout
+    total = args.trials + args.eval_trials
+    with tqdm(total=total, initial=run.done, unit="trial", disable=args.quiet,
+              desc="challenge") as bar:
+        summary = run.train(lambda _k, _record: bar.update(1))
+        challenger = summary.policies[other]
+        match = KeepoutMatch(config, run.config.world_config())
+        pair = {args.side: make_player(str(policy), args.side, config),
+                other: make_player(str(challenger), other, config)}
+        result = evaluate(match, pair, args.eval_trials, args.seed + 1,
+                          lambda _r: bar.update(1))
+    return result, challenger

@@ -73,6 +73,8 @@ def settings(args: argparse.Namespace) -> dict:
         node = spec
         for parent in parents:
             node = node.setdefault(parent, {})
+            if not isinstance(node, dict):
+                raise ValueError(f"--set {item!r}: {parent} is not a table of settings")
         node[leaf] = _parse_value(value)
     for name in ("runs", "seed"):
         if getattr(args, name) is not None:

@@ -71,18 +71,27 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run_train(args: argparse.Namespace) -> int:
-    from tqdm import tqdm
-
-    from keepout.task.training import Run, RunningRate, TrainConfig
+    from keepout.task.training import Run, TrainConfig
 
     config = TrainConfig(attacker=args.attacker, defender=args.defender, trials=args.trials,
                          seed=args.seed, checkpoint_every=args.checkpoint_every,
                          keepout=keepout_config(args), latency=args.latency)
     if args.out is None and args.resume:
         raise ValueError("--resume needs --out, the folder of the run to continue")
-    run = Run(config, args.out or next_free_folder("runs/keepout"), resume=args.resume)
+    with Run(config, args.out or next_free_folder("runs/keepout"), resume=args.resume) as run:
+        train_and_report(run, args)
+    return 0
+
+
+def train_and_report(run, args: argparse.Namespace) -> None:
+    """Train the (locked) run with a progress bar, print where everything is, record."""
+    from tqdm import tqdm
+
+    from keepout.task.training import RunningRate
+
+    config = run.config
     rate = RunningRate(100)
-    bar = tqdm(total=run.config.trials, initial=run.done, unit="trial", disable=args.quiet,
+    bar = tqdm(total=config.trials, initial=run.done, unit="trial", disable=args.quiet,
                desc="keepout")
 
     def on_trial(k: int, record: dict) -> None:
@@ -112,7 +121,6 @@ def run_train(args: argparse.Namespace) -> int:
         scored = sum(r.outcome.value == "scored" for r in results)
         print(f"recording:  {path} ({args.record} trials of the final players, attacker "
               f"scored {scored}; view with `rerun {path}`)")
-    return 0
 
 
 def next_free_folder(base: str) -> str:

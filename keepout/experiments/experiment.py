@@ -17,6 +17,7 @@ from keepout.experiments.files import write_csv_atomic, write_json_atomic, write
 from keepout.experiments.report import Timing, render_report
 from keepout.experiments.runner import RayOptions, Task, run_sweep
 from keepout.experiments.stats import Claim
+from keepout.lock import FolderLock
 
 
 @dataclass(frozen=True)
@@ -50,8 +51,15 @@ class Experiment:
 def run_experiment(experiment: Experiment, out: Path, options: RayOptions | None = None,
                    show_progress: bool = True) -> Path:
     """Run (or resume) the sweep under ``out`` and write config, table, figures and report
-    into ``out/<name>/``; returns the report's path."""
+    into ``out/<name>/``; returns the report's path. ``out`` is locked meanwhile: a second
+    sweep there is refused, naming the process that holds it."""
     folder = out / experiment.name
+    with FolderLock(out, "sweep"):
+        return _run_locked(experiment, out, folder, options, show_progress)
+
+
+def _run_locked(experiment: Experiment, out: Path, folder: Path, options: RayOptions | None,
+                show_progress: bool) -> Path:
     write_json_atomic(folder / "config.json", {"game": experiment.game,
                                                "experiment": experiment.name,
                                                **experiment.config})

@@ -35,10 +35,16 @@ def read_csv(path: Path) -> list[dict[str, str]]:
 
 
 def load_config_file(path: str | Path) -> dict:
-    """A JSON or TOML file (by extension) holding an experiment's settings."""
+    """A JSON or TOML file (by extension) holding an experiment's settings: one table of
+    them. A parse error names the file (and the line, where the parser says)."""
     path = Path(path)
-    if path.suffix == ".toml":
-        return tomllib.loads(path.read_text())
-    if path.suffix == ".json":
-        return json.loads(path.read_text())
-    raise ValueError(f"{path}: config files are .json or .toml")
+    if path.suffix not in (".toml", ".json"):
+        raise ValueError(f"{path}: config files are .json or .toml")
+    text = path.read_text()
+    try:
+        spec = tomllib.loads(text) if path.suffix == ".toml" else json.loads(text)
+    except ValueError as error:  # TOMLDecodeError, JSONDecodeError
+        raise ValueError(f"{path}: not valid {path.suffix[1:].upper()} ({error})") from None
+    if not isinstance(spec, dict):
+        raise ValueError(f"{path}: must hold a table of settings, got {type(spec).__name__}")
+    return spec

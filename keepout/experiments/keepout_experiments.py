@@ -113,7 +113,7 @@ PURPOSE = {"challenger": 1, "challenger-eval": 2, "pairing": 3}
 # -- task functions (run in Ray workers) ---------------------------------------------------
 def _copy_policies(folder: Path, target: Path) -> None:
     """Copy the run's final policies into ``target`` as one atomic directory rename."""
-    tmp = Path(tempfile.mkdtemp(dir=folder, prefix=f".{target.name}."))
+    tmp = Path(tempfile.mkdtemp(dir=folder, prefix=f".{target.name}.", suffix=".tmp"))
     for side in SIDES:
         shutil.copyfile(folder / f"{side}.npz", tmp / f"{side}.npz")
     os.replace(tmp, target)
@@ -132,10 +132,10 @@ def selfplay_task(params: dict, folder: Path, report: Report, inputs: dict) -> d
     for target in sorted(set(params["freeze_at"]) | {config.trials}):
         if all((_frozen_dir(folder, target) / f"{s}.npz").is_file() for s in SIDES):
             continue
-        run = Run(dataclasses.replace(config, trials=target), folder,
-                  resume=(folder / "config.json").is_file())
-        run.train(on_trial=lambda k, _record: report(k + 1))
-        _copy_policies(folder, _frozen_dir(folder, target))
+        with Run(dataclasses.replace(config, trials=target), folder,
+                 resume=(folder / "config.json").is_file()) as run:
+            run.train(on_trial=lambda k, _record: report(k + 1))
+            _copy_policies(folder, _frozen_dir(folder, target))
     records = read_log(folder / "trials.jsonl")
     final = _frozen_dir(folder, config.trials)
     return {
@@ -182,9 +182,9 @@ def challenger_task(params: dict, folder: Path, report: Report, inputs: dict) ->
     other = "defender" if side == "attacker" else "attacker"
     players = {side: frozen, other: "challenger"}
     train = {**params["train"], **players}
-    run = Run(TrainConfig.from_dict(train), folder / "challenger",
-              resume=(folder / "challenger" / "config.json").is_file())
-    summary = run.train(on_trial=lambda k, _record: report(k + 1))
+    with Run(TrainConfig.from_dict(train), folder / "challenger",
+             resume=(folder / "challenger" / "config.json").is_file()) as run:
+        summary = run.train(on_trial=lambda k, _record: report(k + 1))
     players[other] = str(summary.policies[other])
     result = _evaluate(params["train"], players["attacker"], players["defender"],
                        params["eval_trials"], params["eval_seed"], report, summary.trials)

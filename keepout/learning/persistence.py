@@ -20,6 +20,7 @@ from keepout.atomic import write_atomic
 
 FORMAT_VERSION = 2  # 2: GraWoLF stores its lazy average state (theta_bar_lazy, stamps, log_keep)
 _HEADER_KEY = "__header__"
+_ZIP_SIGNATURES = (b"PK\x03\x04", b"PK\x05\x06")  # a zip's first entry; an empty zip
 
 
 def save_checkpoint(path: str | os.PathLike, fmt: str, header: dict,
@@ -39,14 +40,25 @@ def load_checkpoint(path: str | os.PathLike, fmt: str) -> tuple[dict, dict[str, 
     """Read a checkpoint of format ``fmt``; returns ``(header, arrays)``."""
     path = Path(path)
     try:
+        with path.open("rb") as handle:
+            signature = handle.read(4)
+    except OSError as error:
+        raise ValueError(f"{path}: unreadable checkpoint ({error.strerror or error})") from None
+    if signature not in _ZIP_SIGNATURES:
+        raise ValueError(f"{path}: unreadable checkpoint (not an .npz archive: damaged, cut "
+                         f"short, or another kind of file)")
+    try:
         with np.load(path, allow_pickle=False) as data:
             names = list(data.files)
             header_text = str(data[_HEADER_KEY]) if _HEADER_KEY in names else None
             arrays = {name: data[name] for name in names if name != _HEADER_KEY}
         header = json.loads(header_text) if header_text is not None else None
     except (zipfile.BadZipFile, OSError, EOFError, KeyError, ValueError) as error:
-        # np.load raises ValueError for a non-npz file (it refuses to unpickle it).
-        raise ValueError(f"{path}: unreadable checkpoint ({error})") from error
+        # numpy's own message for object (pickled) data advises loading with allow_pickle,
+        # which is neither the cause here nor safe: keepout never writes such arrays.
+        cause = ("it holds pickled or object data, which keepout never writes"
+                 if "pickle" in str(error) else str(error))
+        raise ValueError(f"{path}: unreadable checkpoint ({cause})") from None
     if header is None:
         raise ValueError(f"{path}: not a keepout checkpoint (no header)")
     if not isinstance(header, dict) or header.get("format") != fmt:
