@@ -80,6 +80,9 @@ def connect(options: RayOptions) -> None:
         ray.init(address=options.address)
     else:
         ray.init(num_cpus=options.num_cpus, include_dashboard=False)
+        from keepout.experiments.reaper import watch
+
+        watch()  # Ray's agents and workers would outlive a killed driver
 
 
 def task_folder(root: Path, key: str) -> Path:
