@@ -323,9 +323,14 @@ class Run:
                   or restored.log.encode() != self.log_path.read_bytes()):
                 write_text_atomic(self.log_path, restored.log)
         write_json_atomic(self.config_path, self.config.to_dict())
-        for folder in (self.folder, self.checkpoint_dir):
-            for path in folder.glob(".*.tmp"):
-                remove(path)  # left by a write that was killed
+        for path in self.folder.glob(".*.tmp"):
+            remove(path)  # left by a write that was killed
+        if self.checkpoint_dir.is_dir():  # files a killed or failed checkpoint left
+            keep = {checkpoint_name(side, self.done) for side in self._learners()}
+            keep |= {"state.json"} if (self.checkpoint_dir / "state.json").is_file() else set()
+            for path in self.checkpoint_dir.iterdir():
+                if path.name not in keep:
+                    remove(path)
 
     # -- training -------------------------------------------------------------------------
     def train(self, on_trial: Callable[[int, dict], None] | None = None) -> TrainSummary:
