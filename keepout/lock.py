@@ -24,11 +24,11 @@ class FolderBusy(ValueError):
 class FolderLock:
     """An exclusive lock on ``folder`` (created, with its parents, if missing).
 
-    ``what`` names the holder in the refusal ("run", "sweep"). Release with :meth:`release`
-    or by using the lock as a context manager; a process's exit releases it too.
+    Release with :meth:`release` or by using the lock as a context manager; a process's
+    exit releases it too.
     """
 
-    def __init__(self, folder: str | os.PathLike, what: str = "run") -> None:
+    def __init__(self, folder: str | os.PathLike) -> None:
         self._fd: int | None = None
         self.folder = Path(folder)
         if self.folder.exists() and not self.folder.is_dir():
@@ -42,7 +42,7 @@ class FolderLock:
             os.close(fd)
             if error.errno not in (errno.EWOULDBLOCK, errno.EAGAIN):
                 raise
-            raise FolderBusy(f"{self.folder} is in use by another keepout {what} "
+            raise FolderBusy(f"{self.folder} is in use by another keepout process "
                              f"({holder(self.path)}); wait for it to end or stop it") from None
         try:
             os.ftruncate(fd, 0)

@@ -54,7 +54,7 @@ def run_experiment(experiment: Experiment, out: Path, options: RayOptions | None
     into ``out/<name>/``; returns the report's path. ``out`` is locked meanwhile: a second
     sweep there is refused, naming the process that holds it."""
     folder = out / experiment.name
-    with FolderLock(out, "sweep"):
+    with FolderLock(out):
         return _run_locked(experiment, out, folder, options, show_progress)
 
 

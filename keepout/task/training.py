@@ -201,7 +201,7 @@ class Run:
         self.players = {side: make_player(getattr(config, side), side, config.keepout)
                         for side in SIDES}
         self.done = 0
-        self._lock = FolderLock(self.folder, "run")
+        self._lock = FolderLock(self.folder)
         try:
             if resume:
                 self.config = self._stored_config(config)

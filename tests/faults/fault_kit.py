@@ -5,13 +5,13 @@ of a run folder with the uninterrupted reference."""
 from __future__ import annotations
 
 import errno
-import json
+import importlib.util
 import os
 import shutil
+import sys
 import tempfile
 from pathlib import Path
 
-from keepout.learning.persistence import load_checkpoint
 from keepout.task.training import Run, TrainConfig
 
 #: Four trials with a checkpoint every two: nine atomic writes (config.json; two learners
@@ -57,24 +57,23 @@ def temporary_files(folder: Path) -> list[str]:
     return sorted(str(p.relative_to(folder)) for p in folder.rglob(".*.tmp"))
 
 
-def learner_content(path: Path) -> tuple[str, dict[str, bytes]]:
-    """A saved learner's header and arrays, exactly (the zip's own timestamps aside)."""
-    header, arrays = load_checkpoint(path, "keepout.grawolf")
-    return json.dumps(header, sort_keys=True), {k: v.tobytes() for k, v in arrays.items()}
+def _campaign():
+    """scripts/fault_campaign.py, which holds the comparison of two run folders."""
+    spec = importlib.util.spec_from_file_location("fault_campaign",
+                                                  REPO / "scripts" / "fault_campaign.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # dataclasses look their module up
+    spec.loader.exec_module(module)
+    return module
+
+
+campaign = _campaign()
 
 
 def assert_same_run(folder: Path, reference: Path) -> None:
     """``folder`` holds what the uninterrupted run in ``reference`` holds, byte for byte
-    (learners compared by content: a zip stamps the time it was written), and no
-    temporary file."""
-    assert temporary_files(folder) == []
-    for name in ("trials.jsonl", "config.json", "checkpoint/state.json"):
-        assert (folder / name).read_bytes() == (reference / name).read_bytes(), name
-    names = sorted(p.name for p in (reference / "checkpoint").iterdir())
-    assert sorted(p.name for p in (folder / "checkpoint").iterdir()) == names
-    for name in ["attacker.npz", "defender.npz"] + [f"checkpoint/{n}" for n in names
-                                                     if n.endswith(".npz")]:
-        assert learner_content(folder / name) == learner_content(reference / name), name
+    (learners by header and arrays), and no temporary file."""
+    assert campaign.differences(folder, reference) == []
 
 
 # -- faults at the file layer ----------------------------------------------------------------

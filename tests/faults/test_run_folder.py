@@ -33,7 +33,8 @@ def test_a_second_run_on_a_locked_folder_is_refused_naming_the_holder(tmp_path, 
     child = holder(killed)
     try:
         before = snapshot(killed)
-        with pytest.raises(FolderBusy, match=rf"in use by another keepout run \(pid {child.pid}\)"):
+        busy = rf"in use by another keepout process \(pid {child.pid}\)"
+        with pytest.raises(FolderBusy, match=busy):
             Run(CONFIG, killed, resume=True)
         empty = tmp_path / "empty"
         child_two = holder(empty)
