@@ -74,7 +74,7 @@ def test_tiles_share_most_between_neighbouring_actions_and_separate_the_far_ends
 @pytest.mark.parametrize(
     "spec, message",
     [
-        ({"attacker_kind": "hover"}, "unknown robot kind 'hover'"),
+        ({"attacker_kind": "hover"}, "attacker_kind must be one of omni, diff, got 'hover'"),
         ({"circle_radius": 0.6}, "under half the start distance"),
         ({"discount": 1.5}, "discount"),
         ({"n_actions": 1}, "n_actions"),
