@@ -94,12 +94,23 @@ def completed(root: Path, task: Task) -> dict | None:
     folder = task_folder(root, task.key)
     spec_path = folder / "task.json"
     if spec_path.is_file():
-        stored = json.loads(spec_path.read_text())
+        stored = read_json(spec_path)
         if stored != json.loads(json.dumps(task.params)):
             raise ValueError(f"{folder} holds a run with other settings than this sweep's; "
                              f"use another --out or remove it")
     result_path = folder / "result.json"
-    return json.loads(result_path.read_text()) if result_path.is_file() else None
+    return read_json(result_path) if result_path.is_file() else None
+
+
+def read_json(path: Path) -> dict:
+    """A task's stored JSON object, or an error naming the damaged file."""
+    try:
+        value = json.loads(path.read_text())
+    except ValueError as error:
+        raise ValueError(f"{path}: damaged ({error}); remove it to run the task again") from None
+    if not isinstance(value, dict):
+        raise ValueError(f"{path}: damaged (not a JSON object); remove it to run the task again")
+    return value
 
 
 def execute(fn: TaskFn, key: str, params: dict, folder: str, progress, names: Sequence[str],

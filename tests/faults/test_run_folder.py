@@ -226,3 +226,17 @@ def test_files_are_written_for_sharing_under_the_umask(tmp_path):
     for path in (tmp_path / "run").rglob("*"):
         if path.is_file() and path.name != ".lock":
             assert path.stat().st_mode & 0o777 == 0o644, path
+
+
+@pytest.mark.parametrize(("name", "text"), [("result.json", "{"), ("task.json", "[1]"),
+                                            ("result.json", '"done"')])
+def test_a_damaged_task_file_of_a_sweep_is_named(tmp_path, name, text):
+    from keepout.experiments.runner import Task, run_sweep, task_folder
+
+    task = Task("a", dict, {"kind": "x"}, 1)
+    folder = task_folder(tmp_path, "a")
+    folder.mkdir(parents=True)
+    (folder / "task.json").write_text('{"kind": "x"}')
+    (folder / name).write_text(text)
+    with pytest.raises(ValueError, match=f"{folder / name}: damaged"):
+        run_sweep([task], tmp_path, show_progress=False)
