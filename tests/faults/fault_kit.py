@@ -28,8 +28,11 @@ class Killed(Exception):
 
 
 def train(folder: Path, resume: bool = False, config: TrainConfig = CONFIG, on_trial=None):
-    with Run(config, folder, resume=resume) as run:
+    run = Run(config, folder, resume=resume)
+    try:
         return run.train(on_trial)
+    finally:
+        run.close()
 
 
 def killed_run(folder: Path) -> Path:

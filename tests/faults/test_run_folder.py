@@ -52,12 +52,13 @@ def test_a_second_run_on_a_locked_folder_is_refused_naming_the_holder(tmp_path, 
 
 
 def test_a_run_holds_its_folder_for_its_whole_life(killed):
-    with Run(CONFIG, killed, resume=True):
-        with pytest.raises(FolderBusy, match=f"pid {os.getpid()}"):
-            Run(CONFIG, killed, resume=True)
-        with pytest.raises(FolderBusy):
-            FolderLock(killed)
-    with FolderLock(killed):  # released at the end of the with block
+    run = Run(CONFIG, killed, resume=True)
+    with pytest.raises(FolderBusy, match=f"pid {os.getpid()}"):
+        Run(CONFIG, killed, resume=True)
+    with pytest.raises(FolderBusy):
+        FolderLock(killed)
+    run.close()
+    with FolderLock(killed):  # released by close()
         pass
 
 
