@@ -32,6 +32,7 @@ from keepout.experiments.experiment import Experiment
 from keepout.experiments.plots import LABEL, Bars, Curves, bar_figure, curve_figure
 from keepout.experiments.runner import Report, Task
 from keepout.experiments.stats import Claim, claim, group, sample
+from keepout.settings import check_fields, from_spec, require, require_all
 from keepout.task.config import KeepoutConfig
 
 SIDES = ("attacker", "defender")
@@ -70,15 +71,17 @@ class KeepoutExperimentConfig:
     position_noise: float = 0.002
 
     def __post_init__(self) -> None:
-        unknown = set(self.algorithms) - {"wolf", "fast", "slow"}
-        if unknown or not self.algorithms:
-            raise ValueError(f"algorithms are wolf, fast, slow; got {list(self.algorithms)}")
-        for name in ("runs", "train_trials", "challenger_trials", "eval_trials", "block",
-                     "checkpoint_every"):
-            if getattr(self, name) < 1:
-                raise ValueError(f"{name} must be at least 1")
-        if not self.freeze_at or not all(0 < k <= self.train_trials for k in self.freeze_at):
-            raise ValueError(f"freeze_at must lie in 1..train_trials ({self.train_trials})")
+        check_fields(self)
+        require(self, "algorithms", bool(self.algorithms)
+                and set(self.algorithms) <= {"wolf", "fast", "slow"},
+                "a list of wolf, fast, slow")
+        require_all(self, ("runs", "train_trials", "challenger_trials", "eval_trials", "block",
+                           "checkpoint_every"), lambda n: n >= 1, "at least 1")
+        require(self, "seed", self.seed >= 0, "a non-negative integer")
+        require_all(self, ("latency", "position_noise"), lambda x: x >= 0, "non-negative")
+        require(self, "freeze_at", bool(self.freeze_at)
+                and all(0 < k <= self.train_trials for k in self.freeze_at),
+                f"a list of trial counts in 1..train_trials ({self.train_trials})")
 
     def to_dict(self) -> dict:
         spec = dataclasses.asdict(self)
@@ -88,16 +91,7 @@ class KeepoutExperimentConfig:
 
     @classmethod
     def from_dict(cls, spec: dict) -> KeepoutExperimentConfig:
-        spec = dict(spec)
-        unknown = sorted(set(spec) - set(cls.__dataclass_fields__))
-        if unknown:
-            raise ValueError(f"unknown keepout experiment settings: {', '.join(unknown)}")
-        if "keepout" in spec:
-            spec["keepout"] = KeepoutConfig.from_dict(spec["keepout"])
-        for name in ("algorithms", "freeze_at"):
-            if name in spec:
-                spec[name] = tuple(spec[name])
-        return cls(**spec)
+        return from_spec(cls, spec, "keepout experiment")
 
     def train_config(self, attacker: str, defender: str, trials: int, seed: int) -> dict:
         """A :class:`keepout.task.training.TrainConfig` as JSON, for a task's params."""
@@ -119,7 +113,7 @@ PURPOSE = {"challenger": 1, "challenger-eval": 2, "pairing": 3}
 # -- task functions (run in Ray workers) ---------------------------------------------------
 def _copy_policies(folder: Path, target: Path) -> None:
     """Copy the run's final policies into ``target`` as one atomic directory rename."""
-    tmp = Path(tempfile.mkdtemp(dir=folder, prefix=f".{target.name}."))
+    tmp = Path(tempfile.mkdtemp(dir=folder, prefix=f".{target.name}.", suffix=".tmp"))
     for side in SIDES:
         shutil.copyfile(folder / f"{side}.npz", tmp / f"{side}.npz")
     os.replace(tmp, target)
@@ -138,10 +132,10 @@ def selfplay_task(params: dict, folder: Path, report: Report, inputs: dict) -> d
     for target in sorted(set(params["freeze_at"]) | {config.trials}):
         if all((_frozen_dir(folder, target) / f"{s}.npz").is_file() for s in SIDES):
             continue
-        run = Run(dataclasses.replace(config, trials=target), folder,
-                  resume=(folder / "config.json").is_file())
-        run.train(on_trial=lambda k, _record: report(k + 1))
-        _copy_policies(folder, _frozen_dir(folder, target))
+        with Run(dataclasses.replace(config, trials=target), folder,
+                 resume=(folder / "config.json").is_file()) as run:
+            run.train(on_trial=lambda k, _record: report(k + 1))
+            _copy_policies(folder, _frozen_dir(folder, target))
     records = read_log(folder / "trials.jsonl")
     final = _frozen_dir(folder, config.trials)
     return {
@@ -188,9 +182,9 @@ def challenger_task(params: dict, folder: Path, report: Report, inputs: dict) ->
     other = "defender" if side == "attacker" else "attacker"
     players = {side: frozen, other: "challenger"}
     train = {**params["train"], **players}
-    run = Run(TrainConfig.from_dict(train), folder / "challenger",
-              resume=(folder / "challenger" / "config.json").is_file())
-    summary = run.train(on_trial=lambda k, _record: report(k + 1))
+    with Run(TrainConfig.from_dict(train), folder / "challenger",
+             resume=(folder / "challenger" / "config.json").is_file()) as run:
+        summary = run.train(on_trial=lambda k, _record: report(k + 1))
     players[other] = str(summary.policies[other])
     result = _evaluate(params["train"], players["attacker"], players["defender"],
                        params["eval_trials"], params["eval_seed"], report, summary.trials)

@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from keepout.experiments.files import write_json_atomic
+from keepout.settings import check_fields, require
 
 Report = Callable[[int], None]
 TaskFn = Callable[[dict, Path, Report, dict[str, dict]], dict]
@@ -61,6 +62,12 @@ class RayOptions:
     num_cpus: int | None = None
     max_retries: int = 3
 
+    def __post_init__(self) -> None:
+        check_fields(self)
+        require(self, "num_cpus", self.num_cpus is None or self.num_cpus >= 1, "at least 1")
+        require(self, "max_retries", self.max_retries >= 0,
+                "a non-negative integer (Ray reads -1 as retry forever)")
+
 
 def connect(options: RayOptions) -> None:
     """Start or join Ray once per process (later calls reuse the connection)."""
@@ -73,6 +80,9 @@ def connect(options: RayOptions) -> None:
         ray.init(address=options.address)
     else:
         ray.init(num_cpus=options.num_cpus, include_dashboard=False)
+        from keepout.experiments.reaper import watch
+
+        watch()  # Ray's agents and workers would outlive a killed driver
 
 
 def task_folder(root: Path, key: str) -> Path:
@@ -84,12 +94,23 @@ def completed(root: Path, task: Task) -> dict | None:
     folder = task_folder(root, task.key)
     spec_path = folder / "task.json"
     if spec_path.is_file():
-        stored = json.loads(spec_path.read_text())
+        stored = read_json(spec_path)
         if stored != json.loads(json.dumps(task.params)):
             raise ValueError(f"{folder} holds a run with other settings than this sweep's; "
                              f"use another --out or remove it")
     result_path = folder / "result.json"
-    return json.loads(result_path.read_text()) if result_path.is_file() else None
+    return read_json(result_path) if result_path.is_file() else None
+
+
+def read_json(path: Path) -> dict:
+    """A task's stored JSON object, or an error naming the damaged file."""
+    try:
+        value = json.loads(path.read_text())
+    except ValueError as error:
+        raise ValueError(f"{path}: damaged ({error}); remove it to run the task again") from None
+    if not isinstance(value, dict):
+        raise ValueError(f"{path}: damaged (not a JSON object); remove it to run the task again")
+    return value
 
 
 def execute(fn: TaskFn, key: str, params: dict, folder: str, progress, names: Sequence[str],
