@@ -446,6 +446,19 @@ class GraWoLF:
     def stats(self) -> LearnerStats:
         return LearnerStats(self.updates, self.winning_updates)
 
+    def fingerprint(self) -> bytes:
+        """The exact bits of a few numbers that every learning step changes (the counters,
+        the running log-sum behind theta_bar, the last step's TD error and rates, the last
+        decision's probabilities): a microsecond's summary of the learner's state for the
+        per-trial hash of a training log, where hashing the whole table (MBs) would not be."""
+        step = self._last_step if self._last_step is not None else (0.0, False, 0.0, 0.0)
+        numbers = np.array([self._log_keep, step[0], step[2], step[3]], dtype=np.float64)
+        counters = np.array([self.updates, self.winning_updates], dtype=np.int64)
+        parts = [counters.tobytes(), numbers.tobytes()]
+        if self.last_decision is not None:
+            parts.append(np.asarray(self.last_decision.probabilities, np.float64).tobytes())
+        return b"".join(parts)
+
     @property
     def last_update(self) -> Update | None:
         """The latest learning step; built when read, as few steps are ever logged."""

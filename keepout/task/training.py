@@ -3,7 +3,8 @@
 A run lives in one folder::
 
     config.json         the run's exact configuration (written first)
-    trials.jsonl        one JSON object per trial (outcome, time, discounted reward, ...)
+    trials.jsonl        one JSON object per trial (outcome, time, discounted reward, ...,
+                        and a hash of its exact bits: keepout.task.trial_hash)
     checkpoint/         learners and a state file, replaced atomically every N trials
     attacker.npz, defender.npz   the final learners (when that side learns)
 
@@ -29,6 +30,7 @@ from keepout.task.config import KeepoutConfig
 from keepout.task.players import is_learner, make_player, policy_header
 from keepout.task.rules import Outcome
 from keepout.task.trial import SIDES, KeepoutMatch, TrialResult
+from keepout.task.trial_hash import trial_hash
 
 STATE_FORMAT = "keepout.training"
 STATE_VERSION = 1
@@ -203,6 +205,7 @@ class Run:
                           for side, p in self.players.items()}
                 result = self.match.run_trial(self.players, [config.seed, k])
                 record = trial_record(k, result, self.players, before)
+                record["hash"] = trial_hash(result, self.match.world.true_poses(), self.players)
                 log.write(json.dumps(record) + "\n")
                 log.flush()
                 self.done += 1

@@ -12,7 +12,6 @@ from keepout.control.errt import (
     Navigator,
     grow_tree,
     plan_path,
-    segment_free,
     shortcut,
 )
 from keepout.sim.config import FieldGeometry
@@ -26,22 +25,54 @@ def _navigator(seed: int = 0, **config) -> Navigator:
 
 
 def _path_ok(nav: Navigator, plan, obstacles) -> None:
-    circles = nav.inflate(obstacles)
+    """Every segment after an escape keeps the robot's centre at least its radius plus the
+    clearance from each obstacle's edge, and its radius plus the wall clearance inside the
+    walls: judged here from the field's size and the settings, not by the planner's own
+    ``segment_free``, ``inflate`` or ``bounds``."""
+    config = nav.config
+    obstacles = np.asarray(obstacles, dtype=float).reshape(-1, 3)
+    keep = obstacles[:, 2] + RADIUS + config.clearance  # centre-to-centre distance, m
+    half = np.array([FIELD.length, FIELD.width]) / 2 - RADIUS - config.wall_clearance
     first = 1 if plan.escaped else 0
     path = plan.path
     assert np.all(np.isfinite(path))
+    assert np.all(np.abs(path[first:]) <= half + 1e-12), (path, half)  # a box is convex
     for a, b in zip(path[first:], path[first + 1 :], strict=False):
-        assert segment_free.py_func(a[0], a[1], b[0], b[1], circles, nav.bounds)
+        gaps = _segment_point_distances(a, b, obstacles[:, :2])
+        assert np.all(gaps >= keep - 1e-9), (a, b, gaps - keep)
+
+
+def _segment_point_distances(a: np.ndarray, b: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """Least distance from each point to the segment a-b, by the segment's own frame: along
+    it, a point projects inside (perpendicular distance) or beyond an end (distance to it)."""
+    length = float(np.hypot(*(b - a)))
+    if length == 0.0:
+        return np.hypot(*(points - a).T)
+    along = (b - a) / length
+    rel = points - a
+    s = rel @ along  # position along the segment, m
+    across = np.abs(rel @ np.array([-along[1], along[0]]))
+    to_end = np.minimum(np.hypot(*rel.T), np.hypot(*(points - b).T))
+    return np.where((s >= 0.0) & (s <= length), across, to_end)
+
+
+def test_the_oracle_itself():
+    a, b = np.array([0.0, 0.0]), np.array([2.0, 0.0])
+    points = np.array([[1.0, 0.5], [-1.0, 0.0], [3.0, 1.0], [1.0, -0.25]])
+    np.testing.assert_allclose(_segment_point_distances(a, b, points),
+                               [0.5, 1.0, np.sqrt(2.0), 0.25])
 
 
 xs = st.floats(-1.3, 1.3)
 ys = st.floats(-1.05, 1.05)
 circles = st.lists(st.tuples(xs, ys, st.floats(0.02, 0.25)), max_size=8)
+anywhere = st.tuples(st.floats(-FIELD.length / 2, FIELD.length / 2),
+                     st.floats(-FIELD.width / 2, FIELD.width / 2))  # goals up to the walls
 
 
 @settings(max_examples=60, deadline=None)
 @given(
-    start=st.tuples(xs, ys), goal=st.tuples(xs, ys), obstacles=circles, seed=st.integers(0, 2**16)
+    start=st.tuples(xs, ys), goal=anywhere, obstacles=circles, seed=st.integers(0, 2**16)
 )
 def test_every_path_is_collision_free_and_inside(start, goal, obstacles, seed):
     nav = _navigator(seed)

@@ -51,18 +51,37 @@ def test_nearby_points_share_most_tiles_and_far_points_none():
         assert shared_far == 0
 
 
-def test_sharing_falls_off_with_distance_along_each_axis():
+def shared(coder: TileCoder, x: np.ndarray, y: np.ndarray) -> int:
+    return len(set(coder.tiles(x)) & set(coder.tiles(y)))
+
+
+def test_sharing_falls_off_with_distance_along_each_axis_as_the_offsets_say():
+    """Along any one axis the 16 tilings are offset by m/16 tile (m = 0..15, Miller and
+    Glanz's odd displacements hit every m once as 16 is a power of two). From a point on a
+    tile corner (the origin), a move of +s tiles leaves tiling m's tile when m/16 >= 1 - s,
+    so ceil(16 (1 - s)) tiles are shared; a move of -s keeps those with m/16 >= s, that is
+    16 - ceil(16 s)."""
     coder = keepout_like()
     x = np.zeros(8)
+    moves = (0.1, 0.3, 0.55, 0.8, 1.5)
+    ahead, behind = (15, 12, 8, 4, 0), (14, 11, 7, 3, 0)
     for axis in range(8):
-        shared = []
-        for step in (0.0, 0.2, 0.4, 0.8, 4.0):
-            y = x.copy()
-            y[axis] += step * coder.groups[0].widths[axis]
-            shared.append(len(set(coder.tiles(x)) & set(coder.tiles(y))))
-        assert shared[0] == 16
-        assert all(a >= b for a, b in zip(shared, shared[1:], strict=False))
-        assert shared[-1] == 0
+        width = coder.groups[0].widths[axis]
+        for s, want_ahead, want_behind in zip(moves, ahead, behind, strict=True):
+            step = np.eye(8)[axis] * s * width
+            assert shared(coder, x, x + step) == want_ahead, (axis, s)
+            assert shared(coder, x, x - step) == want_behind, (axis, s)
+
+
+def test_a_diagonal_move_shares_what_both_axes_offsets_allow():
+    """Half a tile along axes 0 and 1 at once: tiling k is kept when both its offsets,
+    k/16 and 3k/16 mod 1, lie below 1/2, which holds for k = 0, 1, 2, 6, 7 alone (five
+    tiles; offsets all along the diagonal would keep eight)."""
+    coder = keepout_like()
+    x = np.zeros(8)
+    y = x.copy()
+    y[:2] = 0.5 * np.array(coder.groups[0].widths[:2])
+    assert shared(coder, x, y) == 5
 
 
 def test_offsets_are_not_all_along_the_diagonal():

@@ -91,12 +91,70 @@ def test_compiled_decision_tiles_match_state_and_tile_coding():
     assert compared > 20
 
 
-def test_decisions_come_at_most_every_three_frames():
-    match = KeepoutMatch()
-    result = match.run_trial(random_players(), [0, 3])
-    frames = round(result.duration / match.world.frame_dt)
-    for side in (ATTACKER, DEFENDER):
-        assert 1 <= result.decisions[side] <= frames // match.frames_per_decision + 1
+@pytest.mark.parametrize("attacker, defender, noise, seeds", [
+    ("random", "random", 0.002, ([0, 3], [4, 1])),  # the Python path
+    ("wolf", "wolf", 0.002, ([0, 3],)),  # the compiled decision
+    ("straight", "midpoint", 0.0, ([0, 0], [0, 1])),  # a stand-off: unchanged tiles occur
+])
+def test_a_side_decides_every_third_frame_unless_its_tiles_are_unchanged(
+    attacker, defender, noise, seeds
+):
+    """From the frame its tracker first sees both robots, each side gets a decision every
+    third frame (0.1 s), and acts at it exactly when the active tiles of its state then
+    differ from those it last acted on. The tiles are worked out here after each frame
+    (the state its next decision will see) and the side's decision count read back."""
+    from keepout.sim import WorldConfig
+    from keepout.task.players import make_learner, make_player
+
+    match = KeepoutMatch(world_config=WorldConfig(position_noise=noise,
+                                                  angle_noise=np.deg2rad(1.0) if noise else 0.0))
+    config = match.config
+
+    def player(spec, side):
+        return (make_learner(spec, config, side) if spec == "wolf"
+                else make_player(spec, side, config))
+
+    players = {ATTACKER: player(attacker, ATTACKER), DEFENDER: player(defender, DEFENDER)}
+    log = {side: [] for side in (ATTACKER, DEFENDER)}  # per frame: (tiles due next, decisions)
+    first = {}
+
+    def on_frame(trial):
+        trial.sense()  # what the driver does next, before it decides (a no-op once fused)
+        for side in (ATTACKER, DEFENDER):
+            view = trial.views[side]
+            tiles = None
+            if trial.ready(side):
+                first.setdefault(side, len(log[side]))
+                trial.state(side)
+                tiles = match.coder.tiles(view.inputs)
+            log[side].append((tiles, view.decisions, view.tiles))
+
+    period = match.frames_per_decision
+    assert period == 3
+    unchanged = 0
+    for seed in seeds:
+        for side in log:
+            log[side].clear()
+        first.clear()
+        result = match.run_trial(players, seed, on_frame=on_frame)
+        for side in (ATTACKER, DEFENDER):
+            acted_on, expected = None, 0
+            frames = log[side]
+            for n, (tiles, _, _) in enumerate(frames[:-1]):
+                # the decision after frame n: due when (n - first) is a multiple of 3
+                due = n >= first[side] and (n - first[side]) % period == 0
+                changed = due and (acted_on is None or not np.array_equal(tiles, acted_on))
+                if changed:
+                    expected += 1
+                    acted_on = tiles
+                unchanged += due and not changed
+                decisions_after, tiles_after = frames[n + 1][1], frames[n + 1][2]
+                assert decisions_after == expected, (side, seed, n, decisions_after, expected)
+                if changed:
+                    assert np.array_equal(tiles_after, tiles), (side, seed, n)
+            assert result.decisions[side] == expected
+            assert expected >= (len(frames) - first[side] - 1) // period // 2  # most act
+    assert unchanged > 0 or noise > 0  # without noise the stand-off leaves tiles unchanged
 
 
 @pytest.mark.parametrize("attacker_kind, defender_kind", [("diff", "omni"), ("omni", "diff")])
