@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-import shutil
+import os
 import subprocess
 from collections import defaultdict
+from pathlib import Path
 
 import numpy as np
 import pyarrow as pa
@@ -13,6 +14,7 @@ from rerun.chunk import RrdReader
 
 from keepout.cli import main
 from keepout.learning import UniformPolicy
+from keepout.learning.policy import GibbsPolicy
 from keepout.task.recording import (
     FIELD_OUTLINE,
     KEEPOUT_CIRCLE,
@@ -42,7 +44,9 @@ def read_entities(path) -> dict[str, pa.Table]:
 def recorded(tmp_path_factory):
     match = KeepoutMatch()
     path = tmp_path_factory.mktemp("rec") / "trials.rrd"
-    players = {side: UniformPolicy() for side in SIDES}
+    # the defender a frozen Gibbs policy of random preferences: probabilities not all equal
+    theta = np.random.default_rng(0).normal(scale=0.2, size=match.config.table_size)
+    players = {"attacker": UniformPolicy(), "defender": GibbsPolicy(theta)}
     results = record(match, players, TRIALS, seed=0, path=path)
     return match, path, results, read_entities(path)
 
@@ -79,23 +83,52 @@ def test_outcome_logged_at_each_trial_end(recorded):
 
 
 def test_views_hold_seven_points_and_probabilities(recorded):
-    match, _, _, entities = recorded
+    """Every frame once a side has decided: its seven action points and its policy's seven
+    probabilities, which sum to one (the defender's, of random preferences, unequal)."""
+    match, _, results, entities = recorded
     n = match.config.n_actions
     for side in SIDES:
         points = entities[f"{view_path(side)}/action_points"].column("Points2D:positions")
         assert {len(row) for row in points.to_pylist()} == {n}
         bars = entities[f"{view_path(side)}/probabilities"].column("BarChart:values")
-        assert bars.num_chunks > 0 and bars.length() > 0
+        rows = [row[0] for row in bars.to_pylist()]
+        assert len(rows) > sum(r.decisions[side] for r in results)  # a row every frame
+        for row in rows:
+            assert row["shape"] == [n]
+            values = np.asarray(row["buffer"])
+            assert values.shape == (n,) and np.all(values >= 0)
+            assert values.sum() == pytest.approx(1.0, abs=1e-9)
+        spread = max(np.ptp(row["buffer"]) for row in rows)
+        assert (spread > 0.01) == (side == "defender")
 
 
-def test_file_verifies_with_rerun_cli(recorded):
-    rerun = shutil.which("rerun")
-    if rerun is None:
-        pytest.skip("the rerun command line is not installed")
+def rerun_cli() -> Path:
+    """The ``rerun`` command line that the rerun-sdk package installs beside itself (its
+    ``rerun_cli`` module), found through the package rather than PATH, so that a missing
+    one is a failure with its reason, never a silent skip."""
+    try:
+        import rerun_cli as package
+    except ImportError as error:
+        pytest.fail(f"rerun-sdk installs no rerun_cli module ({error}); reinstall rerun-sdk")
+    binary = Path(package.__file__).parent / ("rerun.exe" if os.name == "nt" else "rerun")
+    assert binary.is_file(), f"rerun-sdk's command line {binary} is missing; reinstall rerun-sdk"
+    return binary
+
+
+def test_file_verifies_with_rerun_cli(recorded, tmp_path):
+    """``rerun rrd verify`` accepts the file (and, to show it can refuse one, not a copy cut
+    short; it counts a file that is no recording at all as none, hence the count)."""
     _, path, _, _ = recorded
-    done = subprocess.run([rerun, "rrd", "verify", str(path)], capture_output=True, text=True,
-                          timeout=60)
-    assert done.returncode == 0, done.stderr
+
+    def verify(file: Path) -> subprocess.CompletedProcess:
+        return subprocess.run([str(rerun_cli()), "rrd", "verify", str(file)],
+                              capture_output=True, text=True, timeout=60)
+
+    done = verify(path)
+    assert done.returncode == 0 and "1 file verified" in done.stdout + done.stderr, done
+    cut = tmp_path / "cut.rrd"
+    cut.write_bytes(path.read_bytes()[: path.stat().st_size // 2])
+    assert verify(cut).returncode != 0
 
 
 def test_tree_segments_by_hand():
