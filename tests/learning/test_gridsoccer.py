@@ -67,9 +67,35 @@ def test_challenger_exploits_a_deterministic_policy():
     assert won < 20.0
 
 
-def test_self_play_training_runs_and_scores_both_ways():
+def goals_against(a: PolicyHillClimber, b: PolicyHillClimber, seed: int,
+                  steps: int) -> tuple[int, int]:
+    """Goals of A and B in ``steps`` joint actions of their policies, neither learning."""
+    rng = np.random.default_rng(seed)
+    game, goals = GridSoccer(rng), [0, 0]
+    for _ in range(steps):
+        s = game.state
+        reward = game.step(a.act(s, rng), b.act(s, rng))
+        if reward:
+            goals[0 if reward > 0 else 1] += 1
+    return goals[0], goals[1]
+
+
+def test_self_play_teaches_both_players_to_beat_a_random_one():
+    """After 20,000 steps of WoLF-PHC self-play both sides score both ways, and each, its
+    policy frozen, takes most of the goals against a random player in the other seat (an
+    untrained player takes about half)."""
     rng = np.random.default_rng(2)
     a, b = (PolicyHillClimber(soccer_config(PHCVariant.WOLF)) for _ in range(2))
     goals = train(GridSoccer(rng), a, b, 20_000)
     assert goals[0] > 100 and goals[1] > 100
     assert np.allclose(a.pi.sum(axis=1), 1.0)
+
+    def random_player() -> PolicyHillClimber:
+        return PolicyHillClimber(soccer_config(PHCVariant.WOLF))  # uniform, never taught
+
+    untrained = goals_against(random_player(), random_player(), 9, 10_000)
+    as_a = goals_against(a, random_player(), 9, 10_000)
+    b_scored, random_scored = goals_against(random_player(), b, 9, 10_000)[::-1]
+    assert 0.35 < untrained[0] / sum(untrained) < 0.65
+    assert as_a[0] / sum(as_a) > 0.75
+    assert b_scored / (b_scored + random_scored) > 0.75
