@@ -25,14 +25,21 @@ def success_count(match, attacker, defender, trials, seed):
     return round(ev.success.mean * trials), ev
 
 
-def test_random_v_random_is_a_stable_non_degenerate_game():
+RANDOM_V_RANDOM = 0.834  # README: R v. R attacker success over 1,000 trials (seed 5)
+
+
+def test_random_v_random_scores_at_the_rate_the_readme_states():
+    """Two samples of 60 trials agree with each other and, pooled, with the README's 83.4%
+    within the 99% binomial margin of 120 trials (about +- 9 points): a game far from
+    degenerate either way, at the stated rate."""
     match = KeepoutMatch()
     n = 60
     first, _ = success_count(match, "random", "random", n, seed=100)
     second, _ = success_count(match, "random", "random", n, seed=200)
-    for count in (first, second):
-        assert 0.1 * n <= count <= 0.95 * n
     assert abs(two_proportion_z(first, second, n)) < 2.58  # same rate at 99%
+    pooled = (first + second) / (2 * n)
+    margin = 2.58 * math.sqrt(RANDOM_V_RANDOM * (1 - RANDOM_V_RANDOM) / (2 * n))
+    assert abs(pooled - RANDOM_V_RANDOM) < margin, (pooled, margin)
 
 
 def test_without_latency_a_pursuer_stops_a_zigzag_attacker_more_often():
