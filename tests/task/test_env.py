@@ -9,6 +9,7 @@ from pettingzoo.test import parallel_api_test
 from keepout.task.config import KeepoutConfig
 from keepout.task.env import KeepoutParallelEnv
 from keepout.task.rules import PAYOFFS, Outcome
+from keepout.task.scripted import FixedAction, ZigZag
 from keepout.task.trial import SIDES, KeepoutMatch
 
 
@@ -45,10 +46,23 @@ def test_spaces_and_observations(env):
         assert observations[side][0] == pytest.approx(env.config.start_distance, abs=0.02)
 
 
-def test_reset_starts_the_trial_run_trial_plays(env):
-    env.reset(seed=7)
-    assert env.trial.bearing == KeepoutMatch().begin(7).bearing
+@pytest.mark.parametrize("seed", [7, 8])
+def test_reset_starts_the_trial_run_trial_plays(env, seed):
+    """The environment driven by a zig-zag attacker and a pursuing defender plays, decision
+    for decision, the trial ``run_trial`` plays with the same players and seed: the same
+    decisions, outcome, duration and final poses, to the bit."""
+    env.reset(seed=seed)
+    assert env.trial.bearing == KeepoutMatch().begin(seed).bearing
     assert all(env.trial.ready(side) for side in SIDES)
+    zigzag, steps, features = ZigZag(), 0, np.zeros((env.config.n_actions, 1))
+    while env.agents:
+        env.step({"attacker": zigzag.act(features, None), "defender": 3})
+        steps += 1
+    match = KeepoutMatch()
+    result = match.run_trial({"attacker": ZigZag(), "defender": FixedAction(3)}, seed)
+    assert result == env.trial.result()
+    assert result.decisions == dict.fromkeys(SIDES, steps)
+    assert np.array_equal(match.world.true_poses(), env.match.world.true_poses())
 
 
 def test_same_seed_same_run(env):
