@@ -67,7 +67,6 @@ def test_tiles_share_most_between_neighbouring_actions_and_separate_the_far_ends
     shared_ends = len(set(tiles[0]) & set(tiles[6]))
     assert shared_neighbours > 8  # a great deal of generalisation between actions ...
     assert shared_ends < shared_neighbours  # ... but actions are distinguishable
-    assert all(len(set(map(tuple, [tiles[i]]))) for i in range(7))
     assert len({tuple(row) for row in tiles}) == 7
 
 

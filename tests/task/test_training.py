@@ -6,8 +6,10 @@ import numpy as np
 import pytest
 
 from keepout.learning import GraWoLF
+from keepout.task.evaluate import evaluate
 from keepout.task.players import make_player
 from keepout.task.training import Run, TrainConfig, read_log
+from keepout.task.trial import KeepoutMatch
 
 
 class Killed(Exception):
@@ -74,7 +76,15 @@ def test_saved_policies_play_frozen_and_only_their_own_side(tmp_path):
     summary = Run(TrainConfig(trials=2), tmp_path).train()
     config = TrainConfig().keepout
     frozen = make_player(str(summary.policies["defender"]), "defender", config)
-    assert not hasattr(frozen, "updates")  # a frozen policy does not learn
+    # a frozen policy does not learn: after trials its preferences are as saved, and the
+    # same trials play the same again; the saved learner, loaded to learn, changes
+    saved = GraWoLF.load(summary.policies["defender"])
+    match, random_attacker = KeepoutMatch(config), make_player("random", "attacker", config)
+    played = [evaluate(match, {"attacker": random_attacker, "defender": player}, 3, seed=4)
+              for player in (frozen, frozen, saved)]
+    assert not np.array_equal(frozen.theta, saved.theta)  # the learner moved on ...
+    assert np.array_equal(frozen.theta, GraWoLF.load(summary.policies["defender"]).theta)
+    assert played[0].results == played[1].results  # ... the frozen one did not
     with pytest.raises(ValueError, match="a defender policy cannot play attacker"):
         make_player(str(summary.policies["defender"]), "attacker", config)
     corrupt = tmp_path / "corrupt.npz"
