@@ -46,8 +46,11 @@ class RobotKind:
 
     @functools.cached_property
     def wheel_pinv(self) -> np.ndarray:
-        """Least-squares inverse of :attr:`wheel_matrix`: body velocity from wheel speeds."""
-        return np.linalg.pinv(self.wheel_matrix)
+        """Least-squares inverse of :attr:`wheel_matrix`: body velocity from wheel speeds
+        (in plain arithmetic, not LAPACK's: the same bits on every machine)."""
+        from keepout.sim.exact import pseudo_inverse
+
+        return pseudo_inverse(self.wheel_matrix)
 
     @property
     def holonomic(self) -> bool:

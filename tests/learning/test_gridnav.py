@@ -69,7 +69,13 @@ def test_wolf_phc_self_play_reaches_a_pure_equilibrium():
     assert seen == {("E", "N"), ("N", "W")}  # both equilibria occur
 
 
-def test_validation_row():
-    rows = validate_gridnav(steps=2_000, seeds=(0,))
+def test_validation_rows_find_both_learners_at_an_equilibrium():
+    """At 40,000 steps of self-play WoLF-PHC and PHC alike end at a pure equilibrium (the
+    rows' verdicts say "match", and the counts they print say so too)."""
+    rows = validate_gridnav(steps=40_000, seeds=(0,))
     assert [r.experiment for r in rows] == ["grid navigation, WoLF-PHC self-play",
                                             "grid navigation, PHC self-play"]
+    for row in rows:
+        assert row.ours.startswith("1/1 ("), row
+        assert row.ours.endswith("; 1.000)"), row  # the start's move taken with certainty
+        assert row.agrees, row

@@ -54,7 +54,9 @@ def test_without_latency_a_pursuer_stops_a_zigzag_attacker_more_often():
 
 def test_a_grawolf_defender_trained_against_random_lowers_the_attackers_value():
     """A few hundred trials against the random attacker teach the defender to hold it below
-    what a random defender allows (the critic starting at the defender's lowest reward)."""
+    what a random defender allows (the critic starting at the defender's lowest reward), by
+    the README's margin: 0.12-0.16 (+- 0.03) after 400 trials against 0.564 for a random
+    defender (``scripts/measure_vs_random.py``, whose protocol this is)."""
     config = KeepoutConfig()
     match = KeepoutMatch(config)
     defender = make_learner("wolf", config, "defender")
@@ -66,6 +68,9 @@ def test_a_grawolf_defender_trained_against_random_lowers_the_attackers_value():
                                  "defender": make_player("random", "defender", config)},
                          300, seed=2)
     assert significantly_lower(learnt.value, untrained.value)
+    assert learnt.value.mean < 0.2, learnt.value
+    assert abs(untrained.value.mean - 0.564) < 0.05, untrained.value
+    assert untrained.value.mean - learnt.value.mean > 0.35
 
 
 def test_self_play_improves_the_defender_far_more_than_the_attacker(tmp_path):

@@ -43,6 +43,21 @@ def test_a_killed_run_resumes_to_the_same_result(tmp_path):
         assert (a.updates, a.winning_updates) == (b.updates, b.winning_updates)
 
 
+def test_a_log_written_before_the_hash_still_resumes(tmp_path):
+    """Lines without the per-trial hash (older logs) are read and kept; the trials after
+    the checkpoint get theirs, the same as a fresh run's."""
+    Run(config(3), tmp_path / "old").train()
+    Run(config(4), tmp_path / "new").train()
+    log = tmp_path / "old" / "trials.jsonl"
+    old = read_log(log)
+    log.write_text("".join(json.dumps({k: v for k, v in r.items() if k != "hash"}) + "\n"
+                           for r in old))
+    Run(config(4), tmp_path / "old", resume=True).train()
+    resumed, fresh = read_log(log), read_log(tmp_path / "new" / "trials.jsonl")
+    assert [r.get("hash") for r in resumed[:3]] == [None] * 3
+    assert resumed[3] == fresh[3]
+
+
 def test_log_has_one_record_per_trial_with_learning_statistics(tmp_path):
     Run(TrainConfig(trials=4, checkpoint_every=2), tmp_path).train()
     records = read_log(tmp_path / "trials.jsonl")
@@ -53,6 +68,8 @@ def test_log_has_one_record_per_trial_with_learning_statistics(tmp_path):
         assert 0.0 <= r["attacker_return"] <= 1.0
         assert 0.0 <= r["attacker_entropy"] <= np.log(7) + 1e-9
         assert r["defender_winning_fraction"] is None or 0 <= r["defender_winning_fraction"] <= 1
+        assert len(r["hash"]) == 16 and int(r["hash"], 16) >= 0
+    assert len({r["hash"] for r in records}) == 4
     stored = json.loads((tmp_path / "config.json").read_text())
     assert TrainConfig.from_dict(stored) == TrainConfig(trials=4, checkpoint_every=2)
     assert sorted(p.name for p in (tmp_path / "checkpoint").iterdir()) == [
