@@ -4,7 +4,9 @@ import numpy as np
 import pytest
 
 from keepout.learning import UniformPolicy
+from keepout.sim import WorldConfig
 from keepout.task.config import KeepoutConfig
+from keepout.task.players import make_learner, make_player
 from keepout.task.trial import ATTACKER, DEFENDER, KeepoutMatch, start_poses
 
 
@@ -103,9 +105,6 @@ def test_a_side_decides_every_third_frame_unless_its_tiles_are_unchanged(
     third frame (0.1 s), and acts at it exactly when the active tiles of its state then
     differ from those it last acted on. The tiles are worked out here after each frame
     (the state its next decision will see) and the side's decision count read back."""
-    from keepout.sim import WorldConfig
-    from keepout.task.players import make_learner, make_player
-
     match = KeepoutMatch(world_config=WorldConfig(position_noise=noise,
                                                   angle_noise=np.deg2rad(1.0) if noise else 0.0))
     config = match.config
