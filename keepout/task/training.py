@@ -3,7 +3,8 @@
 A run lives in one folder::
 
     config.json         the run's exact configuration (written first)
-    trials.jsonl        one JSON object per trial (outcome, time, discounted reward, ...)
+    trials.jsonl        one JSON object per trial (outcome, time, discounted reward, ...,
+                        and a hash of its exact bits: keepout.task.trial_hash)
     checkpoint/         learners and a state file, replaced atomically every N trials
     attacker.npz, defender.npz   the final learners (when that side learns)
 
@@ -33,6 +34,7 @@ from keepout.task.config import KeepoutConfig
 from keepout.task.players import is_learner, load_policy, make_player, policy_header
 from keepout.task.rules import Outcome
 from keepout.task.trial import SIDES, KeepoutMatch, TrialResult
+from keepout.task.trial_hash import trial_hash
 
 STATE_FORMAT = "keepout.training"
 STATE_VERSION = 1
@@ -344,6 +346,7 @@ class Run:
                           for side, p in self.players.items()}
                 result = self.match.run_trial(self.players, [config.seed, k])
                 record = trial_record(k, result, self.players, before)
+                record["hash"] = trial_hash(result, self.match.world.true_poses(), self.players)
                 with naming(self.log_path):
                     log.write(json.dumps(record) + "\n")
                     log.flush()
