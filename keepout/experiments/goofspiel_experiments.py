@@ -35,7 +35,7 @@ import numpy as np
 
 from keepout.experiments.experiment import Experiment
 from keepout.experiments.plots import LABEL, Bars, Curves, bar_figure, curve_figure
-from keepout.experiments.runner import Report, Task
+from keepout.experiments.runner import Report, Task, input_folder, path_in_result, stored_path
 from keepout.experiments.stats import Claim, Sample, claim, constant, group, sample
 
 ALGORITHMS = ("wolf", "fast", "slow")
@@ -167,6 +167,14 @@ def _resume(folder: Path, variant: str, table_size: int):
             json.loads((snap / "extra.json").read_text()))
 
 
+def _snapshot(folder: Path, params: dict, inputs: dict) -> dict[str, Path]:
+    """The files of the self-play snapshot a task's ``params`` name, by player."""
+    key = params["selfplay"]
+    stored = inputs[key]["snapshots"][str(params["games"])]
+    return {player: stored_path(input_folder(folder, key), path)
+            for player, path in stored.items()}
+
+
 # -- task functions (run in Ray workers) ---------------------------------------------------
 def selfplay_task(params: dict, folder: Path, report: Report, inputs: dict) -> dict:
     """Self-play, snapshotting (and so checkpointing) every ``snapshot_every`` games."""
@@ -182,7 +190,7 @@ def selfplay_task(params: dict, folder: Path, report: Report, inputs: dict) -> d
         play(n, one, two, coder, step, params["seed"], done, report)
         done += step
         _save_snapshot(folder, done, one, two, {})
-    return {"snapshots": {str(k): {p: str(_snap_dir(folder, k) / f"{p}.npz")
+    return {"snapshots": {str(k): {p: path_in_result(folder, _snap_dir(folder, k) / f"{p}.npz")
                                    for p in ("one", "two")}
                           for k in params["snapshots"]}}
 
@@ -194,8 +202,8 @@ def challenge_task(params: dict, folder: Path, report: Report, inputs: dict) -> 
 
     n, table_size = params["n"], params["table_size"]
     coder = goofspiel_coder(n, table_size)
-    frozen = GraWoLF.load(inputs[params["selfplay"]]["snapshots"][str(params["games"])]["one"],
-                          table_size).frozen()
+    snap = _snapshot(folder, params, inputs)
+    frozen = GraWoLF.load(snap["one"], table_size).frozen()
     challenger = _learner(params["algorithm"], table_size, challenger=True)
     play(n, frozen, challenger, coder, params["challenger_games"], params["train_seed"],
          on_game=report)
@@ -212,7 +220,7 @@ def versus_task(params: dict, folder: Path, report: Report, inputs: dict) -> dic
 
     n, table_size, games = params["n"], params["table_size"], params["eval_games"]
     coder = goofspiel_coder(n, table_size)
-    snap = inputs[params["selfplay"]]["snapshots"][str(params["games"])]
+    snap = _snapshot(folder, params, inputs)
     one = GraWoLF.load(snap["one"], table_size).frozen()
     two = GraWoLF.load(snap["two"], table_size).frozen()
     vs_random = play(n, one, UniformPolicy(), coder, games, params["seed"], on_game=report)

@@ -19,6 +19,7 @@ across algorithms); every other seed is derived from (seed, purpose, run, ...) w
 from __future__ import annotations
 
 import dataclasses
+import json
 import os
 import shutil
 import tempfile
@@ -29,8 +30,9 @@ from pathlib import Path
 import numpy as np
 
 from keepout.experiments.experiment import Experiment
+from keepout.experiments.files import write_json_atomic
 from keepout.experiments.plots import LABEL, Bars, Curves, bar_figure, curve_figure
-from keepout.experiments.runner import Report, Task
+from keepout.experiments.runner import Report, Task, input_folder, path_in_result, stored_path
 from keepout.experiments.stats import Claim, claim, group, sample
 from keepout.task.config import KeepoutConfig
 
@@ -145,9 +147,10 @@ def selfplay_task(params: dict, folder: Path, report: Report, inputs: dict) -> d
     records = read_log(folder / "trials.jsonl")
     final = _frozen_dir(folder, config.trials)
     return {
-        "frozen": {str(k): {s: str(_frozen_dir(folder, k) / f"{s}.npz") for s in SIDES}
+        "frozen": {str(k): {s: path_in_result(folder, _frozen_dir(folder, k) / f"{s}.npz")
+                            for s in SIDES}
                    for k in params["freeze_at"]},
-        "final": {s: str(final / f"{s}.npz") for s in SIDES},
+        "final": {s: path_in_result(folder, final / f"{s}.npz") for s in SIDES},
         "returns": [r["attacker_return"] for r in records],
         "scored": [r["outcome"] == "scored" for r in records],
         "winning_fraction": {s: GraWoLF.load(final / f"{s}.npz").stats().winning_fraction
@@ -183,23 +186,41 @@ def challenger_task(params: dict, folder: Path, report: Report, inputs: dict) ->
     """Train a challenger against one frozen policy, then evaluate the pair."""
     from keepout.task.training import Run, TrainConfig
 
-    frozen = inputs[params["selfplay"]]["frozen"][str(params["freeze"])][params["side"]]
+    selfplay = input_folder(folder, params["selfplay"])
     side = params["side"]
+    frozen = stored_path(selfplay,
+                         inputs[params["selfplay"]]["frozen"][str(params["freeze"])][side])
     other = "defender" if side == "attacker" else "attacker"
-    players = {side: frozen, other: "challenger"}
+    players = {side: str(frozen), other: "challenger"}
     train = {**params["train"], **players}
-    run = Run(TrainConfig.from_dict(train), folder / "challenger",
-              resume=(folder / "challenger" / "config.json").is_file())
+    run_folder = folder / "challenger"
+    resume = (run_folder / "config.json").is_file()
+    if resume:
+        _repoint(run_folder / "config.json", side, str(frozen))
+    run = Run(TrainConfig.from_dict(train), run_folder, resume=resume)
     summary = run.train(on_trial=lambda k, _record: report(k + 1))
     players[other] = str(summary.policies[other])
     result = _evaluate(params["train"], players["attacker"], players["defender"],
                        params["eval_trials"], params["eval_seed"], report, summary.trials)
-    return {**result, "frozen": frozen, "challenger": players[other]}
+    return {**result, "frozen": path_in_result(folder, frozen),
+            "challenger": path_in_result(folder, summary.policies[other])}
+
+
+def _repoint(config_path: Path, side: str, frozen: str) -> None:
+    """Name the frozen policy where it lies now in a challenger run's stored settings (its
+    training run names players by path). Which policy it is, the task's settings fix
+    (self-play key, freeze point, side), and the runner has checked them, so a sweep that
+    moved resumes rather than refusing a path that changed."""
+    spec = json.loads(config_path.read_text())
+    if spec.get(side) != frozen:
+        write_json_atomic(config_path, {**spec, side: frozen})
 
 
 def pairing_task(params: dict, folder: Path, report: Report, inputs: dict) -> dict:
     """Evaluate LL v. R, LL v. LL or R v. LL with the self-play run's final policies."""
-    final = inputs[params["selfplay"]]["final"]
+    selfplay = input_folder(folder, params["selfplay"])
+    final = {side: str(stored_path(selfplay, path))
+             for side, path in inputs[params["selfplay"]]["final"].items()}
     spec = {side: final[side] if who == "LL" else "random"
             for side, who in zip(SIDES, PAIRINGS[params["pairing"]], strict=True)}
     return _evaluate(params["train"], spec["attacker"], spec["defender"], params["trials"],

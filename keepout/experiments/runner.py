@@ -12,7 +12,9 @@ pipeline across cores.
 A task function has the signature ``fn(params, folder, report, inputs) -> dict``:
 ``params`` its JSON settings, ``report(done)`` progress in units of its ``cost``, and
 ``inputs`` the results of the tasks it needs, by key. It must be a module-level function
-(Ray ships it to workers by reference).
+(Ray ships it to workers by reference). Paths in a result are relative to the task's folder
+(:func:`stored_path`, :func:`path_in_result`), so a sweep folder can be moved or copied off a
+cluster and still resume and report.
 """
 
 from __future__ import annotations
@@ -77,6 +79,39 @@ def connect(options: RayOptions) -> None:
 
 def task_folder(root: Path, key: str) -> Path:
     return root / "runs" / key
+
+
+def input_folder(folder: Path, key: str) -> Path:
+    """The folder of task ``key`` of the sweep that holds the task folder ``folder``."""
+    return folder.parent / key
+
+
+def path_in_result(folder: Path, path: Path) -> str:
+    """How a result stores ``path``: relative to the task's ``folder`` (POSIX separators;
+    ``..`` reaches other tasks' folders), so the sweep folder can move."""
+    return Path(os.path.relpath(Path(path).absolute(), Path(folder).absolute())).as_posix()
+
+
+def stored_path(folder: Path, stored: str) -> Path:
+    """The file a result of the task in ``folder`` names (:func:`path_in_result`).
+
+    Results written before paths were relative hold absolute ones. Where such a path no
+    longer exists (the sweep moved), its part after ``runs/<key>/`` is found in this sweep.
+    """
+    path = Path(stored)
+    if not path.is_absolute():
+        return folder / path
+    if path.exists():
+        return path
+    parts = path.parts
+    runs = [i for i, part in enumerate(parts[:-2]) if part == "runs"]
+    if runs:
+        rebased = folder.parent.joinpath(*parts[runs[-1] + 1:])
+        if rebased.exists():
+            return rebased
+    raise ValueError(f"{folder / 'result.json'} names {stored}, which does not exist (a sweep "
+                     f"written with absolute paths, then moved?): move it back, or remove "
+                     f"that result.json to run the task again")
 
 
 def completed(root: Path, task: Task) -> dict | None:

@@ -4,7 +4,6 @@ dies is retried and resumes from its own checkpoint, ending exactly as an uninte
 import json
 import os
 import sys
-from pathlib import Path
 
 import pytest
 from ray import cloudpickle
@@ -14,7 +13,7 @@ from keepout.experiments.keepout_experiments import (
     selfplay_task,
     selfplay_tasks,
 )
-from keepout.experiments.runner import Task, execute, run_sweep, task_folder
+from keepout.experiments.runner import Task, execute, run_sweep, stored_path, task_folder
 
 cloudpickle.register_pickle_by_value(sys.modules[__name__])  # workers cannot import tests
 
@@ -72,4 +71,4 @@ def test_dead_worker_is_retried_and_resumes_from_checkpoint(tmp_path, ray_local)
     assert results[task.key]["returns"] == expected["returns"]
     assert (folder / "trials.jsonl").read_text() == (reference / "trials.jsonl").read_text()
     assert json.loads((folder / "result.json").read_text())["returns"] == expected["returns"]
-    assert all(Path(p).is_file() for p in results[task.key]["frozen"]["8"].values())
+    assert all(stored_path(folder, p).is_file() for p in results[task.key]["frozen"]["8"].values())
