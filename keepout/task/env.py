@@ -9,50 +9,109 @@ time limit truncates. A step lasts ``decision_dt`` seconds (``info["dt"]``; the 
 may be shorter), so the thesis's discount for a step is ``config.discount ** info["dt"]``.
 
 Unlike :meth:`KeepoutMatch.run_trial`, the environment asks for an action at every decision
-point, even when the features' tiles are unchanged.
+point, even when the features' tiles are unchanged. :mod:`keepout.task.gym_env` plays one
+side of it against a keepout player, as a single-agent Gymnasium environment.
+
+Observations (``float32``; each side's own tracker; ``u`` points from the circle's centre to
+the attacker, ``p`` is ``u`` turned +90°; ``D`` is the field's half-diagonal, 1.81 m on the
+default field; values beyond the bounds, which tracker estimates can overshoot, are
+clipped):
+
+=====  ===========  =====  ==========  =====================================================
+index  name         unit   range       meaning
+=====  ===========  =====  ==========  =====================================================
+0      ``r``        m      [0, D]      attacker's distance from the circle's centre
+1      ``d_u``      m      [-D, D]     defender's position along ``u``
+2      ``d_p``      m      [-D, D]     defender's position along ``p``
+3      ``va_u``     m/s    [-5, 5]     attacker's velocity along ``u``
+4      ``va_p``     m/s    [-5, 5]     attacker's velocity along ``p``
+5      ``vd_u``     m/s    [-5, 5]     defender's velocity along ``u``
+6      ``vd_p``     m/s    [-5, 5]     defender's velocity along ``p``
+7      ``side``     --     {0, 1}      only with ``side_indicator``: 0 attacker, 1 defender
+=====  ===========  =====  ==========  =====================================================
+
+``state()`` is the same seven numbers from the true poses and velocities (no tracker, no
+latency), for centralised training.
 """
 
 from __future__ import annotations
 
+import math
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 from gymnasium import spaces
-from pettingzoo import ParallelEnv
+from pettingzoo import AECEnv, ParallelEnv
+from pettingzoo.utils import parallel_to_aec, wrappers
 
+from keepout.learning.policy import Agent as Player
 from keepout.sim import WorldConfig
+from keepout.sim.config import FieldGeometry
 from keepout.task.config import KeepoutConfig
-from keepout.task.geometry import STATE_DIMS
+from keepout.task.geometry import state_features
 from keepout.task.rules import PAYOFFS, Outcome
 from keepout.task.trial import SIDES, KeepoutMatch, Trial
 
 _SEED_BOUND = 2**63  # trial seeds drawn after the first reset lie below this
+#: Bound of the velocity features, m/s: about twice the fastest robot's top speed (omni,
+#: 2.7 m/s at its wheels' limit), room for the tracker's overshoot.
+SPEED_BOUND = 5.0
+#: The observation's entries: name, unit, meaning (the table of the module docstring).
+OBSERVATION_LAYOUT = (
+    ("r", "m", "attacker's distance from the circle's centre"),
+    ("d_u", "m", "defender's position along u (centre to attacker)"),
+    ("d_p", "m", "defender's position along p (u turned +90 deg)"),
+    ("va_u", "m/s", "attacker's velocity along u"),
+    ("va_p", "m/s", "attacker's velocity along p"),
+    ("vd_u", "m/s", "defender's velocity along u"),
+    ("vd_p", "m/s", "defender's velocity along p"),
+)
+SIDE_ENTRY = ("side", "-", "0 attacker, 1 defender (with side_indicator)")
+
+
+def observation_bounds(field: FieldGeometry, side_indicator: bool = False
+                       ) -> tuple[np.ndarray, np.ndarray]:
+    """(low, high) of the observation on ``field``: positions within its half-diagonal,
+    velocities within :data:`SPEED_BOUND`, the side indicator within [0, 1]."""
+    reach = math.hypot(field.half_length, field.half_width)
+    low = [0.0, -reach, -reach] + [-SPEED_BOUND] * 4 + [0.0] * side_indicator
+    high = [reach, reach, reach] + [SPEED_BOUND] * 4 + [1.0] * side_indicator
+    return np.array(low, dtype=np.float32), np.array(high, dtype=np.float32)
 
 
 class KeepoutParallelEnv(ParallelEnv):
     """Attacker v. defender on the full stack (world, trackers, ERRT, motion control).
 
     ``reset(seed=s)`` starts the trial ``match.begin(s)`` -- the same trial
-    ``run_trial(players, s)`` plays -- and seeds the draws of the seeds of later resets
-    without one. Observations are ``float32``; actions are action-point indices.
+    ``run_trial(players, s)`` plays -- and seeds :attr:`np_random`, which draws the seeds
+    of later resets without one, and the spaces' samplers. Observations are ``float32``
+    (the module docstring's table); actions are action-point indices. ``side_indicator``
+    appends the observing side (0 attacker, 1 defender), so one policy can play both.
     """
 
     metadata = {"name": "keepout_v0", "render_modes": [], "is_parallelizable": True}
 
     def __init__(self, config: KeepoutConfig | None = None,
-                 world_config: WorldConfig | None = None) -> None:
+                 world_config: WorldConfig | None = None, *,
+                 side_indicator: bool = False) -> None:
         self.match = KeepoutMatch(config, world_config)
         self.config = self.match.config
+        self.side_indicator = bool(side_indicator)
         self.possible_agents = list(SIDES)
         self.agents: list[str] = []
         self.render_mode = None
         self.decision_dt = self.match.frames_per_decision * self.match.world.frame_dt
-        observation = spaces.Box(-np.inf, np.inf, shape=(STATE_DIMS,), dtype=np.float32)
-        action = spaces.Discrete(self.config.n_actions)
-        self._observation_spaces = {side: observation for side in SIDES}
-        self._action_spaces = {side: action for side in SIDES}
+        field = self.match.world.field
+        low, high = observation_bounds(field, self.side_indicator)
+        self._low, self._high = low, high
+        self._observation_spaces = {side: spaces.Box(low, high, dtype=np.float32)
+                                    for side in SIDES}
+        self._action_spaces = {side: spaces.Discrete(self.config.n_actions) for side in SIDES}
+        low, high = observation_bounds(field)
+        self.state_space = spaces.Box(low, high, dtype=np.float32)
         self.trial: Trial | None = None
-        self._seeds = np.random.default_rng()
+        self.np_random = np.random.default_rng()
 
     def observation_space(self, agent: str) -> spaces.Box:
         return self._observation_spaces[agent]
@@ -64,10 +123,14 @@ class KeepoutParallelEnv(ParallelEnv):
               options: dict | None = None) -> tuple[dict[str, np.ndarray], dict[str, dict]]:
         """A new trial, run until both trackers have seen both robots (a few frames)."""
         if seed is not None:
-            self._seeds = np.random.default_rng(seed)
+            self.np_random = np.random.default_rng(seed)
             trial_seed = seed
+            spawned = np.random.SeedSequence([seed, 1]).generate_state(2 * len(SIDES))
+            for i, side in enumerate(SIDES):
+                self._action_spaces[side].seed(int(spawned[2 * i]))
+                self._observation_spaces[side].seed(int(spawned[2 * i + 1]))
         else:
-            trial_seed = int(self._seeds.integers(_SEED_BOUND))
+            trial_seed = int(self.np_random.integers(_SEED_BOUND))
         self.trial = trial = self.match.begin(trial_seed)
         self.agents = list(SIDES)
         trial.sense()
@@ -82,23 +145,40 @@ class KeepoutParallelEnv(ParallelEnv):
         dict[str, dict],
     ]:
         """Both agents choose; the world runs to the next decision point or the end."""
+        return self.step_with(actions, {})
+
+    def step_with(self, actions: Mapping[str, Any], players: Mapping[str, Player]) -> tuple[
+        dict[str, np.ndarray], dict[str, float], dict[str, bool], dict[str, bool],
+        dict[str, dict],
+    ]:
+        """:meth:`step`, with the sides in ``players`` played by keepout players: each
+        decides as in :meth:`KeepoutMatch.run_trial` (keeping its action while its tiles are
+        unchanged) and, if it learns, learns from the rewards of every frame. The rest act
+        by ``actions``. (How :mod:`keepout.task.gym_env` plays one side.)"""
         trial = self.trial
         if trial is None or not self.agents:
             raise RuntimeError("step() needs a running trial: call reset() first")
-        missing = sorted(set(self.agents) - set(actions))
+        acting = [side for side in self.agents if side not in players]
+        missing = sorted(set(acting) - set(actions))
         if missing:
             raise ValueError(f"no action for {', '.join(missing)}")
-        for side in self.agents:
+        for side in acting:
             if not self.action_space(side).contains(actions[side]):
                 raise ValueError(f"{side}'s action must be an integer in "
                                  f"0..{self.config.n_actions - 1}, got {actions[side]!r}")
-        for side in self.agents:
+        for side in acting:
             trial.choose(side, int(actions[side]))
             trial.decision_taken(side)
+        for side, player in players.items():
+            trial.decide(side, player)
         start, outcome = trial.time, None
         for _ in range(self.match.frames_per_decision):
             outcome = trial.advance()
             trial.sense()
+            for side, player in players.items():
+                if trial.views[side].action is not None:
+                    reward = 0.0 if outcome is None else getattr(PAYOFFS[outcome], side)
+                    player.observe(reward, trial.frame_dt, done=outcome is not None)
             if outcome is not None:
                 break
         observations, infos = self._observe(), self._infos(trial.time - start)
@@ -116,11 +196,44 @@ class KeepoutParallelEnv(ParallelEnv):
     def close(self) -> None:
         """Nothing to release: the world lives in memory."""
 
+    def state(self) -> np.ndarray:
+        """The seven features from the true state (no tracker, no latency), clipped to
+        :attr:`state_space`."""
+        if self.trial is None:
+            raise RuntimeError("state() needs a trial: call reset() first")
+        world = self.trial.world
+        poses, velocities = world.true_poses(), world.true_velocities()
+        attacker, defender = (np.concatenate([poses[i, :2], velocities[i, :2]])
+                              for i in range(len(SIDES)))
+        space = self.state_space
+        return np.clip(state_features(attacker, defender), space.low, space.high).astype(
+            np.float32)
+
     def _observe(self) -> dict[str, np.ndarray]:
-        return {side: self.trial.state(side).astype(np.float32) for side in SIDES}
+        observations = {}
+        for i, side in enumerate(SIDES):
+            features = self.trial.state(side)
+            if self.side_indicator:
+                features = np.append(features, float(i))
+            observations[side] = np.clip(features, self._low, self._high).astype(np.float32)
+        return observations
 
     def _infos(self, dt: float) -> dict[str, dict]:
         """Per agent: trial time (s), the step's duration ``dt`` (s), the outcome's name."""
         trial = self.trial
         outcome = None if trial.outcome is None else trial.outcome.value
         return {side: {"time": trial.time, "dt": dt, "outcome": outcome} for side in SIDES}
+
+
+def parallel_env(config: KeepoutConfig | None = None, world_config: WorldConfig | None = None,
+                 *, side_indicator: bool = False) -> KeepoutParallelEnv:
+    """The parallel environment (PettingZoo's usual factory name)."""
+    return KeepoutParallelEnv(config, world_config, side_indicator=side_indicator)
+
+
+def env(config: KeepoutConfig | None = None, world_config: WorldConfig | None = None, *,
+        side_indicator: bool = False) -> AECEnv:
+    """The environment as a PettingZoo AEC env (agents act in turn: attacker, defender),
+    with PettingZoo's usual wrappers (action checks, call order)."""
+    aec = parallel_to_aec(parallel_env(config, world_config, side_indicator=side_indicator))
+    return wrappers.OrderEnforcingWrapper(wrappers.AssertOutOfBoundsWrapper(aec))
