@@ -170,3 +170,14 @@ def test_readme_trains_a_stable_baselines3_agent(tmp_path, monkeypatch):
     assert (tmp_path / "ppo_attacker.zip").is_file()
     assert Outcome(namespace["info"]["outcome"]) in Outcome
     assert namespace["model"].num_timesteps >= 64
+
+
+def test_keepout_never_imports_torch():
+    import subprocess
+    import sys
+
+    code = ("import sys, gymnasium, keepout, keepout.task.gym_env, keepout.cli; "
+            "gymnasium.make('keepout/Attacker-v0'); print('torch' in sys.modules)")
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            check=True, cwd=README.parent)
+    assert result.stdout.strip() == "False"
