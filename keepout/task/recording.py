@@ -4,7 +4,11 @@ A recording shows, frame by frame, the true poses beside each agent's own view -
 predicted to when its next command lands, the opponent's latent estimate (seen a latency
 late) and its extrapolation -- so the partial observability of §6.1.2 can be watched. Each
 side's ERRT tree and path, its seven action points, chosen point, navigation target and
-action probabilities are logged with it; the field and the keepout circle are static.
+action probabilities are logged with it; the field and the keepout circle are static. Each
+robot (and the ball, in a world that has one) draws its trail: its true path through the
+trial so far (:class:`Trails`). The decision scalars -- each side's action, the chosen
+action's probability and the policy's entropy -- are plotted over time in the blueprint's
+time-series views.
 
 Timelines: ``sim_time`` (a duration, s) runs on across the trials of a file, so trials never
 overlap on it; ``trial`` (a sequence) numbers them. Entity paths are the module's constants.
@@ -12,6 +16,7 @@ overlap on it; ``trial`` (a sequence) numbers them. Entity paths are the module'
 
 from __future__ import annotations
 
+from collections import deque
 from pathlib import Path
 
 import numpy as np
@@ -19,6 +24,7 @@ import rerun as rr
 import rerun.blueprint as rrb
 
 from keepout.learning.policy import Agent as Player
+from keepout.sim import World
 from keepout.task.rules import Outcome
 from keepout.task.trial import ATTACKER, DEFENDER, SIDES, KeepoutMatch, Trial, TrialResult
 
@@ -28,7 +34,17 @@ KEEPOUT_CIRCLE = "field/keepout_circle"
 OUTCOME = "outcome"
 COLORS = {ATTACKER: (230, 80, 60), DEFENDER: (60, 120, 230)}
 FIELD_COLOR = (200, 200, 200)
+BALL = "ball"
+BALL_COLOR = (255, 150, 30)
 _TREE_COLOR = (150, 150, 150)
+#: How much of its path a trail shows, s: a default trial's whole length.
+TRAIL_SECONDS = 10.0
+#: The decision scalars of each side's view: leaf, series name, what it plots.
+DECISION_SCALARS = (
+    ("action", "action", "the chosen action point (0 .. n_actions - 1)"),
+    ("chosen_probability", "P(chosen)", "the policy's probability of the chosen action"),
+    ("entropy", "entropy", "the policy's entropy at the decision, nats"),
+)
 
 
 def true_path(side: str) -> str:
@@ -41,6 +57,11 @@ def view_path(side: str) -> str:
     ``opponent_extrapolated``, ``action_points``, ``chosen``, ``target``,
     ``probabilities``, ``action``."""
     return f"{side}_view"
+
+
+def trail_path(name: str) -> str:
+    """Entity of the trail of robot ``name`` or of :data:`BALL`."""
+    return f"world/{name}/trail"
 
 
 def plan_path(side: str) -> str:
@@ -58,20 +79,65 @@ def _disc(centre: np.ndarray, radius: float, color: tuple[int, int, int],
                          labels=[label])
 
 
+def scalar_path(side: str, leaf: str) -> str:
+    """Entity of one of ``side``'s :data:`DECISION_SCALARS`."""
+    return f"{view_path(side)}/{leaf}"
+
+
 def blueprint() -> rrb.Blueprint:
-    """The field with everything spatial on it; each side's probabilities; the trial log."""
+    """The field with everything spatial on it; each side's probabilities; the decision
+    scalars over time (actions in one plot; probability and entropy in another); the trial
+    log."""
+    actions = [f"/{scalar_path(s, 'action')}" for s in SIDES]
+    policy = [f"/{scalar_path(s, leaf)}" for s in SIDES
+              for leaf in ("chosen_probability", "entropy")]
     return rrb.Blueprint(
         rrb.Horizontal(
             rrb.Spatial2DView(origin="/", name="field"),
             rrb.Vertical(
                 *(rrb.BarChartView(origin=f"{view_path(s)}/probabilities",
                                    name=f"{s} probabilities") for s in SIDES),
+                rrb.TimeSeriesView(origin="/", contents=actions, name="actions"),
+                rrb.TimeSeriesView(origin="/", contents=policy,
+                                   name="P(chosen) and entropy (nats)"),
                 rrb.TextLogView(origin=OUTCOME, name="trials"),
             ),
             column_shares=[3, 1],
         ),
         collapse_panels=True,
     )
+
+
+class Trails:
+    """Each robot's and the ball's true path over the last ``seconds`` (one line strip per
+    body, logged every frame), so a recording shows where the robots went, not only where
+    they are. :meth:`clear` starts new trails (a new trial)."""
+
+    def __init__(self, recording: rr.RecordingStream, world: World,
+                 seconds: float = TRAIL_SECONDS) -> None:
+        self.recording = recording
+        frames = max(2, round(seconds / world.frame_dt) + 1)
+        names = [*world.robot_names, *([BALL] if world.has_ball else [])]
+        self._points: dict[str, deque] = {name: deque(maxlen=frames) for name in names}
+
+    def clear(self) -> None:
+        for name, points in self._points.items():
+            points.clear()
+            self.recording.log(trail_path(name), rr.Clear(recursive=False))
+
+    def log(self, world: World) -> None:
+        """Add the bodies' true positions now, and log the trails (from two points on)."""
+        for name, pose in zip(world.robot_names, world.true_poses(), strict=True):
+            self._add(name, pose[:2], COLORS.get(name, FIELD_COLOR))
+        if world.has_ball:
+            self._add(BALL, world.true_ball(), BALL_COLOR)
+
+    def _add(self, name: str, xy: np.ndarray, color: tuple[int, int, int]) -> None:
+        points = self._points[name]
+        points.append(np.array(xy, dtype=float))
+        if len(points) >= 2:
+            self.recording.log(trail_path(name), rr.LineStrips2D(
+                [np.array(points)], colors=[(*color, 160)], radii=[0.004]))
 
 
 class TrialLogger:
@@ -90,6 +156,11 @@ class TrialLogger:
         radius = match.config.circle_radius
         recording.log(KEEPOUT_CIRCLE, _disc(np.zeros(2), radius, FIELD_COLOR, "keepout circle"),
                       static=True)
+        for side in SIDES:
+            for leaf, name, _ in DECISION_SCALARS:
+                recording.log(scalar_path(side, leaf), rr.SeriesLines(
+                    colors=[COLORS[side]], names=[f"{side} {name}"]), static=True)
+        self.trails = Trails(recording, match.world)
 
     def _set_time(self, trial_time: float) -> None:
         self.recording.set_time("trial", sequence=self.trial_index)
@@ -102,6 +173,7 @@ class TrialLogger:
         for side in SIDES:
             self.recording.log(view_path(side), rr.Clear(recursive=True))
             self.recording.log(plan_path(side), rr.Clear(recursive=True))
+        self.trails.clear()
         self.recording.log(OUTCOME, rr.TextLog(f"trial {self.trial_index} begins: seed {seed}",
                                                level=rr.TextLogLevel.DEBUG))
 
@@ -113,6 +185,7 @@ class TrialLogger:
             self._log_true(side, pose, trial.world.kind(side).radius)
             self._log_view(trial, side)
             self._log_plan(trial, side)
+        self.trails.log(trial.world)
 
     def end(self, result: TrialResult) -> None:
         """Log the trial's outcome and move ``sim_time`` a frame past it, so the next
@@ -156,10 +229,14 @@ class TrialLogger:
                                                    colors=[color], labels=[str(view.action)]))
             rec.log(f"{root}/target", rr.LineStrips2D(
                 [_cross(view.target, 0.04)], colors=[color], labels=[f"{side} target"]))
-            rec.log(f"{root}/action", rr.Scalars([float(view.action)]))
+            rec.log(scalar_path(side, "action"), rr.Scalars([float(view.action)]))
+            rec.log(scalar_path(side, "entropy"), rr.Scalars([view.entropies[-1]]))
         if view.probabilities is not None:
             rec.log(f"{root}/probabilities", rr.BarChart(np.asarray(view.probabilities),
                                                          color=color))
+            if view.action is not None:
+                rec.log(scalar_path(side, "chosen_probability"),
+                        rr.Scalars([float(view.probabilities[view.action])]))
 
     def _log_plan(self, trial: Trial, side: str) -> None:
         rec, root, plan = self.recording, plan_path(side), trial.agents[side].plan

@@ -9,18 +9,25 @@ from collections import defaultdict
 import numpy as np
 import pyarrow as pa
 import pytest
+import rerun as rr
 from rerun.chunk import RrdReader
 
 from keepout.cli import main
 from keepout.learning import UniformPolicy
+from keepout.sim import World
 from keepout.task.recording import (
+    BALL,
+    DECISION_SCALARS,
     FIELD_OUTLINE,
     KEEPOUT_CIRCLE,
     OUTCOME,
+    Trails,
     check_output_path,
     outcome_text,
     plan_path,
     record,
+    scalar_path,
+    trail_path,
     tree_segments,
     true_path,
     view_path,
@@ -31,11 +38,14 @@ TRIALS = 2
 
 
 def read_entities(path) -> dict[str, pa.Table]:
-    """Every entity's rows in the first recording of ``path``, as one table each."""
+    """Every entity's rows in the first recording of ``path``, as one table each (rows of
+    other archetypes, a static style or a clear, hold nulls in the columns they lack)."""
     batches = defaultdict(list)
     for chunk in RrdReader(path).stream():
         batches[chunk.entity_path.lstrip("/")].append(chunk.to_record_batch())
-    return {entity: pa.Table.from_batches(b) for entity, b in batches.items()}
+    return {entity: pa.concat_tables([pa.Table.from_batches([b]) for b in batch],
+                                     promote_options="default")
+            for entity, batch in batches.items()}
 
 
 @pytest.fixture(scope="module")
@@ -86,6 +96,78 @@ def test_views_hold_seven_points_and_probabilities(recorded):
         assert {len(row) for row in points.to_pylist()} == {n}
         bars = entities[f"{view_path(side)}/probabilities"].column("BarChart:values")
         assert bars.num_chunks > 0 and bars.length() > 0
+
+
+def _rows(table: pa.Table, column: str) -> list[tuple[int, int, object]]:
+    """(trial, sim_time in ns, value) of the rows that hold ``column``."""
+    trial, time = table.column("trial").to_pylist(), table.column("sim_time").cast(pa.int64())
+    return [(k, t, v) for k, t, v in zip(trial, time.to_pylist(),
+                                         table.column(column).to_pylist(), strict=True)
+            if v is not None]
+
+
+def test_trails_follow_each_robots_true_path(recorded):
+    match, _, results, entities = recorded
+    frames = [round(r.duration / match.world.frame_dt) for r in results]
+    for side in SIDES:
+        centres = {t: c[0] for _, t, c in _rows(entities[true_path(side)], "Ellipses2D:centers")}
+        strips = _rows(entities[trail_path(side)], "LineStrips2D:strips")
+        # a strip from a trial's second frame on, each ending where the robot is
+        assert [sum(k == trial for k, _, _ in strips) for trial in range(TRIALS)] == [
+            f - 1 for f in frames]
+        for _, time, (strip,) in strips:
+            np.testing.assert_allclose(strip[-1], centres[time], atol=1e-6)
+        lengths = [len(strip[0]) for _, _, strip in strips]
+        assert lengths[: frames[0] - 1] == list(range(2, frames[0] + 1))
+        assert lengths[frames[0] - 1] == 2  # the next trial starts a new trail
+        cleared = _rows(entities[trail_path(side)], "Clear:is_recursive")
+        assert [k for k, _, _ in cleared] == list(range(TRIALS))
+
+
+def test_ball_trail(tmp_path):
+    world = World([("attacker", "omni")], ball=True, ball_position=(0.0, 0.0))
+    path = tmp_path / "ball.rrd"
+    recording = rr.RecordingStream("keepout-test")
+    recording.save(path)
+    trails = Trails(recording, world, seconds=0.1)
+    world.data.qvel[world._ball_qvel] = 1.0  # rolling along +x, m/s
+    for frame in range(8):
+        recording.set_time("frame", sequence=frame)
+        world.step_frame()
+        trails.log(world)
+    recording.flush()
+    recording.disconnect()
+    strips = [s[0] for s in read_entities(path)[trail_path(BALL)]
+              .column("LineStrips2D:strips").to_pylist()]
+    assert [len(s) for s in strips] == [2, 3, 4, 4, 4, 4, 4]  # 0.1 s: four frames
+    xs = [point[0] for point in strips[-1]]
+    assert all(b > a for a, b in zip(xs, xs[1:], strict=False))  # the trail follows the ball
+
+
+def test_blueprint_plots_the_decision_scalars(recorded):
+    match, path, _, entities = recorded
+    reader = RrdReader(path)
+    (store,) = reader.blueprints()
+    views: dict[str, dict] = defaultdict(dict)
+    for chunk in reader.stream(store=store):
+        batch = chunk.to_record_batch()
+        view = chunk.entity_path.removesuffix("/ViewContents")
+        for name in ("ViewBlueprint:class_identifier", "ViewContents:query"):
+            if name in batch.schema.names:
+                views[view][name] = batch.column(name).to_pylist()[0]
+    plotted = {query for v in views.values()
+               if v.get("ViewBlueprint:class_identifier") == ["TimeSeries"]
+               for query in v["ViewContents:query"]}
+    expected = {f"/{scalar_path(s, leaf)}" for s in SIDES for leaf, _, _ in DECISION_SCALARS}
+    assert plotted == expected
+    n = match.config.n_actions
+    for side in SIDES:  # uniform players: every action has probability 1/n, entropy ln n
+        values = {leaf: [v[0] for _, _, v in _rows(entities[scalar_path(side, leaf)],
+                                                    "Scalars:scalars")]
+                  for leaf, _, _ in DECISION_SCALARS}
+        assert values["action"] and set(values["action"]) <= set(range(n))
+        np.testing.assert_allclose(values["chosen_probability"], 1 / n)
+        np.testing.assert_allclose(values["entropy"], np.log(n))
 
 
 def test_file_verifies_with_rerun_cli(recorded):
