@@ -15,7 +15,13 @@ from pettingzoo.test import api_test, parallel_seed_test, state_test
 
 import keepout  # noqa: F401  (registers keepout/Attacker-v0, keepout/Defender-v0)
 from keepout.task.config import KeepoutConfig
-from keepout.task.env import OBSERVATION_LAYOUT, KeepoutParallelEnv, env, parallel_env
+from keepout.task.env import (
+    OBSERVATION_LAYOUT,
+    SIDE_ENTRY,
+    KeepoutParallelEnv,
+    env,
+    parallel_env,
+)
 from keepout.task.geometry import state_features
 from keepout.task.gym_env import KeepoutGymEnv
 from keepout.task.rules import Outcome
@@ -139,6 +145,19 @@ def test_pettingzoo_factories_state_and_seeding():
     again = parallel_env(SHORT)
     again.reset(seed=3)
     assert samples == [again.action_space("attacker").sample() for _ in range(8)]
+
+
+def test_observation_tables_match_the_layout():
+    """The README's and the module docstring's tables name the entries in their order."""
+    import keepout.task.env as module
+
+    expected = [name for name, _, _ in (*OBSERVATION_LAYOUT, SIDE_ENTRY)]
+    readme = re.findall(r"^\| (\d) \| `(\w+)` \| ([^|]+?) \|", README.read_text(), re.M)
+    docstring = re.findall(r"^(\d)\s+``(\w+)``\s+(\S+)", module.__doc__, re.M)
+    for rows in (readme, docstring):
+        assert [int(index) for index, _, _ in rows] == list(range(len(expected)))
+        assert [name for _, name, _ in rows] == expected
+        assert [unit for _, _, unit in rows][:-1] == [unit for _, unit, _ in OBSERVATION_LAYOUT]
 
 
 def readme_example() -> str:
