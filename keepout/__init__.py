@@ -10,6 +10,10 @@ Importing keepout registers the Gymnasium environments ``keepout/Attacker-v0`` a
 
 __version__ = "0.1.0"
 
+from keepout.kernel_cache import configure as _configure_kernel_cache
+
+KERNEL_CACHE = _configure_kernel_cache()
+
 
 def _register_gymnasium_envs() -> None:
     """Register by entry-point string: nothing heavy is imported until an env is made."""

@@ -13,7 +13,7 @@ The rules, with ``phi_sa`` the sparse features of the pair (s, a):
   else ``delta_l``; then ``theta_bar <- (1 - beta) theta_bar + beta theta``. Fast always
   uses ``delta_l`` (the challenger's rule), Slow always ``delta_w``.
 
-**Step sizes** (DESIGN.md): ``alpha`` and ``delta`` are divided by the number of active
+**Step sizes** (docs/design.md): ``alpha`` and ``delta`` are divided by the number of active
 tiles ``m`` of one state-action pair, so a step moves a value or a logit by about the stated
 amount; :func:`effective_rates` is the one place this happens.
 
@@ -62,17 +62,6 @@ _NO_FEATURES = np.zeros((0, 0), dtype=np.intp)  # the fast step's s' when s is t
 def _row_sums(x: np.ndarray) -> np.ndarray:
     """Sum over the active tiles of each action (``phi_sa · v`` for every a)."""
     return np.add.reduce(x, axis=1)
-
-
-@numba.njit(cache=True)
-def _softmax(logits: np.ndarray) -> np.ndarray:
-    """:func:`softmax`, compiled.
-
-    Defined here rather than shared with policy.py: numba's on-disk cache of a kernel does
-    not notice edits to the compiled functions it calls from other files.
-    """
-    z = np.exp(logits - logits.max())
-    return z / z.sum()
 
 
 @numba.njit(cache=True)
@@ -158,13 +147,13 @@ def _step_kernel(table: np.ndarray, trace_idx: np.ndarray, trace_coef: np.ndarra
             logit += theta
             bar_logit += bar[a, j]
         q[a], logits[a], bar_logits[a] = q_a, logit, bar_logit
-    pi = _softmax(logits)
+    pi = softmax(logits)
     v = 0.0
     for a in range(n_actions):
         v += pi[a] * q[a]
     winning = always_winning
     if wolf_test:
-        pi_bar = _softmax(bar_logits)
+        pi_bar = softmax(bar_logits)
         v_bar = 0.0
         for a in range(n_actions):
             v_bar += pi_bar[a] * q[a]
