@@ -35,6 +35,8 @@ class KeepoutGymEnv(gymnasium.Env):
     ``reset(seed=s)`` starts the trial ``KeepoutMatch.begin(s)``; :attr:`np_random` draws
     the seeds of later resets without one. Rewards are the side's (attacker +1, defender -1
     on a score); a score or a collision terminates, the time limit truncates.
+    ``side_indicator`` appends the side to the observation (0 attacker, 1 defender), so one
+    policy can be trained on both environments.
     """
 
     metadata = {"render_modes": []}
