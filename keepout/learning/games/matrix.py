@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from keepout.learning.hull import distance_to_hull
 from keepout.learning.phc import PHCConfig, PHCVariant, PolicyHillClimber
 from keepout.learning.schedules import Hyperbolic
 
@@ -23,13 +24,17 @@ class MatrixGame:
     Attributes:
         name: short name used by the command line.
         payoffs: ``(n_players, |A_1|, ..., |A_n|)`` payoff tensor.
-        equilibrium: one Nash equilibrium strategy per player, where known and unique
-            (``None`` for games with several).
+        equilibrium: one Nash equilibrium strategy per player, where known (``None`` for
+            games whose equilibria are not interchangeable).
+        equilibrium_sets: per player, ``(m_i, |A_i|)`` vertices of its whole set of
+            equilibrium strategies where that set is more than the point ``equilibrium``
+            gives (zero-sum equilibria are interchangeable, so the joint set is the product).
     """
 
     name: str
     payoffs: np.ndarray
     equilibrium: tuple[np.ndarray, ...] | None
+    equilibrium_sets: tuple[np.ndarray, ...] | None = None
 
     @property
     def n_players(self) -> int:
@@ -44,6 +49,14 @@ class MatrixGame:
         for strategy in reversed(strategies):
             value = value @ strategy
         return value
+
+    def equilibrium_vertices(self, player: int) -> np.ndarray:
+        """Vertices of the player's equilibrium set (one row when it is a point)."""
+        if self.equilibrium_sets is not None:
+            return self.equilibrium_sets[player]
+        if self.equilibrium is None:
+            raise ValueError(f"{self.name} has no known equilibrium to measure against")
+        return self.equilibrium[player][None, :]
 
 
 def _two(r1: list, r2: list) -> np.ndarray:
@@ -63,9 +76,14 @@ COORDINATION = MatrixGame("coordination", _two([[1, 0], [0, 1]], [[1, 0], [0, 1]
 BACH_OR_STRAVINSKY = MatrixGame(
     "bach-stravinsky", _two([[2, 0], [0, 1]], [[1, 0], [0, 2]]), None)
 _BLOTTO_1 = [[4, 2, 1, 0], [1, 3, 0, -1], [-2, 2, 2, -2], [-1, 0, 3, 1], [0, 1, 2, 4]]
+# The row player's equilibrium is unique; the column player's is the segment between the two
+# vertices below (the LP of keepout.learning.restricted finds them; the thesis's (1, 8, 8, 1)
+# / 18 is its midpoint).
+_BLOTTO_COLUMN_ENDS = np.array([[3, 48, 32, 7], [7, 32, 48, 3]]) / 90.0
 COLONEL_BLOTTO = MatrixGame(
     "blotto", _two(_BLOTTO_1, [[-v for v in row] for row in _BLOTTO_1]),
-    (np.array([4, 0, 1, 0, 4]) / 9.0, np.array([1, 8, 8, 1]) / 18.0))
+    (np.array([4, 0, 1, 0, 4]) / 9.0, np.array([1, 8, 8, 1]) / 18.0),
+    (np.array([[4, 0, 1, 0, 4]]) / 9.0, _BLOTTO_COLUMN_ENDS))
 
 
 def _three_player_pennies() -> np.ndarray:
@@ -85,7 +103,8 @@ GAMES: dict[str, MatrixGame] = {g.name: g for g in (
     MATCHING_PENNIES, ROCK_PAPER_SCISSORS, COORDINATION, BACH_OR_STRAVINSKY, COLONEL_BLOTTO,
     THREE_PLAYER_PENNIES)}
 
-# Appendix A, chapter 4 and 5: (alpha, delta_w) schedules of the pair count; delta_l = 2 delta_w.
+# Appendix A, chapter 4 (Blotto's from chapter 5): (alpha, delta_w) schedules of the pair
+# count; delta_l = 2 delta_w.
 THESIS_RATES: dict[str, tuple[Hyperbolic, Hyperbolic]] = {
     "matching-pennies": (Hyperbolic(1.0, 100.0, 10_000.0), Hyperbolic(1.0, 20_000.0, 1.0)),
     "rps": (Hyperbolic(1.0, 10.0, 10_000.0), Hyperbolic(1.0, 20_000.0, 1.0)),
@@ -135,10 +154,14 @@ def play_repeated(game: MatrixGame, learners: Sequence[PolicyHillClimber], steps
 
 
 def distance_from_equilibrium(game: MatrixGame, record: np.ndarray) -> np.ndarray:
-    """Euclidean distance of the joint policy from the game's equilibrium, per record row."""
-    if game.equilibrium is None:
-        raise ValueError(f"{game.name} has no unique equilibrium to measure against")
+    """Euclidean distance of the joint policy from the game's equilibrium set, per record row.
+
+    Each player's distance is to its whole equilibrium set (a segment for Blotto's column
+    player), never to one arbitrary point of it; the joint distance is their root sum of
+    squares.
+    """
     total = np.zeros(record.shape[0])
-    for i, eq in enumerate(game.equilibrium):
-        total += ((record[:, i, : eq.shape[0]] - eq) ** 2).sum(axis=1)
+    for i in range(game.n_players):
+        vertices = game.equilibrium_vertices(i)
+        total += distance_to_hull(record[:, i, : vertices.shape[1]], vertices) ** 2
     return np.sqrt(total)
