@@ -69,6 +69,14 @@ class Limitation:
     thesis: str
 
 
+#: Explicit action names per game and player (Table 2.1).
+ACTION_NAMES: dict[str, tuple[tuple[str, ...], ...]] = {
+    "rps": (("Rock", "Paper", "Scissors"),) * 2,
+    "blotto": (("4-0", "3-1", "2-2", "1-3", "0-4"), ("3-0", "2-1", "1-2", "0-3")),
+}
+#: The restriction ``keepout games restricted`` uses when none is named.
+DEFAULT_RESTRICTION = {"rps": "paper-half", "blotto": "random-two"}
+
 _DETERMINISTIC = Restriction(np.eye(3), "deterministic")
 
 LIMITATIONS: dict[str, dict[str, Limitation]] = {
