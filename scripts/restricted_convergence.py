@@ -21,8 +21,6 @@ import json
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-import numpy as np
-
 from keepout.experiments.stats import sample
 from keepout.learning.games.limitations import ACTION_NAMES, DEFAULT_RESTRICTION, LIMITATIONS
 from keepout.learning.restricted_phc import CHAPTER_5_RATES, LearningRun, learning_run
