@@ -2,13 +2,15 @@
 
 Subcommands: ``matrix`` (Table 2.1 games with PHC-family learners), ``goofspiel`` (GraWoLF),
 ``gridsoccer`` (the challenger protocol of §4.4.3), ``gridnav`` (Hu's grid navigation in
-self-play, §4.4.2) and ``validate`` (the table beside the
-thesis's figures; reduced sizes unless ``--full``).
+self-play, §4.4.2), ``restricted`` (chapter 5: restricted equilibria and WoLF-PHC with a
+limited player) and ``validate`` (the table beside the thesis's figures; reduced sizes
+unless ``--full``).
 """
 
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -50,10 +52,37 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     nav.add_argument("--seed", type=int, default=0)
     nav.set_defaults(func=_gridnav)
 
+    restricted = sub.add_parser(
+        "restricted", help="restricted equilibria and WoLF-PHC with a limited player (ch. 5)",
+        description="Solve a matrix game with a restricted player exactly (LP, HiGHS): its "
+        "restricted equilibrium and value beside the unrestricted game's; then let WoLF-PHC "
+        "(Appendix A's chapter 5 rates) learn it, the limited player hill-climbing over its "
+        "basis strategies, and report when play settles near the equilibrium set. "
+        "Restrictions: rps paper-half (Fig 5.5, default), paper-half-column (Fact 4), "
+        "deterministic (Fact 1), none; blotto random-two (Fig 5.7, each random army "
+        "independently; default), random-two-uniform, none; or --basis for your own.")
+    restricted.add_argument("--game", default="rps", choices=["rps", "blotto"])
+    restricted.add_argument("--restriction", default=None,
+                            help="named restriction (see above); default per game")
+    restricted.add_argument("--basis", default=None,
+                            help='own restriction: basis strategies as rows, e.g. '
+                            '"1/2,1/2,0;0,1/2,1/2" (overrides --restriction)')
+    restricted.add_argument("--player", type=int, default=1, choices=[1, 2],
+                            help="the player --basis restricts")
+    restricted.add_argument("--steps", type=int, default=None,
+                            help="learning steps (default 100000 rps, 400000 blotto; 0: none)")
+    restricted.add_argument("--seed", type=int, default=0)
+    restricted.add_argument("--threshold", type=float, default=0.05,
+                            help="distance from the equilibrium set that counts as converged")
+    restricted.add_argument("--figure", type=Path, default=None,
+                            help="write the strategy trajectories (PNG) here")
+    restricted.set_defaults(func=_restricted)
+
     validate = sub.add_parser("validate", help="table of our results beside the thesis's")
     validate.add_argument("--full", action="store_true", help="thesis-sized runs (long)")
     validate.add_argument("--seeds", type=int, default=1, help="runs per experiment")
-    validate.add_argument("--only", choices=["matrix", "gridnav", "goofspiel", "gridsoccer"],
+    validate.add_argument("--only", choices=["matrix", "gridnav", "goofspiel", "gridsoccer",
+                                             "restricted"],
                           action="append", help="restrict to these families")
     validate.set_defaults(func=_validate)
 
@@ -115,11 +144,108 @@ def _gridnav(args: argparse.Namespace) -> int:
     return 0
 
 
+def _parse_basis(text: str) -> list[list[float]]:
+    from fractions import Fraction
+
+    try:
+        return [[float(Fraction(x.strip())) for x in row.split(",")] for row in text.split(";")]
+    except (ValueError, ZeroDivisionError) as error:
+        raise ValueError(f"--basis {text!r}: not rows of numbers ({error})") from None
+
+
+def _restricted(args: argparse.Namespace) -> int:
+    from keepout.learning.games.limitations import (
+        ACTION_NAMES,
+        DEFAULT_RESTRICTION,
+        LIMITATIONS,
+        Limitation,
+    )
+    from keepout.learning.restricted import (
+        Restriction,
+        as_fraction,
+        format_strategy,
+        matrix_guarantee,
+        pure_restricted_equilibria,
+        solve_zero_sum,
+    )
+    from keepout.learning.restricted_phc import CHAPTER_5_RATES, learning_run
+
+    examples = LIMITATIONS[args.game]
+    game = examples["none"].game
+    if args.basis is not None:
+        restrictions: list = [None, None]
+        restrictions[args.player - 1] = Restriction(_parse_basis(args.basis), "basis")
+        limitation = Limitation("basis", game, tuple(restrictions), True,
+                                "(your restriction)")
+    else:
+        name = args.restriction or DEFAULT_RESTRICTION[args.game]
+        if name not in examples:
+            raise ValueError(f"no restriction {name!r} for {args.game}; choose from "
+                             f"{', '.join(examples)}")
+        limitation = examples[name]
+    steps = args.steps if args.steps is not None else {"rps": 100_000}.get(args.game, 400_000)
+    if steps < 0 or args.threshold <= 0:
+        raise ValueError("--steps must be >= 0 and --threshold > 0")
+    for i, r in enumerate(limitation.restrictions):
+        if r is not None and r.n_actions != game.n_actions(i):
+            raise ValueError(f"--basis rows need {game.n_actions(i)} entries for player "
+                             f"{i + 1} of {args.game}, got {r.n_actions}")
+    names = ACTION_NAMES[args.game]
+    print(f"{args.game}, restriction {limitation.name}: {limitation.thesis}")
+    for i, r in enumerate(limitation.restrictions):
+        if r is not None:
+            print(f"  player {i + 1} plays mixtures of "
+                  + ", ".join(format_strategy(b) for b in r.basis)
+                  + f" over ({', '.join(names[i])})")
+    guarantee = matrix_guarantee(game, limitation.convex)
+    print(f"existence: {guarantee or 'not guaranteed (Fact 1: non-convex restriction)'}")
+    if not limitation.convex:
+        found = pure_restricted_equilibria(game, limitation.restrictions)
+        total = 1
+        for r in limitation.restrictions:
+            total *= r.n_basis if r is not None else 1
+        print(f"restricted equilibria among the {total} joint basis policies: "
+              + (", ".join(str(j) for j in found) if found else "none"))
+        return 0
+    solution = solve_zero_sum(game, limitation.restrictions)
+    nash = solve_zero_sum(game, (None, None))
+    for i, vertices in enumerate(solution.sets):
+        shown = " .. ".join(format_strategy(v) for v in vertices)
+        kind = "the segment " if len(vertices) == 2 else ("the polytope of " if len(
+            vertices) > 2 else "")
+        print(f"restricted equilibrium, player {i + 1}: {kind}{shown}")
+        if limitation.restrictions[i] is not None and len(vertices) == 1:
+            print(f"  = weights {format_strategy(solution.weights[i])} on its basis "
+                  f"strategies")
+    for i, sign in enumerate((1, -1)):
+        print(f"value to player {i + 1}: {as_fraction(sign * solution.value)} "
+              f"(unrestricted game: {as_fraction(sign * nash.value)})")
+    if steps == 0:
+        return 0
+    run = learning_run(game, limitation.restrictions, CHAPTER_5_RATES[args.game], steps,
+                       args.seed, record_every=max(steps // 1000, 1), progress=True)
+    for i in range(2):
+        print(f"WoLF-PHC player {i + 1} after {steps} steps: "
+              f"{[round(float(p), 3) for p in run.record[-1, i, : game.n_actions(i)]]}")
+    settled = run.converged_at(args.threshold)
+    print(f"distance from the restricted equilibrium set: final {run.distance[-1]:.4f}; "
+          + (f"below {args.threshold} from step {settled} on" if settled is not None
+             else f"not settled below {args.threshold} within the run"))
+    if args.figure is not None:
+        from keepout.experiments.trajectories import trajectory_figure
+
+        path = trajectory_figure(args.figure, run.record, run.record_every, solution.sets,
+                                 names, f"{args.game}, restriction {limitation.name}, "
+                                 f"WoLF-PHC seed {args.seed}")
+        print(f"figure: {path}")
+    return 0
+
+
 def _validate(args: argparse.Namespace) -> int:
     from keepout.learning import validation as v
 
     seeds = tuple(range(args.seeds))
-    families = args.only or ["matrix", "gridnav", "goofspiel", "gridsoccer"]
+    families = args.only or ["matrix", "gridnav", "goofspiel", "gridsoccer", "restricted"]
     rows = []
     if "matrix" in families:
         steps = (1_000_000, 1_000_000) if args.full else (50_000, 120_000)
@@ -136,6 +262,9 @@ def _validate(args: argparse.Namespace) -> int:
             rows += v.validate_gridsoccer(seeds=seeds, progress=True)
         else:
             rows += v.validate_gridsoccer(100_000, 50_000, 25_000, 30_000, 30_000, seeds, True)
+    if "restricted" in families:
+        sizes = (100_000, 1_000_000) if args.full else (20_000, 100_000)
+        rows += v.validate_restricted(sizes[0], sizes[1], seeds, progress=True)
     print(v.format_table(rows))
     differs = [r for r in rows if not r.agrees]
     if differs:

@@ -227,3 +227,89 @@ def validate_gridnav(steps: int = 100_000, seeds: Sequence[int] = (0,)) -> list[
             "Fig 4.5: converges to one pure equilibrium (one E/W, one N); PHC similar",
             reached == len(outcomes), f"{steps} steps, seeds {list(seeds)}"))
     return rows
+
+
+def _fraction_text(x: float) -> str:
+    from keepout.learning.restricted import as_fraction
+
+    return str(as_fraction(x)).replace("-", "−")
+
+
+def convergence_text(steps: Sequence[int | None], length: int) -> tuple[float, str]:
+    """Mean steps to converge (censored runs count as ``length``), formatted with its 95%
+    interval and the number of runs that never settled."""
+    from keepout.experiments.stats import sample
+
+    s = sample([length if x is None else x for x in steps])
+    censored = sum(x is None for x in steps)
+    interval = "" if s.n < 2 else f" ± {s.half_width:,.0f}"
+    return s.mean, f"{s.mean:,.0f}{interval}" + (f" ({censored} never)" if censored else "")
+
+
+def validate_restricted(rps_steps: int = 20_000, blotto_steps: int = 100_000,
+                        seeds: Sequence[int] = (0,), threshold: float = 0.1,
+                        progress: bool = False) -> list[Row]:
+    """Chapter 5: exact restricted equilibria (Facts 1, 4; §5.3.1-2) and the remark that
+    restricted play converges faster (steps until the distance stays below ``threshold``).
+
+    Steps of 0 skip that game's learning runs.
+    """
+    from keepout.learning.games.limitations import LIMITATIONS
+    from keepout.learning.restricted import (
+        format_strategy,
+        is_restricted_equilibrium,
+        pure_restricted_equilibria,
+        solve_zero_sum,
+    )
+    from keepout.learning.restricted_phc import CHAPTER_5_RATES, compare_convergence
+
+    rps, blotto = LIMITATIONS["rps"], LIMITATIONS["blotto"]
+    rows = []
+    lim = rps["paper-half"]
+    restricted, nash = solve_zero_sum(lim.game, lim.restrictions), solve_zero_sum(
+        lim.game, (None, None))
+    rows.append(Row(
+        "rps, player 1 plays Paper 1/2", "player 2's value, restricted / Nash (LP)",
+        f"{_fraction_text(-restricted.value)} / {_fraction_text(-nash.value)}",
+        "§5.3.1, Fig 5.5: 1/6 compared to 0",
+        abs(-restricted.value - 1 / 6) < 1e-9 and abs(nash.value) < 1e-9,
+        "restricted equilibrium " + " v. ".join(format_strategy(s)
+                                                for s in restricted.strategies)))
+    lim = rps["paper-half-column"]
+    fact4 = solve_zero_sum(lim.game, lim.restrictions)
+    joint = list(fact4.strategies)
+    rows.append(Row(
+        "rps, player 2 plays Paper 1/2", "restricted equilibrium; a Nash equilibrium?",
+        " v. ".join(format_strategy(s) for s in joint) + "; "
+        + ("yes" if is_restricted_equilibrium(lim.game, (None, None), joint) else "no"),
+        "Fact 4, Fig 5.1: a restricted equilibrium that is not Nash",
+        is_restricted_equilibrium(lim.game, lim.restrictions, joint)
+        and not is_restricted_equilibrium(lim.game, (None, None), joint)))
+    lim = rps["deterministic"]
+    pure = pure_restricted_equilibria(lim.game, lim.restrictions)
+    rows.append(Row("rps, both players deterministic", "restricted equilibria (of 9)",
+                    str(len(pure)), "Fact 1: none", not pure))
+    values = {name: solve_zero_sum(blotto[name].game, blotto[name].restrictions).value
+              for name in ("random-two", "random-two-uniform", "none")}
+    rows.append(Row(
+        "Blotto, player 1 allots 2 of 4 armies", "player 2's value, independent / uniform "
+        "random armies / Nash (LP)", " / ".join(_fraction_text(-v) for v in values.values()),
+        "§5.3.2, Fig 5.7: 0 compared to −14/9",
+        abs(values["random-two"]) < 1e-9 and abs(values["random-two-uniform"]) < 1e-9
+        and abs(values["none"] - 14 / 9) < 1e-9, "value the same under either reading"))
+    for game, lim, steps, figure in (("rps", rps["paper-half"], rps_steps, "Figs 5.4-5.5"),
+                                     ("blotto", blotto["random-two"], blotto_steps,
+                                      "Figs 5.6-5.7")):
+        if steps <= 0:
+            continue
+        result = compare_convergence(lim.game, lim.restrictions, CHAPTER_5_RATES[game],
+                                     steps, seeds, threshold,
+                                     record_every=max(steps // 500, 1), progress=progress)
+        mean_r, text_r = convergence_text(result.restricted, steps)
+        mean_u, text_u = convergence_text(result.unrestricted, steps)
+        rows.append(Row(
+            f"{game}, WoLF-PHC, {lim.name} v. unrestricted",
+            f"steps until distance stays < {threshold} (restricted / unrestricted)",
+            f"{text_r} / {text_u}", f"{figure}: restricted converges faster",
+            mean_r < mean_u, f"{steps} steps, seeds {list(seeds)}, Appendix A ch. 5 rates"))
+    return rows
