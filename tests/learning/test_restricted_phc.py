@@ -90,3 +90,14 @@ def test_restricted_rps_converges_faster_than_unrestricted():
     assert None not in result.restricted
     assert np.mean(result.restricted) < np.mean([s or result.steps for s in
                                                  result.unrestricted])
+
+
+@pytest.mark.expensive
+@pytest.mark.parametrize("name", ["random-two", "random-two-uniform"])
+def test_blotto_with_two_random_armies_converges_to_its_restricted_equilibrium(name):
+    # Figure 5.7: both players settle at the restricted equilibrium (column 3-0 / 0-3).
+    lim = LIMITATIONS["blotto"][name]
+    run = learning_run(lim.game, lim.restrictions, CHAPTER_5_RATES["blotto"], 300_000, 0,
+                       5000)
+    assert run.distance[-1] < 0.05
+    assert run.record[-1, 1, 1] + run.record[-1, 1, 2] < 0.05
