@@ -307,7 +307,8 @@ def pure_restricted_equilibria(game: MatrixGame, restrictions: Sequence[Restrict
                                ) -> list[tuple[int, ...]]:
     """Joint basis indices that are restricted equilibria when each player may play only
     its basis strategies themselves (a finite, non-convex space such as the deterministic
-    policies of Fact 1). Empty when none exists."""
+    policies of Fact 1; ``None`` gives a player its pure strategies). Empty when none
+    exists."""
     payoffs = implicit_payoffs(game, restrictions)
     scale = max(1.0, float(np.abs(payoffs).max()))
     found = []
