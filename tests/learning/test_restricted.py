@@ -92,6 +92,15 @@ def test_blotto_unrestricted_value_and_the_column_segment():
     assert distance_to_hull(np.array([1, 8, 8, 1]) / 18, sol.sets[1]) < EXACT
     assert same_set(COLONEL_BLOTTO.equilibrium_sets[1], BLOTTO_COLUMN_SEGMENT)
     assert same_set(COLONEL_BLOTTO.equilibrium_sets[0], [(F(4, 9), 0, F(1, 9), 0, F(4, 9))])
+    # Exact check, no LP: each end holds every row of player 1 to at most 14/9, and a step
+    # past an end along the segment lets some row earn more (so the ends are the ends).
+    rows = [[F(int(v)) for v in row] for row in COLONEL_BLOTTO.payoffs[0]]
+    for end, other in (BLOTTO_COLUMN_SEGMENT, BLOTTO_COLUMN_SEGMENT[::-1]):
+        assert max(sum(r * y for r, y in zip(row, end, strict=True)) for row in rows) == F(
+            14, 9)
+        past = [e + (e - o) / 10 for e, o in zip(end, other, strict=True)]
+        assert min(past) < 0 or max(sum(r * y for r, y in zip(row, past, strict=True))
+                                    for row in rows) > F(14, 9)
 
 
 def test_blotto_random_armies_bases_by_hand():
