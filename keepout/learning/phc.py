@@ -93,6 +93,14 @@ def epsilon_projection(pi: np.ndarray, epsilon: float) -> np.ndarray:
     return (1.0 - eta) * pi + eta / n
 
 
+def greedy_action(q: np.ndarray, rng: np.random.Generator | None) -> int:
+    """An action of highest value; a tie broken uniformly with ``rng`` (first one without)."""
+    best = np.flatnonzero(q == q.max())
+    if best.size == 1 or rng is None:
+        return int(best[0])
+    return int(best[rng.integers(best.size)])
+
+
 class PolicyHillClimber:
     """A tabular PHC / WoLF-PHC / Q-learner over integer states."""
 
@@ -121,8 +129,14 @@ class PolicyHillClimber:
         self.pair_counts[state, action] += 1
         return action
 
-    def learn(self, state: int, action: int, reward: float, next_state: int | None) -> None:
-        """Steps 2(b)-(d) for one transition; ``next_state`` None when the game reset."""
+    def learn(self, state: int, action: int, reward: float, next_state: int | None,
+              rng: np.random.Generator | None = None) -> None:
+        """Steps 2(b)-(d) for one transition; ``next_state`` None when the game reset.
+
+        Ties for the greedy action (common while optimistic initial Q-values are still
+        untouched) are broken uniformly at random with ``rng``, drawing only when there is
+        a tie; without ``rng`` the first of them wins (for steps worked by hand).
+        """
         cfg = self.config
         t = max(int(self.pair_counts[state, action]), 1)
         future = 0.0 if next_state is None else cfg.gamma * float(self.q[next_state].max())
@@ -130,7 +144,7 @@ class PolicyHillClimber:
         q = self.q[state]
         q[action] = (1.0 - alpha) * q[action] + alpha * (reward + future)
         pi = self.pi[state]
-        greedy = int(q.argmax())
+        greedy = greedy_action(q, rng)
         self.updates += 1
         if cfg.variant is PHCVariant.Q:
             pi[:] = 0.0

@@ -105,3 +105,18 @@ def test_save_load_round_trip(tmp_path):
     for name in ("q", "pi", "pi_bar", "state_counts", "pair_counts"):
         assert np.array_equal(getattr(again, name), getattr(wolf, name))
     assert again.config == wolf.config
+
+
+@pytest.mark.parametrize("variant", [PHCVariant.Q, PHCVariant.PHC])
+def test_ties_in_q_are_broken_at_random_with_the_generator(variant):
+    # Optimistic Q = 1, one action tried and found worse: the other three tie for greedy.
+    chosen = []
+    for seed in range(60):
+        me = learner(variant, n_actions=4, q_init=1.0, delta_w=constant(1.0))
+        me.learn(0, 0, 0.0, None, np.random.default_rng(seed))
+        chosen.append(int(me.pi[0].argmax()))
+    assert set(chosen) == {1, 2, 3}  # each tied action wins sometimes, the worse one never
+    twice = [learner(variant, n_actions=4, q_init=1.0, delta_w=constant(1.0)) for _ in "ab"]
+    for me in twice:
+        me.learn(0, 0, 0.0, None, np.random.default_rng(7))
+    assert np.array_equal(twice[0].pi, twice[1].pi)  # same generator, same choice

@@ -123,7 +123,7 @@ def train(game: GridNavigation, a: PolicyHillClimber, b: PolicyHillClimber,
         nxt = game.state
         for i in (0, 1):
             if active[i]:
-                learners[i].learn(s, actions[i], rewards[i], None if rewards[i] else nxt)
+                learners[i].learn(s, actions[i], rewards[i], None if rewards[i] else nxt, rng)
         if game.arrived(0) and game.arrived(1):
             game.reset()
             games += 1

@@ -93,8 +93,8 @@ def train(game: GridSoccer, a: PolicyHillClimber, b: PolicyHillClimber,
         nxt = None if reward != 0.0 else game.state
         if reward:
             goals[0 if reward > 0 else 1] += 1
-        a.learn(s, x, reward, nxt)
-        b.learn(s, y, -reward, nxt)
+        a.learn(s, x, reward, nxt, rng)
+        b.learn(s, y, -reward, nxt, rng)
     return goals[0], goals[1]
 
 
@@ -128,5 +128,5 @@ def _challenge(game: GridSoccer, frozen: PolicyHillClimber, challenger: PolicyHi
         if reward:
             goals[0 if reward > 0 else 1] += 1
         if learn:
-            challenger.learn(s, y, -reward, None if reward else game.state)
+            challenger.learn(s, y, -reward, None if reward else game.state, rng)
     return goals[0], goals[1]

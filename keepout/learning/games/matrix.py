@@ -126,7 +126,7 @@ def play_repeated(game: MatrixGame, learners: Sequence[PolicyHillClimber], steps
         joint = tuple(learner.act(0, rng) for learner in learners)
         rewards = payoffs[(slice(None), *joint)]
         for i, learner in enumerate(learners):
-            learner.learn(0, joint[i], float(rewards[i]), 0)
+            learner.learn(0, joint[i], float(rewards[i]), 0, rng)
         if (step + 1) % record_every == 0:
             row = (step + 1) // record_every - 1
             for i, learner in enumerate(learners):
