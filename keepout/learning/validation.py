@@ -13,7 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from keepout.learning.games.goofspiel import goofspiel_coder, play_agents
+from keepout.learning.games.goofspiel import challenger_coder, goofspiel_coder, play_agents
+from keepout.learning.games.goofspiel_exact import agent_bidder, best_response
 from keepout.learning.games.gridnav import self_play as gridnav_self_play
 from keepout.learning.games.gridsoccer import (
     GridSoccer,
@@ -30,6 +31,10 @@ from keepout.learning.games.matrix import (
 from keepout.learning.grawolf import GraWoLF, Variant, challenger_config, goofspiel_config
 from keepout.learning.phc import PHCVariant, PolicyHillClimber
 from keepout.learning.policy import UniformPolicy
+from keepout.learning.tiles import TileCoder
+
+EXACT_CARDS = 5
+"""Goofspiel sizes up to which validation also computes the exact best response."""
 
 
 @dataclass(frozen=True)
@@ -112,20 +117,44 @@ class GoofspielResult:
         vs_random: the learnt policy's mean score difference against R (Fig 6.4).
         vs_challenger: its mean score difference against a trained challenger (Fig 6.3).
         winning_fraction: fraction of the learner's updates that used delta_w.
+        vs_exact: its value against the exact best response (n <= 5, else None).
+        random_vs_challenger: R's value against a challenger trained the same way (the
+            like-for-like baseline of Fig 6.3).
     """
 
     vs_random: float
     vs_challenger: float
     winning_fraction: float
+    vs_exact: float | None = None
+    random_vs_challenger: float | None = None
+
+
+def train_goofspiel_challenger(n: int, frozen, coder: TileCoder, games: int,
+                               rng: np.random.Generator, challenger_coder: TileCoder,
+                               challenger: GraWoLF | None = None,
+                               progress: bool = False) -> GraWoLF:
+    """The thesis's challenger (GraWoLF at the fixed rate delta_l, Appendix A's goofspiel
+    rates) trained ``games`` games in seat two against ``frozen`` (seen through ``coder``);
+    pass ``challenger`` to continue training one."""
+    from tqdm import tqdm
+
+    if challenger is None:
+        challenger = GraWoLF(challenger_config(goofspiel_config(challenger_coder.table_size)))
+    for _ in tqdm(range(games), disable=not progress, desc="challenger", unit="game",
+                  mininterval=1.0):
+        play_agents(n, frozen, challenger, coder, rng, challenger_coder)
+    return challenger
 
 
 def goofspiel_run(n: int, variant: Variant, train_games: int, challenger_games: int,
                   eval_games: int, seed: int, progress: bool = False) -> GoofspielResult:
-    """Self-play for ``train_games``, then the policy frozen against R and a challenger."""
+    """Self-play for ``train_games``, then the policy frozen against R, the thesis's
+    challenger and (n <= 5) the exact best response; also R against the same challenger."""
     from tqdm import tqdm
 
     rng = np.random.default_rng(seed)
     coder = goofspiel_coder(n, seed=seed)
+    ch_coder = challenger_coder(n, seed=seed)
     config = goofspiel_config(coder.table_size, variant)
     one, two = GraWoLF(config), GraWoLF(config)
     for _ in tqdm(range(train_games), disable=not progress, desc=f"goofspiel {n} {variant.value}",
@@ -135,15 +164,17 @@ def goofspiel_run(n: int, variant: Variant, train_games: int, challenger_games: 
     points = n * (n + 1) / 2
     vs_random = np.mean([play_agents(n, frozen, UniformPolicy(), coder, rng)
                          for _ in range(eval_games)]) / points
-    challenger = GraWoLF(challenger_config(config))
-    for _ in tqdm(range(challenger_games), disable=not progress, desc="challenger",
-                  unit="game", mininterval=1.0):
-        play_agents(n, frozen, challenger, coder, rng)
-    fixed = challenger.frozen()
-    vs_challenger = np.mean([play_agents(n, frozen, fixed, coder, rng)
-                             for _ in range(eval_games)]) / points
-    return GoofspielResult(float(vs_random), float(vs_challenger),
-                           one.stats().winning_fraction)
+
+    def challenged(policy) -> float:
+        fixed = train_goofspiel_challenger(n, policy, coder, challenger_games, rng, ch_coder,
+                                           progress=progress).frozen()
+        return float(np.mean([play_agents(n, policy, fixed, coder, rng, ch_coder)
+                              for _ in range(eval_games)]) / points)
+
+    exact = (best_response(n, agent_bidder(frozen, coder)).value if n <= EXACT_CARDS
+             else None)
+    return GoofspielResult(float(vs_random), challenged(frozen), one.stats().winning_fraction,
+                           exact, challenged(UniformPolicy()))
 
 
 def validate_goofspiel(sizes: Sequence[int] = (4,), train_games: int = 40_000,

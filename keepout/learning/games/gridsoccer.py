@@ -11,6 +11,7 @@ Other moves off the grid fail. Discount 0.9 per step (Littman's) *(default)*.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import replace
 
 import numpy as np
@@ -49,22 +50,34 @@ class GridSoccer:
     def step(self, action_a: int, action_b: int) -> float:
         """Play a joint action; returns A's reward (+1 A scored, -1 B scored, else 0)."""
         order = (0, 1) if self.rng.random() < 0.5 else (1, 0)
-        actions = (action_a, action_b)
-        for mover in order:
-            dr, dc = _MOVES[actions[mover]]
-            r, c = self.pos[mover][0] + dr, self.pos[mover][1] + dc
-            other = 1 - mover
-            if self.ball == mover and r in _GOAL_ROWS and c == (-1 if mover == 0 else COLS):
-                self.reset()
-                return 1.0 if mover == 0 else -1.0
-            if not (0 <= r < ROWS and 0 <= c < COLS):
-                continue
-            if (r, c) == self.pos[other]:
-                if self.ball == mover:
-                    self.ball = other
-                continue
-            self.pos[mover] = (r, c)
-        return 0.0
+        reward, pos, ball = resolve(self.pos, self.ball, (action_a, action_b), order)
+        if reward:
+            self.reset()
+        else:
+            self.pos, self.ball = list(pos), ball
+        return reward
+
+
+def resolve(pos: Sequence[tuple[int, int]], ball: int, actions: tuple[int, int],
+            order: tuple[int, int]) -> tuple[float, tuple[tuple[int, int], ...], int]:
+    """One joint action executed in ``order``: (A's reward, positions, ball holder); the
+    positions are meaningless after a goal (the game restarts). The rule the game and the
+    exact model (:mod:`keepout.learning.games.gridsoccer_exact`) share."""
+    pos = list(pos)
+    for mover in order:
+        dr, dc = _MOVES[actions[mover]]
+        r, c = pos[mover][0] + dr, pos[mover][1] + dc
+        other = 1 - mover
+        if ball == mover and r in _GOAL_ROWS and c == (-1 if mover == 0 else COLS):
+            return (1.0 if mover == 0 else -1.0), tuple(pos), ball
+        if not (0 <= r < ROWS and 0 <= c < COLS):
+            continue
+        if (r, c) == pos[other]:
+            if ball == mover:
+                ball = other
+            continue
+        pos[mover] = (r, c)
+    return 0.0, tuple(pos), ball
 
 
 def soccer_config(variant: PHCVariant, losing_rate: bool = False) -> PHCConfig:

@@ -1,0 +1,147 @@
+"""Exact worst case of a frozen grid-soccer policy: the MDP it induces, solved.
+
+With A's policy frozen (as evaluated: its epsilon-projected behaviour), B faces an MDP over
+the game's 800 state indices (40 of them, both players in one cell, unreachable). The
+thesis's measure is the share of games A wins against its challenger; a game ends at the
+first goal and the next starts afresh, so over a long evaluation A's share of goals is
+``P_A / (P_A + P_B)``, the probabilities that A, or B, scores first from the start (A at
+row 1 column 3, B at row 2 column 1, possession drawn at random). B's exact best response
+minimises that ratio: Dinkelbach's method, each step a value iteration with ``1 - rho``
+paid for B's goal and ``-rho`` for A's, ``rho`` the last policy's share (a discount of
+:data:`GAMMA` so that B does not wait forever where it cannot lose; the share itself is
+exact and undiscounted).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from keepout.learning.games.gridsoccer import (
+    COLS,
+    N_ACTIONS,
+    N_STATES,
+    ROWS,
+    START,
+    resolve,
+    state_index,
+)
+
+
+@dataclass(frozen=True)
+class InducedModel:
+    """B's MDP against a frozen A: ``move[s, b, s']`` the chance of reaching ``s'`` without
+    a goal, ``goal_a[s, b]`` and ``goal_b[s, b]`` the chances of each side scoring."""
+
+    move: np.ndarray
+    goal_a: np.ndarray
+    goal_b: np.ndarray
+
+
+def _decode(s: int) -> tuple[tuple[int, int], tuple[int, int], int]:
+    cells, ball = divmod(s, 2)
+    a, b = divmod(cells, ROWS * COLS)
+    return divmod(a, COLS), divmod(b, COLS), ball
+
+
+def induced_model(pi_a: np.ndarray) -> InducedModel:
+    """The MDP B faces when A plays ``pi_a[s]`` (shape ``(N_STATES, N_ACTIONS)``)."""
+    pi_a = np.asarray(pi_a, dtype=np.float64)
+    if pi_a.shape != (N_STATES, N_ACTIONS):
+        raise ValueError(f"A's policy must have shape {(N_STATES, N_ACTIONS)}, got "
+                         f"{pi_a.shape}")
+    move = np.zeros((N_STATES, N_ACTIONS, N_STATES))
+    goal_a, goal_b = np.zeros((N_STATES, N_ACTIONS)), np.zeros((N_STATES, N_ACTIONS))
+    for s in range(N_STATES):
+        a, b, ball = _decode(s)
+        if a == b:
+            move[s, :, s] = 1.0  # unreachable; absorbing, scores nothing
+            continue
+        for x in np.flatnonzero(pi_a[s] > 0.0):
+            for y in range(N_ACTIONS):
+                for order in ((0, 1), (1, 0)):
+                    p = 0.5 * pi_a[s, x]
+                    reward, pos, holder = resolve((a, b), ball, (int(x), y), order)
+                    if reward > 0:
+                        goal_a[s, y] += p
+                    elif reward < 0:
+                        goal_b[s, y] += p
+                    else:
+                        move[s, y, state_index(pos[0], pos[1], holder)] += p
+    return InducedModel(move, goal_a, goal_b)
+
+
+START_STATES = tuple(state_index(START[0], START[1], ball) for ball in (0, 1))
+
+
+def first_goal_chances(model: InducedModel, pi_b: np.ndarray) -> tuple[float, float]:
+    """(P_A, P_B): the chances that A, or B, scores first from the start when B plays
+    ``pi_b[s]``: the absorbing-chain equations on the states from which a goal can still
+    come (elsewhere the game stalls forever and both chances are 0)."""
+    chain = (pi_b[:, :, None] * model.move).sum(axis=1)
+    r = np.stack([(pi_b * model.goal_a).sum(1), (pi_b * model.goal_b).sum(1)], axis=1)
+    live = r.sum(axis=1) > 0.0
+    while True:
+        grown = live | (chain[:, live].sum(axis=1) > 0.0)
+        if np.array_equal(grown, live):
+            break
+        live = grown
+    x = np.zeros_like(r)
+    idx = np.flatnonzero(live)
+    x[idx] = np.linalg.solve(np.eye(idx.size) - chain[np.ix_(idx, idx)], r[idx])
+    p = x[list(START_STATES)].mean(axis=0)
+    return float(p[0]), float(p[1])
+
+
+def percent_won(model: InducedModel, pi_b: np.ndarray) -> float:
+    """A's exact share of goals (percent) against B playing ``pi_b``."""
+    p_a, p_b = first_goal_chances(model, pi_b)
+    return 100.0 * p_a / max(p_a + p_b, 1e-300)
+
+
+GAMMA = 0.9999
+"""The discount of B's policy iteration: undiscounted, a policy that can score with
+certainty ties with one that waits forever (the optimal values cannot tell them apart), so
+a slight discount makes B score sooner; the share itself is measured undiscounted."""
+
+
+def _greedy(model: InducedModel, pay_b: float, pay_a: float,
+            start: np.ndarray | None = None, max_rounds: int = 200) -> np.ndarray:
+    """Policy iteration (discount :data:`GAMMA`, exact evaluations) paying ``pay_b`` for
+    B's goal and ``pay_a`` for A's, from ``start``; returns a deterministic optimal policy."""
+    reward = pay_b * model.goal_b + pay_a * model.goal_a
+    policy = np.zeros(N_STATES, dtype=np.int64) if start is None else start.argmax(axis=1)
+    rows = np.arange(N_STATES)
+    for _ in range(max_rounds):
+        chain = model.move[rows, policy]
+        v = np.linalg.solve(np.eye(N_STATES) - GAMMA * chain, reward[rows, policy])
+        q = reward + GAMMA * (model.move.reshape(-1, N_STATES) @ v).reshape(N_STATES, -1)
+        better = q.max(axis=1) > q[rows, policy] + 1e-12
+        if not better.any():
+            break
+        policy = np.where(better, q.argmax(axis=1), policy)
+    return np.eye(N_ACTIONS)[policy]
+
+
+@dataclass(frozen=True)
+class SoccerBestResponse:
+    """A's exact worst case: ``percent_won`` (its share of goals against ``policy``, B's
+    deterministic best response, ``(N_STATES, N_ACTIONS)``)."""
+
+    percent_won: float
+    policy: np.ndarray
+
+
+def best_response(pi_a: np.ndarray, iterations: int = 30) -> SoccerBestResponse:
+    """B's policy minimising A's share of goals (Dinkelbach from rho = 1/2)."""
+    model = induced_model(pi_a)
+    rho, best = 0.5, None
+    for _ in range(iterations):
+        policy = _greedy(model, 1.0 - rho, -rho, best)
+        p_a, p_b = first_goal_chances(model, policy)
+        share = p_b / max(p_a + p_b, 1e-300)
+        if best is not None and share <= rho + 1e-12:
+            break
+        rho, best = share, policy
+    return SoccerBestResponse(100.0 * (1.0 - rho), best)
