@@ -118,15 +118,28 @@ def _frozen_copy(learner: PolicyHillClimber) -> PolicyHillClimber:
     return copy
 
 
+def behaviour_table(learner: PolicyHillClimber) -> np.ndarray:
+    """The action distribution a learner samples in every state (pi with exploration)."""
+    return np.stack([learner.behaviour(s) for s in range(learner.config.n_states)])
+
+
+def train_challenger(policy: PolicyHillClimber, rng: np.random.Generator, steps: int,
+                     challenger: PolicyHillClimber | None = None) -> PolicyHillClimber:
+    """§4.4.3's challenger: Q-learning (the soccer rates, optimistic Q = 1) in B's seat,
+    ``steps`` joint actions against A's frozen policy; pass ``challenger`` to go on."""
+    frozen = _frozen_copy(policy)
+    if challenger is None:
+        challenger = PolicyHillClimber(soccer_config(PHCVariant.Q))
+    _challenge(GridSoccer(rng), frozen, challenger, steps, learn=True)
+    return challenger
+
+
 def percent_won_against_challenger(policy: PolicyHillClimber, rng: np.random.Generator,
                                    challenger_steps: int, eval_steps: int) -> float:
     """Freeze A's policy, train a Q-learning challenger as B, then count A's share of goals."""
-    frozen = _frozen_copy(policy)
-    challenger = PolicyHillClimber(soccer_config(PHCVariant.Q))
-    game = GridSoccer(rng)
-    # The challenger learns in B's seat; A's frozen policy plays but does not learn.
-    _challenge(game, frozen, challenger, challenger_steps, learn=True)
-    won, lost = _challenge(game, frozen, challenger, eval_steps, learn=False)
+    challenger = train_challenger(policy, rng, challenger_steps)
+    won, lost = _challenge(GridSoccer(rng), _frozen_copy(policy), challenger, eval_steps,
+                           learn=False)
     return 100.0 * won / max(won + lost, 1)
 
 

@@ -1,0 +1,130 @@
+"""Exact best responses: goofspiel's enumerated tree and grid soccer's induced MDP, held to
+known values, to sampled play, and to the learned challengers they calibrate."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from keepout.learning.games.goofspiel import (
+    TiledPlayer,
+    goofspiel_coder,
+    play_agents,
+    play_game,
+)
+from keepout.learning.games.goofspiel_exact import agent_bidder, best_response, exact_value
+from keepout.learning.games.gridsoccer import (
+    N_ACTIONS,
+    N_STATES,
+    GridSoccer,
+    PolicyHillClimber,
+    behaviour_table,
+    soccer_config,
+    train,
+    train_challenger,
+)
+from keepout.learning.games.gridsoccer_exact import best_response as soccer_best_response
+from keepout.learning.games.gridsoccer_exact import induced_model, percent_won
+from keepout.learning.grawolf import GraWoLF, Variant, goofspiel_config
+from keepout.learning.phc import PHCVariant
+from keepout.learning.policy import UniformPolicy
+from keepout.learning.validation import train_goofspiel_challenger
+
+
+def card_matcher(hand, opp, deck, card):
+    return np.array([1.0 if c == card else 0.0 for c in hand])
+
+
+def uniform(hand, opp, deck, card):
+    return np.full(len(hand), 1.0 / len(hand))
+
+
+def test_random_policy_exactly_loses_table_2_2_points_and_the_matcher_is_its_best_reply():
+    assert exact_value(4, uniform, uniform) == pytest.approx(0.0, abs=1e-12)
+    assert exact_value(4, uniform, card_matcher) == pytest.approx(-2.5 / 10)
+    assert best_response(4, uniform).value == pytest.approx(-2.5 / 10)  # Ross (1971)
+    assert best_response(5, card_matcher).value < best_response(5, uniform).value  # §6.3
+    with pytest.raises(ValueError, match="cards"):
+        best_response(9, uniform)
+
+
+@pytest.fixture(scope="module")
+def trained_goofspiel():
+    n = 4
+    coder = goofspiel_coder(n)
+    one, two = (GraWoLF(goofspiel_config(coder.table_size, Variant.FAST)) for _ in "ab")
+    rng = np.random.default_rng(3)
+    for _ in range(1000):
+        play_agents(n, one, two, coder, rng)
+    return n, coder, one.frozen(), two.frozen()
+
+
+def test_exact_goofspiel_values_agree_with_sampled_play(trained_goofspiel):
+    n, coder, frozen, other = trained_goofspiel
+    rng = np.random.default_rng(4)
+    games = 3000
+    sampled = np.array([play_agents(n, frozen, other, coder, rng) for _ in range(games)]) / 10
+    exact = exact_value(n, agent_bidder(frozen, coder), agent_bidder(other, coder))
+    assert abs(sampled.mean() - exact) < 4 * sampled.std() / np.sqrt(games)
+    br = best_response(n, agent_bidder(frozen, coder))
+    player = TiledPlayer(frozen, coder, 0)
+
+    def reply(hand, opp, deck, card, _rng):
+        return br.policy[(tuple(sorted(hand)), tuple(sorted(opp)), tuple(sorted(deck)), card)]
+
+    scores = []
+    for _ in range(games):
+        frozen.begin_episode()
+        scores.append(play_game(n, player.choose, reply, rng) / 10)
+    scores = np.array(scores)
+    assert abs(scores.mean() - br.value) < 4 * scores.std() / np.sqrt(games)
+
+
+def test_no_learned_challenger_beats_the_exact_best_response(trained_goofspiel):
+    n, coder, frozen, _ = trained_goofspiel
+    worst = best_response(n, agent_bidder(frozen, coder)).value
+    challenger = train_goofspiel_challenger(n, frozen, coder, 1000, np.random.default_rng(5),
+                                            coder)
+    learned = exact_value(n, agent_bidder(frozen, coder),
+                          agent_bidder(challenger.frozen(), coder))
+    assert worst <= learned
+    assert worst < exact_value(n, agent_bidder(frozen, coder), agent_bidder(UniformPolicy(),
+                                                                             coder))
+
+
+def test_soccer_model_is_a_distribution_and_symmetric_play_is_even():
+    uniform_a = np.full((N_STATES, N_ACTIONS), 1.0 / N_ACTIONS)
+    model = induced_model(uniform_a)
+    total = model.move.sum(axis=2) + model.goal_a + model.goal_b
+    assert np.allclose(total, 1.0)
+    assert percent_won(model, uniform_a) == pytest.approx(50.0, abs=1e-6)  # mirror symmetry
+    with pytest.raises(ValueError, match="shape"):
+        induced_model(uniform_a[:10])
+
+
+@pytest.fixture(scope="module")
+def trained_soccer():
+    rng = np.random.default_rng(6)
+    a, b = (PolicyHillClimber(soccer_config(PHCVariant.WOLF)) for _ in "ab")
+    train(GridSoccer(rng), a, b, 10_000)
+    return a
+
+
+def test_exact_soccer_best_response_agrees_with_sampled_play_and_beats_q_learning(
+        trained_soccer):
+    pi_a = behaviour_table(trained_soccer)
+    br = soccer_best_response(pi_a)
+    rng = np.random.default_rng(7)
+    game, goals = GridSoccer(rng), [0, 0]
+    for _ in range(30_000):
+        s = game.state
+        reward = game.step(int(rng.choice(N_ACTIONS, p=pi_a[s])), int(br.policy[s].argmax()))
+        if reward:
+            goals[0 if reward > 0 else 1] += 1
+    games = sum(goals)
+    share = goals[0] / games
+    p = br.percent_won / 100
+    assert abs(share - p) < 4 * np.sqrt(p * (1 - p) / games) + 1e-3
+    challenger = train_challenger(trained_soccer, np.random.default_rng(8), 10_000)
+    learned = percent_won(induced_model(pi_a), behaviour_table(challenger))
+    assert br.percent_won <= learned < 50.0
