@@ -7,6 +7,7 @@ import argparse
 from keepout.cli.train import add_task_options, keepout_config
 
 SIDES = ("attacker", "defender")
+GAMES = ("keepout", "goofspiel", "gridsoccer")
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -18,10 +19,23 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "confidence interval. The challenger is saved beside the policy, in "
                     "<policy>-challenger/ (resumable with --resume).")
     parser.add_argument("policy", metavar="POLICY", help="a saved policy (.npz)")
-    parser.add_argument("--side", choices=SIDES, required=True,
-                        help="the side POLICY plays; the challenger plays the other")
-    parser.add_argument("--trials", type=int, default=4000, help="challenger training trials")
-    parser.add_argument("--eval-trials", type=int, default=1000)
+    parser.add_argument("--game", choices=GAMES, default="keepout",
+                        help="keepout (default); goofspiel (POLICY a GraWoLF checkpoint, "
+                             "player one) or gridsoccer (a PHC checkpoint, player A)")
+    parser.add_argument("--challenger", action="append", choices=["grawolf", "exact", "deep"],
+                        help="challenger kind(s), repeatable: grawolf, the thesis's learned "
+                             "challenger (GraWoLF at delta_l; Q-learning in grid soccer); "
+                             "exact, the exact best response (goofspiel up to 5 cards, grid "
+                             "soccer); deep (not available yet). Default: every kind the "
+                             "game offers")
+    parser.add_argument("--cards", type=int, default=4, help="goofspiel's n")
+    parser.add_argument("--side", choices=SIDES,
+                        help="keepout: the side POLICY plays; the challenger plays the other")
+    parser.add_argument("--trials", type=int, default=None,
+                        help="challenger training trials (keepout, 4000), games (goofspiel) "
+                             "or steps (grid soccer); defaults: the converged sizes (README)")
+    parser.add_argument("--eval-trials", type=int, default=None,
+                        help="evaluation trials, games or steps (1000, 1000, 100000)")
     parser.add_argument("--checkpoint-every", type=int, default=500, metavar="N")
     parser.add_argument("--out", default=None,
                         help="challenger folder (default: beside POLICY)")
@@ -33,6 +47,62 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run_challenge(args: argparse.Namespace) -> int:
+    if args.game != "keepout":
+        return _small_game(args)
+    from keepout.learning.challengers import check_kinds
+
+    check_kinds(args.challenger or ["grawolf"], False, "keepout")
+    if args.side is None:
+        raise ValueError("--side is required for a keepout policy")
+    args.trials = 4000 if args.trials is None else args.trials
+    args.eval_trials = 1000 if args.eval_trials is None else args.eval_trials
+    return _keepout(args)
+
+
+def _small_game(args: argparse.Namespace) -> int:
+    """Goofspiel and grid soccer: every requested kind, then which found the worst case."""
+    from keepout.learning.challengers import (
+        format_results,
+        goofspiel_challenges,
+        gridsoccer_challenges,
+    )
+
+    for name in ("trials", "eval_trials"):
+        if getattr(args, name) is not None and getattr(args, name) < 1:
+            raise ValueError(f"--{name.replace('_', '-')} must be at least 1")
+    if args.game == "goofspiel":
+        from keepout.learning.games.goofspiel import CHALLENGER_GAMES, goofspiel_coder
+        from keepout.learning.games.goofspiel_exact import MAX_CARDS
+        from keepout.learning.grawolf import GraWoLF
+
+        if args.cards < 2:
+            raise ValueError("--cards must be at least 2")
+        kinds = args.challenger or (["grawolf", "exact"] if args.cards <= MAX_CARDS
+                                    else ["grawolf"])
+        learner = GraWoLF.load(args.policy)
+        coder = goofspiel_coder(args.cards, learner.config.table_size)
+        results = goofspiel_challenges(args.cards, learner.frozen(), coder, kinds,
+                                       args.trials or CHALLENGER_GAMES,
+                                       args.eval_trials or 1000, args.seed)
+        unit = "of the points"
+    else:
+        from keepout.learning.games.gridsoccer import CHALLENGER_STEPS, N_ACTIONS, N_STATES
+        from keepout.learning.phc import PolicyHillClimber
+
+        learner = PolicyHillClimber.load(args.policy)
+        if (learner.config.n_states, learner.config.n_actions) != (N_STATES, N_ACTIONS):
+            raise ValueError(f"{args.policy}: not a grid soccer policy ({N_STATES} states, "
+                             f"{N_ACTIONS} actions)")
+        results = gridsoccer_challenges(learner, args.challenger or ["grawolf", "exact"],
+                                        args.trials or CHALLENGER_STEPS,
+                                        args.eval_trials or 100_000, args.seed)
+        unit = "% of goals"
+    print(f"{args.policy} ({args.game}, frozen, player one) against each challenger:")
+    print(format_results(results, unit))
+    return 0
+
+
+def _keepout(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from tqdm import tqdm
@@ -70,4 +140,5 @@ def run_challenge(args: argparse.Namespace) -> int:
           f"the {args.side}): {result.value}")
     print(f"attacker success rate: {result.success}")
     print(f"challenger: {challenger}")
+    print("worst case found by: grawolf (the only challenger kind keepout offers yet)")
     return 0

@@ -118,15 +118,12 @@ class GoofspielResult:
         vs_challenger: its mean score difference against a trained challenger (Fig 6.3).
         winning_fraction: fraction of the learner's updates that used delta_w.
         vs_exact: its value against the exact best response (n <= 5, else None).
-        random_vs_challenger: R's value against a challenger trained the same way (the
-            like-for-like baseline of Fig 6.3).
     """
 
     vs_random: float
     vs_challenger: float
     winning_fraction: float
     vs_exact: float | None = None
-    random_vs_challenger: float | None = None
 
 
 def train_goofspiel_challenger(n: int, frozen, coder: TileCoder, games: int,
@@ -149,7 +146,7 @@ def train_goofspiel_challenger(n: int, frozen, coder: TileCoder, games: int,
 def goofspiel_run(n: int, variant: Variant, train_games: int, challenger_games: int,
                   eval_games: int, seed: int, progress: bool = False) -> GoofspielResult:
     """Self-play for ``train_games``, then the policy frozen against R, the thesis's
-    challenger and (n <= 5) the exact best response; also R against the same challenger."""
+    challenger and (n <= 5) the exact best response."""
     from tqdm import tqdm
 
     rng = np.random.default_rng(seed)
@@ -165,16 +162,30 @@ def goofspiel_run(n: int, variant: Variant, train_games: int, challenger_games: 
     vs_random = np.mean([play_agents(n, frozen, UniformPolicy(), coder, rng)
                          for _ in range(eval_games)]) / points
 
-    def challenged(policy) -> float:
-        fixed = train_goofspiel_challenger(n, policy, coder, challenger_games, rng, ch_coder,
-                                           progress=progress).frozen()
-        return float(np.mean([play_agents(n, policy, fixed, coder, rng, ch_coder)
-                              for _ in range(eval_games)]) / points)
-
+    fixed = train_goofspiel_challenger(n, frozen, coder, challenger_games, rng, ch_coder,
+                                       progress=progress).frozen()
+    vs_challenger = np.mean([play_agents(n, frozen, fixed, coder, rng, ch_coder)
+                             for _ in range(eval_games)]) / points
     exact = (best_response(n, agent_bidder(frozen, coder)).value if n <= EXACT_CARDS
              else None)
-    return GoofspielResult(float(vs_random), challenged(frozen), one.stats().winning_fraction,
-                           exact, challenged(UniformPolicy()))
+    return GoofspielResult(float(vs_random), float(vs_challenger),
+                           one.stats().winning_fraction, exact)
+
+
+def random_policy_challenges(n: int, challenger_games: int, eval_games: int,
+                             seed: int) -> tuple[float, float | None]:
+    """R under the same challengers as the learners: (v. the thesis's challenger, v. the
+    exact best response or None), the like-for-like baseline of Fig 6.3."""
+    rng = np.random.default_rng([seed, 99])
+    coder, ch_coder = goofspiel_coder(n, seed=seed), challenger_coder(n, seed=seed)
+    random = UniformPolicy()
+    fixed = train_goofspiel_challenger(n, random, coder, challenger_games, rng,
+                                       ch_coder).frozen()
+    value = np.mean([play_agents(n, random, fixed, coder, rng, ch_coder)
+                     for _ in range(eval_games)]) / (n * (n + 1) / 2)
+    exact = (best_response(n, agent_bidder(random, coder)).value if n <= EXACT_CARDS
+             else None)
+    return float(value), exact
 
 
 def validate_goofspiel(sizes: Sequence[int] = (4,), train_games: int = 40_000,
@@ -191,13 +202,30 @@ def validate_goofspiel(sizes: Sequence[int] = (4,), train_games: int = 40_000,
             f"{wolf_random.mean():+.3f}", "Fig 6.4: positive, significant for n = 4, 8, 13",
             bool(wolf_random.mean() > 0),
             f"{train_games} games, {eval_games} eval, seeds {list(seeds)}"))
-        ch = {v: np.mean([r.vs_challenger for r in results[v]]) for v in Variant}
+        random = [random_policy_challenges(n, challenger_games, eval_games, s) for s in seeds]
+        kinds = {"grawolf": ({v: np.mean([r.vs_challenger for r in results[v]])
+                              for v in Variant}, np.mean([r[0] for r in random]))}
+        if n <= EXACT_CARDS:
+            kinds["exact"] = ({v: np.mean([r.vs_exact for r in results[v]]) for v in Variant},
+                              np.mean([r[1] for r in random]))
+        for kind, (values, r_value) in kinds.items():
+            rows.append(Row(
+                f"goofspiel n={n}, v. {kind} challenger", "value, WoLF / Fast / Slow (R)",
+                " / ".join(f"{values[v]:+.3f}" for v in Variant) + f" ({r_value:+.3f})",
+                "Fig 6.3: WoLF above Fast and Slow, all above R",
+                bool(values[Variant.WOLF] > max(values[Variant.FAST], values[Variant.SLOW])
+                     and min(values.values()) > r_value),
+                f"challenger {challenger_games} games, seeds {list(seeds)}"))
+        worst = {v: min((vals[v], kind) for kind, (vals, _) in kinds.items()) for v in Variant}
+        r_worst = min((r_value, kind) for kind, (_, r_value) in kinds.items())
         rows.append(Row(
-            f"goofspiel n={n}, v. challenger", "value, WoLF / Fast / Slow",
-            " / ".join(f"{ch[v]:+.3f}" for v in Variant),
-            "Fig 6.3: WoLF above Fast and Slow (and above R's challenger value)",
-            bool(ch[Variant.WOLF] > max(ch[Variant.FAST], ch[Variant.SLOW])),
-            f"challenger {challenger_games} games, seeds {list(seeds)}"))
+            f"goofspiel n={n}, worst case", "lowest over challenger kinds (found by)",
+            " / ".join(f"{worst[v][0]:+.3f} ({worst[v][1]})" for v in Variant)
+            + f"; R {r_worst[0]:+.3f} ({r_worst[1]})",
+            "Fig 6.3: WoLF above Fast and Slow, all above R",
+            bool(worst[Variant.WOLF][0] > max(worst[Variant.FAST][0], worst[Variant.SLOW][0])
+                 and min(w for w, _ in worst.values()) > r_worst[0]),
+            f"kinds {', '.join(kinds)}; R under the same challengers"))
     return rows
 
 

@@ -95,7 +95,8 @@ def test_no_learned_challenger_beats_the_exact_best_response(trained_goofspiel):
 def test_soccer_model_is_a_distribution_and_symmetric_play_is_even():
     uniform_a = np.full((N_STATES, N_ACTIONS), 1.0 / N_ACTIONS)
     model = induced_model(uniform_a)
-    total = model.move.sum(axis=2) + model.goal_a + model.goal_b
+    total = (np.asarray(model.move.sum(axis=1)).reshape(N_STATES, N_ACTIONS) + model.goal_a
+             + model.goal_b)
     assert np.allclose(total, 1.0)
     assert percent_won(model, uniform_a) == pytest.approx(50.0, abs=1e-6)  # mirror symmetry
     with pytest.raises(ValueError, match="shape"):

@@ -48,6 +48,10 @@ CHALLENGER_TILINGS = 16
 longer change its value (``scripts/goofspiel_challenger_convergence.py``; README)."""
 
 
+CHALLENGER_GAMES = 40_000
+"""Games a full-strength challenger trains (the thesis's 10,000 had not converged; README)."""
+
+
 def thesis_tilings(n: int) -> int:
     """The smallest power of two above the tile width: enough to tell integer cards apart."""
     return 1 << math.ceil(math.log2(math.ceil(n / 2) + 1))

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 
@@ -59,7 +59,7 @@ def exact_value(n: int, one: Bidder, two: Bidder) -> float:
     """Player one's exact expected score difference as a fraction of the n(n+1)/2 points."""
     _check(n)
 
-    @lru_cache(maxsize=None)
+    @cache
     def value(h1: int, h2: int, deck: int) -> float:
         if deck == 0:
             return 0.0
@@ -98,7 +98,7 @@ def best_response(n: int, one: Bidder) -> BestResponse:
     _check(n)
     policy: dict = {}
 
-    @lru_cache(maxsize=None)
+    @cache
     def value(h1: int, h2: int, deck: int) -> float:  # to player one, two minimising
         if deck == 0:
             return 0.0

@@ -27,6 +27,11 @@ _GOAL_ROWS = (1, 2)
 START = ((1, 3), (2, 1))  # A, B
 
 
+CHALLENGER_STEPS = 1_000_000
+"""Steps a full-strength Q challenger trains (§4.4.3 does not say; Littman's 100,000 had
+not converged; README)."""
+
+
 def state_index(a: tuple[int, int], b: tuple[int, int], ball: int) -> int:
     """State seen by both players: positions of A and B, and who holds the ball (0 = A)."""
     return ((a[0] * COLS + a[1]) * ROWS * COLS + b[0] * COLS + b[1]) * 2 + ball
@@ -138,9 +143,14 @@ def percent_won_against_challenger(policy: PolicyHillClimber, rng: np.random.Gen
                                    challenger_steps: int, eval_steps: int) -> float:
     """Freeze A's policy, train a Q-learning challenger as B, then count A's share of goals."""
     challenger = train_challenger(policy, rng, challenger_steps)
-    won, lost = _challenge(GridSoccer(rng), _frozen_copy(policy), challenger, eval_steps,
-                           learn=False)
+    won, lost = evaluate_challenger(policy, challenger, rng, eval_steps)
     return 100.0 * won / max(won + lost, 1)
+
+
+def evaluate_challenger(policy: PolicyHillClimber, challenger: PolicyHillClimber,
+                        rng: np.random.Generator, steps: int) -> tuple[int, int]:
+    """Goals of (A, B) over ``steps`` joint actions from the start, neither learning."""
+    return _challenge(GridSoccer(rng), _frozen_copy(policy), challenger, steps, learn=False)
 
 
 def _challenge(game: GridSoccer, frozen: PolicyHillClimber, challenger: PolicyHillClimber,

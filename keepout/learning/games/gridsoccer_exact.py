@@ -15,8 +15,11 @@ exact and undiscounted).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cache
 
 import numpy as np
+from scipy import sparse
+from scipy.sparse.linalg import spsolve
 
 from keepout.learning.games.gridsoccer import (
     COLS,
@@ -31,10 +34,11 @@ from keepout.learning.games.gridsoccer import (
 
 @dataclass(frozen=True)
 class InducedModel:
-    """B's MDP against a frozen A: ``move[s, b, s']`` the chance of reaching ``s'`` without
-    a goal, ``goal_a[s, b]`` and ``goal_b[s, b]`` the chances of each side scoring."""
+    """B's MDP against a frozen A: ``move[s * N_ACTIONS + b, s']`` (sparse: a handful of
+    successors each) the chance of reaching ``s'`` without a goal, ``goal_a[s, b]`` and
+    ``goal_b[s, b]`` the chances of each side scoring."""
 
-    move: np.ndarray
+    move: sparse.csr_matrix
     goal_a: np.ndarray
     goal_b: np.ndarray
 
@@ -45,31 +49,51 @@ def _decode(s: int) -> tuple[tuple[int, int], tuple[int, int], int]:
     return divmod(a, COLS), divmod(b, COLS), ball
 
 
+@cache
+def _outcomes() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Every (state, A's action, B's action, order) resolved once: the state, A's action,
+    B's row ``s * N_ACTIONS + b`` and the successor (-1: A scored, -2: B scored)."""
+    states, xs, rows, nexts = [], [], [], []
+    for s in range(N_STATES):
+        a, b, ball = _decode(s)
+        for x in range(N_ACTIONS):
+            for y in range(N_ACTIONS):
+                for order in ((0, 1), (1, 0)):
+                    if a == b:  # unreachable; absorbing, scores nothing
+                        nxt = s
+                    else:
+                        reward, pos, holder = resolve((a, b), ball, (x, y), order)
+                        nxt = (-1 if reward > 0 else -2) if reward else state_index(
+                            pos[0], pos[1], holder)
+                    states.append(s)
+                    xs.append(x)
+                    rows.append(s * N_ACTIONS + y)
+                    nexts.append(nxt)
+    return tuple(np.array(v) for v in (states, xs, rows, nexts))
+
+
 def induced_model(pi_a: np.ndarray) -> InducedModel:
     """The MDP B faces when A plays ``pi_a[s]`` (shape ``(N_STATES, N_ACTIONS)``)."""
     pi_a = np.asarray(pi_a, dtype=np.float64)
     if pi_a.shape != (N_STATES, N_ACTIONS):
         raise ValueError(f"A's policy must have shape {(N_STATES, N_ACTIONS)}, got "
                          f"{pi_a.shape}")
-    move = np.zeros((N_STATES, N_ACTIONS, N_STATES))
-    goal_a, goal_b = np.zeros((N_STATES, N_ACTIONS)), np.zeros((N_STATES, N_ACTIONS))
-    for s in range(N_STATES):
-        a, b, ball = _decode(s)
-        if a == b:
-            move[s, :, s] = 1.0  # unreachable; absorbing, scores nothing
-            continue
-        for x in np.flatnonzero(pi_a[s] > 0.0):
-            for y in range(N_ACTIONS):
-                for order in ((0, 1), (1, 0)):
-                    p = 0.5 * pi_a[s, x]
-                    reward, pos, holder = resolve((a, b), ball, (int(x), y), order)
-                    if reward > 0:
-                        goal_a[s, y] += p
-                    elif reward < 0:
-                        goal_b[s, y] += p
-                    else:
-                        move[s, y, state_index(pos[0], pos[1], holder)] += p
-    return InducedModel(move, goal_a, goal_b)
+    states, xs, rows, nexts = _outcomes()
+    p = 0.5 * pi_a[states, xs]
+    size = N_STATES * N_ACTIONS
+    goal_a = np.bincount(rows[nexts == -1], p[nexts == -1], size).reshape(N_STATES, -1)
+    goal_b = np.bincount(rows[nexts == -2], p[nexts == -2], size).reshape(N_STATES, -1)
+    on = nexts >= 0
+    matrix = sparse.csr_matrix((p[on], (rows[on], nexts[on])), shape=(size, N_STATES))
+    return InducedModel(matrix, goal_a, goal_b)
+
+
+def _chain(model: InducedModel, pi_b: np.ndarray) -> sparse.csr_matrix:
+    """State-to-state chance of moving on without a goal when B plays ``pi_b``."""
+    weights = sparse.csr_matrix((pi_b.ravel(), (np.repeat(np.arange(N_STATES), N_ACTIONS),
+                                                np.arange(N_STATES * N_ACTIONS))),
+                                shape=(N_STATES, N_STATES * N_ACTIONS))
+    return (weights @ model.move).tocsr()
 
 
 START_STATES = tuple(state_index(START[0], START[1], ball) for ball in (0, 1))
@@ -79,17 +103,19 @@ def first_goal_chances(model: InducedModel, pi_b: np.ndarray) -> tuple[float, fl
     """(P_A, P_B): the chances that A, or B, scores first from the start when B plays
     ``pi_b[s]``: the absorbing-chain equations on the states from which a goal can still
     come (elsewhere the game stalls forever and both chances are 0)."""
-    chain = (pi_b[:, :, None] * model.move).sum(axis=1)
+    chain = _chain(model, pi_b)
     r = np.stack([(pi_b * model.goal_a).sum(1), (pi_b * model.goal_b).sum(1)], axis=1)
     live = r.sum(axis=1) > 0.0
     while True:
-        grown = live | (chain[:, live].sum(axis=1) > 0.0)
+        grown = live | (np.asarray(chain[:, live].sum(axis=1)).ravel() > 0.0)
         if np.array_equal(grown, live):
             break
         live = grown
     x = np.zeros_like(r)
     idx = np.flatnonzero(live)
-    x[idx] = np.linalg.solve(np.eye(idx.size) - chain[np.ix_(idx, idx)], r[idx])
+    inner = chain[idx][:, idx]
+    system = (sparse.identity(idx.size, format="csc") - inner).tocsc()
+    x[idx] = np.column_stack([spsolve(system, r[idx, k]) for k in range(2)])
     p = x[list(START_STATES)].mean(axis=0)
     return float(p[0]), float(p[1])
 
@@ -113,10 +139,11 @@ def _greedy(model: InducedModel, pay_b: float, pay_a: float,
     reward = pay_b * model.goal_b + pay_a * model.goal_a
     policy = np.zeros(N_STATES, dtype=np.int64) if start is None else start.argmax(axis=1)
     rows = np.arange(N_STATES)
+    identity = sparse.identity(N_STATES, format="csc")
     for _ in range(max_rounds):
-        chain = model.move[rows, policy]
-        v = np.linalg.solve(np.eye(N_STATES) - GAMMA * chain, reward[rows, policy])
-        q = reward + GAMMA * (model.move.reshape(-1, N_STATES) @ v).reshape(N_STATES, -1)
+        chain = model.move[rows * N_ACTIONS + policy]
+        v = spsolve((identity - GAMMA * chain).tocsc(), reward[rows, policy])
+        q = reward + GAMMA * (model.move @ v).reshape(N_STATES, N_ACTIONS)
         better = q.max(axis=1) > q[rows, policy] + 1e-12
         if not better.any():
             break

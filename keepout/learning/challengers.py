@@ -1,0 +1,130 @@
+"""A frozen policy against every kind of challenger the small games offer, side by side.
+
+Kinds: ``grawolf``, the thesis's learned challenger (goofspiel: GraWoLF at the fixed rate
+delta_l on its own coder, §6.4.1; grid soccer: Q-learning with optimistic Q, §4.4.3);
+``exact``, the exact best response (goofspiel n <= 5, grid soccer); ``deep``, a deep-RL
+challenger (not available yet). Each result is the frozen policy's value against that
+challenger; the worst case is the lowest (goofspiel: fraction of the points; grid soccer:
+percent of goals won).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+KINDS = ("grawolf", "exact", "deep")
+DEEP_MISSING = ("the deep challenger is not available yet (issue 17, item 3: a PPO/DQN "
+                "best response through the Gymnasium environments); use grawolf or exact")
+
+
+@dataclass(frozen=True)
+class ChallengeResult:
+    """One challenger's verdict on a frozen policy.
+
+    Attributes:
+        kind: the challenger kind (one of :data:`KINDS`).
+        value: the frozen policy's value against it (lower is a stronger challenger).
+        half_width: 95% interval of a sampled value; 0 for an exact one.
+        how: what was run, for the printout.
+    """
+
+    kind: str
+    value: float
+    half_width: float
+    how: str
+
+
+def worst_case(results: Sequence[ChallengeResult]) -> ChallengeResult:
+    """The challenger that held the policy lowest."""
+    if not results:
+        raise ValueError("no challenger results")
+    return min(results, key=lambda r: r.value)
+
+
+def format_results(results: Sequence[ChallengeResult], unit: str) -> str:
+    """One line per challenger kind, then which one found the worst case."""
+    lines = []
+    for r in results:
+        interval = "exact" if r.half_width == 0.0 else f"± {r.half_width:.4f}"
+        lines.append(f"  {r.kind:<8} {r.value:+.4f} {unit} ({interval}; {r.how})")
+    worst = worst_case(results)
+    lines.append(f"  worst case found by: {worst.kind} ({worst.value:+.4f} {unit})")
+    return "\n".join(lines)
+
+
+def check_kinds(kinds: Sequence[str], exact_possible: bool, game: str) -> None:
+    """A clear error, before any work, for a kind the game cannot offer."""
+    for kind in kinds:
+        if kind not in KINDS:
+            raise ValueError(f"challenger kinds are {', '.join(KINDS)}; got {kind!r}")
+        if kind == "deep":
+            raise ValueError(DEEP_MISSING)
+        if kind == "exact" and not exact_possible:
+            raise ValueError(f"no exact best response for {game}: the game is too large to "
+                             "enumerate (exact is offered for goofspiel up to 5 cards and "
+                             "grid soccer)")
+
+
+def _interval(values: np.ndarray) -> float:
+    return float(1.96 * values.std(ddof=1) / math.sqrt(values.size)) if values.size > 1 else 0.0
+
+
+def goofspiel_challenges(n: int, policy, coder, kinds: Sequence[str], challenger_games: int,
+                         eval_games: int, seed: int) -> list[ChallengeResult]:
+    """A frozen goofspiel policy (seat one, seen through ``coder``) against each kind."""
+    from keepout.learning.games.goofspiel import challenger_coder, play_agents
+    from keepout.learning.games.goofspiel_exact import MAX_CARDS, agent_bidder, best_response
+    from keepout.learning.validation import train_goofspiel_challenger
+
+    check_kinds(kinds, n <= MAX_CARDS, f"goofspiel with {n} cards")
+    out = []
+    for kind in kinds:
+        if kind == "grawolf":
+            ch_coder = challenger_coder(n, coder.table_size, coder.seed)
+            rng = np.random.default_rng([seed, 17])
+            fixed = train_goofspiel_challenger(n, policy, coder, challenger_games, rng,
+                                               ch_coder).frozen()
+            values = np.array([play_agents(n, policy, fixed, coder, rng, ch_coder)
+                               for _ in range(eval_games)]) / (n * (n + 1) / 2)
+            out.append(ChallengeResult(kind, float(values.mean()), _interval(values),
+                                       f"GraWoLF at delta_l, {challenger_games} games, "
+                                       f"{ch_coder.groups[0].tilings} tilings; "
+                                       f"{eval_games} evaluation games"))
+        else:
+            value = best_response(n, agent_bidder(policy, coder)).value
+            out.append(ChallengeResult(kind, value, 0.0, "game tree enumerated"))
+    return out
+
+
+def gridsoccer_challenges(policy, kinds: Sequence[str], challenger_steps: int,
+                          eval_steps: int, seed: int) -> list[ChallengeResult]:
+    """A frozen grid-soccer policy (A's seat, a PolicyHillClimber) against each kind; the
+    values are A's percent of goals."""
+    from keepout.learning.games.gridsoccer import (
+        behaviour_table,
+        evaluate_challenger,
+        train_challenger,
+    )
+    from keepout.learning.games.gridsoccer_exact import best_response
+
+    check_kinds(kinds, True, "grid soccer")
+    out = []
+    for kind in kinds:
+        if kind == "grawolf":
+            rng = np.random.default_rng([seed, 17])
+            challenger = train_challenger(policy, rng, challenger_steps)
+            won, lost = evaluate_challenger(policy, challenger, rng, eval_steps)
+            games = max(won + lost, 1)
+            p = won / games
+            out.append(ChallengeResult(kind, 100.0 * p,
+                                       100.0 * 1.96 * math.sqrt(p * (1 - p) / games),
+                                       f"Q-learning, {challenger_steps} steps; {eval_steps} "
+                                       f"evaluation steps, {won + lost} goals"))
+        else:
+            out.append(ChallengeResult(kind, best_response(behaviour_table(policy)).percent_won,
+                                       0.0, "MDP induced by the frozen policy, solved"))
+    return out

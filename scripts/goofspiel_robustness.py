@@ -1,0 +1,112 @@
+"""Figure 6.3 re-measured: is WoLF still the most robust when the challenger is stronger?
+
+Each run trains WoLF, Fast and Slow in self-play (``--train-games``, the thesis's 40,000;
+run r of every variant shares its seed) and freezes player one. Its worst-case value is
+then measured three ways: the thesis's challenger as the thesis sized it (GraWoLF at
+delta_l, 10,000 games, on the learners' own coder), the full-strength challenger (its own
+coder with more tilings, :data:`CHALLENGER_GAMES`), and, for n <= 5, the exact best
+response. Learned challengers are scored exactly for n <= 5 (the tree enumerated against
+both frozen policies), else over ``--eval-games``. Means with 95% intervals over runs, and
+one-sided Welch tests of WoLF above Fast and above Slow.
+
+    python scripts/goofspiel_robustness.py --small          # 4 runs, 10,000 training games
+    python scripts/goofspiel_robustness.py --runs 30        # the thesis's size
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+from scipy import stats
+
+from keepout.experiments.stats import sample
+from keepout.learning.games.goofspiel import (
+    CHALLENGER_GAMES,
+    challenger_coder,
+    goofspiel_coder,
+    play_agents,
+)
+from keepout.learning.games.goofspiel_exact import agent_bidder, best_response, exact_value
+from keepout.learning.grawolf import GraWoLF, Variant, goofspiel_config
+from keepout.learning.policy import UniformPolicy
+from keepout.learning.validation import EXACT_CARDS, train_goofspiel_challenger
+
+VARIANTS = ("wolf", "fast", "slow")
+
+
+def challenged(n: int, policy, coder, ch_coder, games: int, eval_games: int,
+               rng: np.random.Generator) -> float:
+    fixed = train_goofspiel_challenger(n, policy, coder, games, rng, ch_coder).frozen()
+    if n <= EXACT_CARDS:
+        return exact_value(n, agent_bidder(policy, coder), agent_bidder(fixed, ch_coder))
+    return float(np.mean([play_agents(n, policy, fixed, coder, rng, ch_coder)
+                          for _ in range(eval_games)]) / (n * (n + 1) / 2))
+
+
+def worst_cases(n: int, policy, run: int, thesis_games: int, full_games: int,
+                eval_games: int) -> dict[str, float]:
+    coder = goofspiel_coder(n, seed=run)
+    rng = np.random.default_rng([run, 3])
+    out = {"thesis challenger": challenged(n, policy, coder, coder, thesis_games,
+                                           eval_games, rng),
+           "full-strength challenger": challenged(n, policy, coder,
+                                                  challenger_coder(n, seed=run), full_games,
+                                                  eval_games, rng)}
+    if n <= EXACT_CARDS:
+        out["exact best response"] = best_response(n, agent_bidder(policy, coder)).value
+    return out
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--cards", type=int, default=4)
+    parser.add_argument("--runs", type=int, default=30)
+    parser.add_argument("--train-games", type=int, default=40_000)
+    parser.add_argument("--thesis-games", type=int, default=10_000)
+    parser.add_argument("--full-games", type=int, default=CHALLENGER_GAMES)
+    parser.add_argument("--eval-games", type=int, default=1_000)
+    parser.add_argument("--small", action="store_true",
+                        help="4 runs of 10,000 training games")
+    args = parser.parse_args()
+    if args.small:
+        args.runs, args.train_games = 4, 10_000
+    n = args.cards
+    values: dict[str, dict[str, list[float]]] = {}
+    start = time.time()
+    for run in range(args.runs):
+        for name in VARIANTS:
+            coder = goofspiel_coder(n, seed=run)
+            config = goofspiel_config(coder.table_size, Variant(name))
+            one, two = GraWoLF(config), GraWoLF(config)
+            rng = np.random.default_rng([run, 1])
+            for _ in range(args.train_games):
+                play_agents(n, one, two, coder, rng)
+            for kind, v in worst_cases(n, one.frozen(), run, args.thesis_games,
+                                       args.full_games, args.eval_games).items():
+                values.setdefault(kind, {}).setdefault(name, []).append(v)
+        for kind, v in worst_cases(n, UniformPolicy(), run, args.thesis_games,
+                                   args.full_games, args.eval_games).items():
+            values[kind].setdefault("random", []).append(v)
+        print(f"run {run} done ({time.time() - start:.0f} s)", flush=True)
+    print(f"\ngoofspiel n = {n}: worst-case value (fraction of the points) after "
+          f"{args.train_games} self-play games, {args.runs} runs, 95% intervals over runs; "
+          f"thesis challenger {args.thesis_games} games, full-strength {args.full_games}")
+    names = (*VARIANTS, "random")
+    print("| challenger | " + " | ".join(names) + " | WoLF > Fast (p) | WoLF > Slow (p) |")
+    print("|---" * (len(names) + 3) + "|")
+    for kind, by in values.items():
+        cells = [str(sample(by[name])).replace(f" (n={args.runs} runs)", "") for name in names]
+        tests = [stats.ttest_ind(by["wolf"], by[o], equal_var=False, alternative="greater")
+                 for o in ("fast", "slow")]
+        print(f"| {kind} | " + " | ".join(cells) + " | "
+              + " | ".join(f"{t.pvalue:.3f}" for t in tests) + " |")
+    best = {kind: max(VARIANTS, key=lambda name: np.mean(by[name]))
+            for kind, by in values.items()}
+    print("\nmost robust (highest mean worst case): "
+          + "; ".join(f"{kind}: {name}" for kind, name in best.items()))
+
+
+if __name__ == "__main__":
+    main()
