@@ -75,6 +75,9 @@ def main() -> None:
                     value = np.mean([play_agents(n, frozen, fixed, coder, ch_rng, ch_coder)
                                      for _ in range(args.eval_games)]) / points
                 table.setdefault((tilings, count), []).append(float(value))
+                print(f"seed {seed}, {tilings} tilings, {count} games: {value:+.4f}"
+                      + (f" (exact best response {worst[-1]:+.4f})" if exact else ""),
+                      flush=True)
         print(f"seed {seed} done ({time.time() - start:.0f} s)", flush=True)
     kind = "exact" if exact else f"{args.eval_games} games"
     print(f"\ngoofspiel n = {n}, {args.variant} trained {args.train_games} games, seeds "

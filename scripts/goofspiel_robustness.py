@@ -50,10 +50,11 @@ def worst_cases(n: int, policy, run: int, thesis_games: int, full_games: int,
     coder = goofspiel_coder(n, seed=run)
     rng = np.random.default_rng([run, 3])
     out = {"thesis challenger": challenged(n, policy, coder, coder, thesis_games,
-                                           eval_games, rng),
-           "full-strength challenger": challenged(n, policy, coder,
-                                                  challenger_coder(n, seed=run), full_games,
-                                                  eval_games, rng)}
+                                           eval_games, rng)}
+    if full_games:
+        out["full-strength challenger"] = challenged(n, policy, coder,
+                                                     challenger_coder(n, seed=run),
+                                                     full_games, eval_games, rng)
     if n <= EXACT_CARDS:
         out["exact best response"] = best_response(n, agent_bidder(policy, coder)).value
     return out
@@ -65,7 +66,8 @@ def main() -> None:
     parser.add_argument("--runs", type=int, default=30)
     parser.add_argument("--train-games", type=int, default=40_000)
     parser.add_argument("--thesis-games", type=int, default=10_000)
-    parser.add_argument("--full-games", type=int, default=CHALLENGER_GAMES)
+    parser.add_argument("--full-games", type=int, default=CHALLENGER_GAMES,
+                        help="games of the full-strength challenger (0: leave it out)")
     parser.add_argument("--eval-games", type=int, default=1_000)
     parser.add_argument("--small", action="store_true",
                         help="4 runs of 10,000 training games")
@@ -86,26 +88,33 @@ def main() -> None:
             for kind, v in worst_cases(n, one.frozen(), run, args.thesis_games,
                                        args.full_games, args.eval_games).items():
                 values.setdefault(kind, {}).setdefault(name, []).append(v)
+                print(f"run {run}, {name}, {kind}: {v:+.4f}", flush=True)
         for kind, v in worst_cases(n, UniformPolicy(), run, args.thesis_games,
                                    args.full_games, args.eval_games).items():
             values[kind].setdefault("random", []).append(v)
         print(f"run {run} done ({time.time() - start:.0f} s)", flush=True)
+        if run >= 1:
+            report(values, n, run + 1, args)
+
+
+def report(values: dict[str, dict[str, list[float]]], n: int, runs: int, args) -> None:
+    """The table so far: means with 95% intervals over the runs done."""
     print(f"\ngoofspiel n = {n}: worst-case value (fraction of the points) after "
-          f"{args.train_games} self-play games, {args.runs} runs, 95% intervals over runs; "
+          f"{args.train_games} self-play games, {runs} runs, 95% intervals over runs; "
           f"thesis challenger {args.thesis_games} games, full-strength {args.full_games}")
     names = (*VARIANTS, "random")
     print("| challenger | " + " | ".join(names) + " | WoLF > Fast (p) | WoLF > Slow (p) |")
     print("|---" * (len(names) + 3) + "|")
     for kind, by in values.items():
-        cells = [str(sample(by[name])).replace(f" (n={args.runs} runs)", "") for name in names]
+        cells = [str(sample(by[name])).replace(f" (n={runs} runs)", "") for name in names]
         tests = [stats.ttest_ind(by["wolf"], by[o], equal_var=False, alternative="greater")
                  for o in ("fast", "slow")]
         print(f"| {kind} | " + " | ".join(cells) + " | "
               + " | ".join(f"{t.pvalue:.3f}" for t in tests) + " |")
     best = {kind: max(VARIANTS, key=lambda name: np.mean(by[name]))
             for kind, by in values.items()}
-    print("\nmost robust (highest mean worst case): "
-          + "; ".join(f"{kind}: {name}" for kind, name in best.items()))
+    print("most robust (highest mean worst case): "
+          + "; ".join(f"{kind}: {name}" for kind, name in best.items()), flush=True)
 
 
 if __name__ == "__main__":

@@ -61,6 +61,8 @@ def main() -> None:
             challenger = train_challenger(a, ch_rng, count - done, challenger)
             done = count
             table.setdefault(count, []).append(percent_won(model, behaviour_table(challenger)))
+            print(f"seed {seed}, {count} challenger steps: {table[count][-1]:.2f}% "
+                  f"(exact best response {exact[-1]:.2f}%)", flush=True)
         print(f"seed {seed} done ({time.time() - start:.0f} s)", flush=True)
     print(f"\ngrid soccer, {args.learner} trained {args.train_steps} steps, seeds "
           f"0..{args.seeds - 1}: A's % of goals against its Q challenger (exact), mean ± sd")

@@ -29,7 +29,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     goof.add_argument("--cards", type=int, default=4)
     goof.add_argument("--variant", default="wolf", choices=["wolf", "fast", "slow"])
     goof.add_argument("--games", type=int, default=40_000)
-    goof.add_argument("--challenger-games", type=int, default=10_000)
+    goof.add_argument("--challenger-games", type=int, default=None,
+                      help="challenger's training games (default: the converged size)")
     goof.add_argument("--eval-games", type=int, default=1_000)
     goof.add_argument("--seed", type=int, default=0)
     goof.set_defaults(func=_goofspiel)
@@ -39,7 +40,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     soccer.add_argument("--steps", type=int, default=1_000_000)
     soccer.add_argument("--extra-steps", type=int, default=250_000)
     soccer.add_argument("--every", type=int, default=50_000)
-    soccer.add_argument("--challenger-steps", type=int, default=100_000)
+    soccer.add_argument("--challenger-steps", type=int, default=None,
+                        help="Q challenger's training steps (default: the converged size)")
     soccer.add_argument("--eval-steps", type=int, default=100_000)
     soccer.add_argument("--seed", type=int, default=0)
     soccer.set_defaults(func=_gridsoccer)
@@ -83,23 +85,33 @@ def _matrix(args: argparse.Namespace) -> int:
 
 
 def _goofspiel(args: argparse.Namespace) -> int:
+    from keepout.learning.games.goofspiel import CHALLENGER_GAMES
     from keepout.learning.grawolf import Variant
     from keepout.learning.validation import goofspiel_run
 
-    r = goofspiel_run(args.cards, Variant(args.variant), args.games, args.challenger_games,
-                      args.eval_games, args.seed, progress=True)
-    print(f"LL v. R: {r.vs_random:+.3f} of the points; v. challenger: {r.vs_challenger:+.3f}; "
+    r = goofspiel_run(args.cards, Variant(args.variant), args.games,
+                      args.challenger_games or CHALLENGER_GAMES, args.eval_games, args.seed,
+                      progress=True)
+    found = ("exact" if r.vs_exact is not None and r.vs_exact < r.vs_challenger
+             else "grawolf")
+    exact = "" if r.vs_exact is None else f"; v. exact best response: {r.vs_exact:+.3f}"
+    print(f"LL v. R: {r.vs_random:+.3f} of the points; v. grawolf challenger: "
+          f"{r.vs_challenger:+.3f}{exact}; worst case found by: {found}; "
           f"winning updates {100 * r.winning_fraction:.1f}%")
     return 0
 
 
 def _gridsoccer(args: argparse.Namespace) -> int:
+    from keepout.learning.games.gridsoccer import CHALLENGER_STEPS
     from keepout.learning.validation import gridsoccer_run
 
     won = gridsoccer_run(args.learner, args.steps, args.extra_steps, args.every,
-                         args.challenger_steps, args.eval_steps, args.seed, progress=True)
-    print(f"{args.learner}: {won:.1f}% of games won against the challenger "
-          f"(Minimax-Q, Littman 1994: 37.5%)")
+                         args.challenger_steps or CHALLENGER_STEPS, args.eval_steps,
+                         args.seed, progress=True)
+    found = min(won, key=won.get)
+    print(f"{args.learner}: {won['grawolf']:.1f}% of games won against the Q challenger, "
+          f"{won['exact']:.1f}% against the exact best response; worst case found by: "
+          f"{found} (Minimax-Q, Littman 1994: 37.5% v. its challenger)")
     return 0
 
 
@@ -117,6 +129,7 @@ def _gridnav(args: argparse.Namespace) -> int:
 
 def _validate(args: argparse.Namespace) -> int:
     from keepout.learning import validation as v
+    from keepout.learning.games.goofspiel import CHALLENGER_GAMES
 
     seeds = tuple(range(args.seeds))
     families = args.only or ["matrix", "gridnav", "goofspiel", "gridsoccer"]
@@ -128,14 +141,15 @@ def _validate(args: argparse.Namespace) -> int:
         rows += v.validate_gridnav(100_000 if args.full else 40_000, seeds)
     if "goofspiel" in families:
         if args.full:
-            rows += v.validate_goofspiel((4, 8, 13), 40_000, 10_000, 1_000, seeds, True)
+            rows += v.validate_goofspiel((4, 8, 13), 40_000, CHALLENGER_GAMES, 1_000, seeds,
+                                         True)
         else:
-            rows += v.validate_goofspiel((4,), 4_000, 2_000, 1_000, seeds, True)
+            rows += v.validate_goofspiel((4,), 4_000, 4_000, 1_000, seeds, True)
     if "gridsoccer" in families:
         if args.full:
             rows += v.validate_gridsoccer(seeds=seeds, progress=True)
         else:
-            rows += v.validate_gridsoccer(100_000, 50_000, 25_000, 30_000, 30_000, seeds, True)
+            rows += v.validate_gridsoccer(100_000, 50_000, 25_000, 100_000, 30_000, seeds, True)
     print(v.format_table(rows))
     differs = [r for r in rows if not r.agrees]
     if differs:

@@ -6,8 +6,10 @@ Task kinds:
   ``snapshot_every`` games both are saved to ``snap-NNNNNN/`` (an atomic directory), which
   are at once the frozen policies the other tasks read and the checkpoints a retried task
   resumes from. Snapshot 0 is the initial, random policy.
-* ``challenge``: a challenger (GraWoLF at the fixed rate δ_l, as keepout's) trained for
-  ``challenger_games`` against player one's frozen snapshot, then ``eval_games`` between them.
+* ``challenge``: a challenger (GraWoLF at the fixed rate δ_l, as keepout's, on its own
+  coder with ``challenger_tilings`` tilings) trained for ``challenger_games`` against player
+  one's frozen snapshot, then ``eval_games`` between them; for n <= 5 also the exact best
+  response (the game tree enumerated against the frozen policy).
 * ``versus``: a snapshot's player one against the random policy (LL v. R) and against its
   own opponent (LL v. LL), ``eval_games`` each.
 * ``curve``: self-play in which, every ``curve_every`` games, both policies are frozen and
@@ -50,7 +52,10 @@ class GoofspielExperimentConfig:
     seed: base seed of the whole sweep.
     train_games: self-play games (40,000).
     snapshot_every: games between frozen snapshots that are challenged (5,000).
-    challenger_games: games a challenger trains (10,000).
+    challenger_games: games a challenger trains (40,000, where its value has converged;
+        the thesis's 10,000 had not).
+    challenger_tilings: tilings of the challenger's own coder (16; 0: the learners' coder,
+        as the thesis).
     eval_games: games of every evaluation (1,000).
     curve_size: n of the value-while-learning experiment (13).
     curve_runs: runs per algorithm of that experiment (1, as in the thesis).
@@ -65,7 +70,8 @@ class GoofspielExperimentConfig:
     seed: int = 0
     train_games: int = 40_000
     snapshot_every: int = 5_000
-    challenger_games: int = 10_000
+    challenger_games: int = 40_000
+    challenger_tilings: int = 16
     eval_games: int = 1_000
     curve_size: int = 13
     curve_runs: int = 1
@@ -83,6 +89,8 @@ class GoofspielExperimentConfig:
                      "table_size"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be at least 1")
+        if self.challenger_tilings < 0:
+            raise ValueError("challenger_tilings must be at least 0 (0: the learners' coder)")
 
     def to_dict(self) -> dict:
         spec = dataclasses.asdict(self)
@@ -117,14 +125,16 @@ def _learner(variant: str, table_size: int, challenger: bool = False):
 
 
 def play(n: int, one, two, coder, games: int, seed: int, start: int = 0,
-         on_game: Callable[[int], None] | None = None) -> np.ndarray:
-    """Games ``start .. start + games - 1`` of stream ``seed`` between two agents; player
-    one's score differences as fractions of the game's points."""
+         on_game: Callable[[int], None] | None = None, coder_two=None) -> np.ndarray:
+    """Games ``start .. start + games - 1`` of stream ``seed`` between two agents (two
+    seeing the game through ``coder_two`` if given); player one's score differences as
+    fractions of the game's points."""
     from keepout.learning.games.goofspiel import play_agents
 
     out = np.empty(games)
     for i in range(games):
-        out[i] = play_agents(n, one, two, coder, np.random.default_rng([seed, start + i]))
+        out[i] = play_agents(n, one, two, coder, np.random.default_rng([seed, start + i]),
+                             coder_two)
         if on_game is not None:
             on_game(start + i + 1)
     return out / total_points(n)
@@ -188,21 +198,28 @@ def selfplay_task(params: dict, folder: Path, report: Report, inputs: dict) -> d
 
 
 def challenge_task(params: dict, folder: Path, report: Report, inputs: dict) -> dict:
-    """A challenger for player one's snapshot, then the pair's evaluation."""
+    """A challenger for player one's snapshot, then the pair's evaluation; for n <= 5 also
+    the exact best response's value."""
     from keepout.learning import GraWoLF
     from keepout.learning.games.goofspiel import goofspiel_coder
+    from keepout.learning.games.goofspiel_exact import agent_bidder, best_response
+    from keepout.learning.validation import EXACT_CARDS
 
     n, table_size = params["n"], params["table_size"]
     coder = goofspiel_coder(n, table_size)
+    tilings = params.get("challenger_tilings", 0)
+    ch_coder = goofspiel_coder(n, table_size, tilings=tilings) if tilings else coder
     frozen = GraWoLF.load(inputs[params["selfplay"]]["snapshots"][str(params["games"])]["one"],
                           table_size).frozen()
     challenger = _learner(params["algorithm"], table_size, challenger=True)
     play(n, frozen, challenger, coder, params["challenger_games"], params["train_seed"],
-         on_game=report)
+         on_game=report, coder_two=ch_coder)
     values = play(n, frozen, challenger.frozen(), coder, params["eval_games"],
-                  params["eval_seed"])
+                  params["eval_seed"], coder_two=ch_coder)
     report(params["challenger_games"] + params["eval_games"])
-    return _estimate(values)
+    exact = (best_response(n, agent_bidder(frozen, coder)).value if n <= EXACT_CARDS
+             else None)
+    return {**_estimate(values), "exact": exact}
 
 
 def versus_task(params: dict, folder: Path, report: Report, inputs: dict) -> dict:
@@ -294,6 +311,7 @@ def challenge_tasks(cfg: GoofspielExperimentConfig) -> list[Task]:
     return selfplay_tasks(cfg) + _snapshot_tasks(
         cfg, "challenge", challenge_task, cfg.challenger_games + cfg.eval_games,
         lambda parts: {"challenger_games": cfg.challenger_games, "eval_games": cfg.eval_games,
+                       "challenger_tilings": cfg.challenger_tilings,
                        "train_seed": derive_seed(PURPOSE["challenger"], *parts),
                        "eval_seed": derive_seed(PURPOSE["challenger-eval"], *parts)})
 
@@ -330,6 +348,9 @@ def snapshot_rows(tasks: list[Task], results: dict[str, dict], kind: str) -> lis
         res = results[task.key]
         if kind == "challenge":
             rows.append({**base, "pairing": "LL v. challenger", **_pick(res)})
+            if res.get("exact") is not None:
+                rows.append({**base, "pairing": "LL v. exact", "value": res["exact"],
+                             "sd": 0.0, "n_games": 1})
         else:
             rows += [{**base, "pairing": pairing, **_pick(res[pairing])}
                      for pairing in ("LL v. R", "LL v. LL")]
@@ -360,32 +381,54 @@ def challenge_figures(cfg: GoofspielExperimentConfig, rows: list[dict], folder: 
                       ) -> list[Path]:
     panels = []
     for n in cfg.sizes:
-        random = _group(rows, n=n, games=0)
-        panels.append(Curves(f"n = {n}", _over_training(cfg, rows, n, "LL v. challenger"),
-                             "training games", "value v. challenger (fraction of points)",
-                             ("random", random.mean)))
+        for pairing in _pairings(rows, n):
+            random = _group(rows, n=n, games=0, pairing=pairing)
+            panels.append(Curves(f"n = {n}, {pairing}", _over_training(cfg, rows, n, pairing),
+                                 "training games", "worst-case value (fraction of points)",
+                                 ("random", random.mean)))
     return [curve_figure(folder / "challengers.png", panels,
                          "Goofspiel: results against challengers (cf. Figure 6.3)")]
 
 
+def _pairings(rows: list[dict], n: int) -> list[str]:
+    """The challenger kinds measured at ``n``: the learned one, and the exact one if any."""
+    return [p for p in ("LL v. challenger", "LL v. exact")
+            if any(r["pairing"] == p and int(r["n"]) == n for r in rows)]
+
+
 def challenge_claims(cfg: GoofspielExperimentConfig, rows: list[dict]) -> list[Claim]:
+    """Fig 6.3's claims under each challenger kind (R under the same kind, like with like),
+    and, where both kinds ran, which found each policy's worst case."""
     claims = []
     final = cfg.train_games
     for n in cfg.sizes:
-        random = _group(rows, n=n, games=0)
-        for alg in cfg.algorithms:
-            claims.append(claim(
-                "6.4.1 Fig. 6.3", f"n={n}: {LABEL[alg]} improves on the random policy "
-                "against challengers", "holds", LABEL[alg],
-                _group(rows, n=n, algorithm=alg, games=final), ">", "random", random))
-        if "wolf" in cfg.algorithms:
-            wolf = _group(rows, n=n, algorithm="wolf", games=final)
-            for other in cfg.algorithms:
-                if other != "wolf":
-                    claims.append(claim(
-                        "6.4.1 Fig. 6.3", f"n={n}: WoLF beats {LABEL[other]} against "
-                        "challengers", "holds, significant", "WoLF", wolf, ">",
-                        LABEL[other], _group(rows, n=n, algorithm=other, games=final)))
+        pairings = _pairings(rows, n)
+        for pairing in pairings:
+            kind = "challengers" if pairing == "LL v. challenger" else "the exact best response"
+            random = _group(rows, n=n, games=0, pairing=pairing)
+            for alg in cfg.algorithms:
+                claims.append(claim(
+                    "6.4.1 Fig. 6.3", f"n={n}: {LABEL[alg]} improves on the random policy "
+                    f"against {kind}", "holds", LABEL[alg],
+                    _group(rows, n=n, algorithm=alg, games=final, pairing=pairing), ">",
+                    "random", random))
+            if "wolf" in cfg.algorithms:
+                wolf = _group(rows, n=n, algorithm="wolf", games=final, pairing=pairing)
+                for other in cfg.algorithms:
+                    if other != "wolf":
+                        claims.append(claim(
+                            "6.4.1 Fig. 6.3", f"n={n}: WoLF beats {LABEL[other]} against "
+                            f"{kind}", "holds, significant", "WoLF", wolf, ">", LABEL[other],
+                            _group(rows, n=n, algorithm=other, games=final,
+                                   pairing=pairing)))
+        if len(pairings) == 2:
+            for alg in cfg.algorithms:
+                claims.append(claim(
+                    "issue 17", f"n={n}: {LABEL[alg]}'s worst case is found by the exact best "
+                    "response, below the learned challenger", "(not in the thesis)", "exact",
+                    _group(rows, n=n, algorithm=alg, games=final, pairing="LL v. exact"), "<",
+                    "challenger", _group(rows, n=n, algorithm=alg, games=final,
+                                         pairing="LL v. challenger")))
     return claims
 
 
@@ -479,7 +522,10 @@ NOTES = (
     "i.e. the random policy: its challenger value is the baseline of Figure 6.3.",
     "Difference from the thesis: the challenger learns with GraWoLF at the fixed rate δ_l "
     "(as keepout's challengers do); the thesis says only 'identical learning rate "
-    "parameters'.",
+    "parameters'. It trains 40,000 games (not 10,000) on its own coder with 16 tilings (the "
+    "learners have 4 or 8), where more games or tilings no longer change its value; for "
+    "n <= 5 the exact best response is measured too (pairing 'LL v. exact'), and each "
+    "claim compares R under the same kind of challenger.",
 )
 
 

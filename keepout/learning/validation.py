@@ -17,11 +17,14 @@ from keepout.learning.games.goofspiel import challenger_coder, goofspiel_coder, 
 from keepout.learning.games.goofspiel_exact import agent_bidder, best_response
 from keepout.learning.games.gridnav import self_play as gridnav_self_play
 from keepout.learning.games.gridsoccer import (
+    CHALLENGER_STEPS,
     GridSoccer,
+    behaviour_table,
     percent_won_against_challenger,
     soccer_config,
 )
 from keepout.learning.games.gridsoccer import train as soccer_train
+from keepout.learning.games.gridsoccer_exact import best_response as soccer_best_response
 from keepout.learning.games.matrix import (
     GAMES,
     distance_from_equilibrium,
@@ -235,8 +238,9 @@ SOCCER_PLAYERS = {"WoLF": (PHCVariant.WOLF, False), "PHC(L)": (PHCVariant.PHC, T
 
 def gridsoccer_run(player: str, train_steps: int, extra_steps: int, every: int,
                    challenger_steps: int, eval_steps: int, seed: int,
-                   progress: bool = False) -> float:
-    """§4.4.3: self-play, then the worst % won against a Q-learning challenger over checkpoints."""
+                   progress: bool = False) -> dict[str, float]:
+    """§4.4.3: self-play, then the worst % won over the checkpoints, against the Q-learning
+    challenger (``grawolf``, the thesis's kind) and against the exact best response."""
     from tqdm import tqdm
 
     variant, losing = SOCCER_PLAYERS[player]
@@ -248,28 +252,48 @@ def gridsoccer_run(player: str, train_steps: int, extra_steps: int, every: int,
     for _ in tqdm(range(0, train_steps, chunk), disable=not progress, unit="chunk",
                   desc=f"soccer {player}", mininterval=1.0):
         soccer_train(game, a, b, chunk)
-    worst = percent_won_against_challenger(a, rng, challenger_steps, eval_steps)
+
+    def checkpoint() -> dict[str, float]:
+        return {"grawolf": percent_won_against_challenger(a, rng, challenger_steps,
+                                                          eval_steps),
+                "exact": soccer_best_response(behaviour_table(a)).percent_won}
+
+    worst = checkpoint()
     for _ in range(0, extra_steps, every):
         soccer_train(game, a, b, every)
-        worst = min(worst, percent_won_against_challenger(a, rng, challenger_steps, eval_steps))
+        worst = {k: min(worst[k], v) for k, v in checkpoint().items()}
     return worst
 
 
 def validate_gridsoccer(train_steps: int = 1_000_000, extra_steps: int = 250_000,
-                        every: int = 50_000, challenger_steps: int = 100_000,
+                        every: int = 50_000, challenger_steps: int = CHALLENGER_STEPS,
                         eval_steps: int = 100_000, seeds: Sequence[int] = (0,),
                         progress: bool = False) -> list[Row]:
-    """Fig 4.6: % of games won v. challenger, WoLF > PHC(L), PHC(W); Minimax-Q 37.5%."""
-    won = {p: np.mean([gridsoccer_run(p, train_steps, extra_steps, every, challenger_steps,
-                                      eval_steps, s, progress) for s in seeds])
-           for p in SOCCER_PLAYERS}
-    return [Row(
-        "grid soccer, self-play + Q challenger", "% won v. challenger, WoLF / PHC(L) / PHC(W)",
-        " / ".join(f"{won[p]:.1f}" for p in SOCCER_PLAYERS),
-        "Fig 4.6: WoLF highest (near Minimax-Q's 37.5%), both PHC lower",
-        bool(won["WoLF"] > max(won["PHC(L)"], won["PHC(W)"])),
-        f"{train_steps}+{extra_steps} steps, challenger {challenger_steps}+{eval_steps}, "
-        f"seeds {list(seeds)}")]
+    """Fig 4.6: % of games won v. challenger, WoLF > PHC(L), PHC(W); Minimax-Q 37.5%; the
+    same against the exact best response, and which kind found each worst case."""
+    runs = {p: [gridsoccer_run(p, train_steps, extra_steps, every, challenger_steps,
+                               eval_steps, s, progress) for s in seeds]
+            for p in SOCCER_PLAYERS}
+    rows = []
+    for kind, name in (("grawolf", "Q challenger"), ("exact", "exact best response")):
+        won = {p: np.mean([r[kind] for r in runs[p]]) for p in SOCCER_PLAYERS}
+        rows.append(Row(
+            f"grid soccer, self-play + {name}",
+            "% won v. challenger, WoLF / PHC(L) / PHC(W)",
+            " / ".join(f"{won[p]:.1f}" for p in SOCCER_PLAYERS),
+            "Fig 4.6: WoLF highest (near Minimax-Q's 37.5%), both PHC lower",
+            bool(won["WoLF"] > max(won["PHC(L)"], won["PHC(W)"])),
+            f"{train_steps}+{extra_steps} steps, challenger {challenger_steps}+{eval_steps}, "
+            f"seeds {list(seeds)}"))
+    worst = {p: min((np.mean([r[k] for r in runs[p]]), k) for k in ("grawolf", "exact"))
+             for p in SOCCER_PLAYERS}
+    rows.append(Row(
+        "grid soccer, worst case", "lowest % won over challenger kinds (found by)",
+        " / ".join(f"{worst[p][0]:.1f} ({worst[p][1]})" for p in SOCCER_PLAYERS),
+        "Fig 4.6: WoLF highest", bool(worst["WoLF"][0] > max(worst["PHC(L)"][0],
+                                                              worst["PHC(W)"][0])),
+        "kinds grawolf (Q-learning), exact"))
+    return rows
 
 
 def validate_gridnav(steps: int = 100_000, seeds: Sequence[int] = (0,)) -> list[Row]:

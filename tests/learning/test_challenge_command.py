@@ -39,9 +39,10 @@ def test_gridsoccer_policy_against_each_kind(tmp_path, capsys):
     assert main(["challenge", str(path), "--game", "gridsoccer", "--trials", "2000",
                  "--eval-trials", "2000"]) == 0
     out = capsys.readouterr().out
-    exact = float(out.split("exact")[1].split()[0])
-    learned = float(out.split("grawolf")[1].split()[0])
-    assert "worst case found by: " in out and exact <= learned + 1e-9 or "grawolf" in out
+    exact = float(out.split("  exact")[1].split()[0])
+    learned = float(out.split("  grawolf")[1].split()[0])
+    found = out.split("worst case found by: ")[1].split()[0]
+    assert found == ("exact" if exact < learned else "grawolf")
 
 
 def test_keepout_refuses_exact_and_deep_before_any_work(tmp_path, capsys):
