@@ -129,3 +129,16 @@ def test_exact_soccer_best_response_agrees_with_sampled_play_and_beats_q_learnin
     challenger = train_challenger(trained_soccer, np.random.default_rng(8), 10_000)
     learned = percent_won(induced_model(pi_a), behaviour_table(challenger))
     assert br.percent_won <= learned < 50.0
+
+
+def test_validation_sets_each_kind_and_r_under_the_same_challenger_side_by_side():
+    from keepout.learning.validation import validate_goofspiel
+
+    rows = validate_goofspiel((3,), 200, 100, 50, (0,))
+    names = [r.experiment for r in rows]
+    assert names == ["goofspiel n=3, GraWoLF self-play", "goofspiel n=3, v. grawolf challenger",
+                     "goofspiel n=3, v. exact challenger", "goofspiel n=3, worst case"]
+    exact_row, worst_row = rows[2], rows[3]
+    r_exact = float(exact_row.ours.split("(")[1].rstrip(")"))
+    assert r_exact == pytest.approx(best_response(3, uniform).value, abs=5e-4)
+    assert worst_row.ours.count("(exact)") + worst_row.ours.count("(grawolf)") == 4
