@@ -13,14 +13,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from keepout.learning.games.goofspiel import goofspiel_coder, play_agents
+from keepout.learning.games.goofspiel import challenger_coder, goofspiel_coder, play_agents
+from keepout.learning.games.goofspiel_exact import agent_bidder, best_response
 from keepout.learning.games.gridnav import self_play as gridnav_self_play
 from keepout.learning.games.gridsoccer import (
+    CHALLENGER_STEPS,
     GridSoccer,
+    behaviour_table,
     percent_won_against_challenger,
     soccer_config,
 )
 from keepout.learning.games.gridsoccer import train as soccer_train
+from keepout.learning.games.gridsoccer_exact import best_response as soccer_best_response
 from keepout.learning.games.matrix import (
     GAMES,
     distance_from_equilibrium,
@@ -30,6 +34,10 @@ from keepout.learning.games.matrix import (
 from keepout.learning.grawolf import GraWoLF, Variant, challenger_config, goofspiel_config
 from keepout.learning.phc import PHCVariant, PolicyHillClimber
 from keepout.learning.policy import UniformPolicy
+from keepout.learning.tiles import TileCoder
+
+EXACT_CARDS = 5
+"""Goofspiel sizes up to which validation also computes the exact best response."""
 
 
 @dataclass(frozen=True)
@@ -112,20 +120,41 @@ class GoofspielResult:
         vs_random: the learnt policy's mean score difference against R (Fig 6.4).
         vs_challenger: its mean score difference against a trained challenger (Fig 6.3).
         winning_fraction: fraction of the learner's updates that used delta_w.
+        vs_exact: its value against the exact best response (n <= 5, else None).
     """
 
     vs_random: float
     vs_challenger: float
     winning_fraction: float
+    vs_exact: float | None = None
+
+
+def train_goofspiel_challenger(n: int, frozen, coder: TileCoder, games: int,
+                               rng: np.random.Generator, challenger_coder: TileCoder,
+                               challenger: GraWoLF | None = None,
+                               progress: bool = False) -> GraWoLF:
+    """The thesis's challenger (GraWoLF at the fixed rate delta_l, Appendix A's goofspiel
+    rates) trained ``games`` games in seat two against ``frozen`` (seen through ``coder``);
+    pass ``challenger`` to continue training one."""
+    from tqdm import tqdm
+
+    if challenger is None:
+        challenger = GraWoLF(challenger_config(goofspiel_config(challenger_coder.table_size)))
+    for _ in tqdm(range(games), disable=not progress, desc="challenger", unit="game",
+                  mininterval=1.0):
+        play_agents(n, frozen, challenger, coder, rng, challenger_coder)
+    return challenger
 
 
 def goofspiel_run(n: int, variant: Variant, train_games: int, challenger_games: int,
                   eval_games: int, seed: int, progress: bool = False) -> GoofspielResult:
-    """Self-play for ``train_games``, then the policy frozen against R and a challenger."""
+    """Self-play for ``train_games``, then the policy frozen against R, the thesis's
+    challenger and (n <= 5) the exact best response."""
     from tqdm import tqdm
 
     rng = np.random.default_rng(seed)
     coder = goofspiel_coder(n, seed=seed)
+    ch_coder = challenger_coder(n, seed=seed)
     config = goofspiel_config(coder.table_size, variant)
     one, two = GraWoLF(config), GraWoLF(config)
     for _ in tqdm(range(train_games), disable=not progress, desc=f"goofspiel {n} {variant.value}",
@@ -135,15 +164,31 @@ def goofspiel_run(n: int, variant: Variant, train_games: int, challenger_games: 
     points = n * (n + 1) / 2
     vs_random = np.mean([play_agents(n, frozen, UniformPolicy(), coder, rng)
                          for _ in range(eval_games)]) / points
-    challenger = GraWoLF(challenger_config(config))
-    for _ in tqdm(range(challenger_games), disable=not progress, desc="challenger",
-                  unit="game", mininterval=1.0):
-        play_agents(n, frozen, challenger, coder, rng)
-    fixed = challenger.frozen()
-    vs_challenger = np.mean([play_agents(n, frozen, fixed, coder, rng)
+
+    fixed = train_goofspiel_challenger(n, frozen, coder, challenger_games, rng, ch_coder,
+                                       progress=progress).frozen()
+    vs_challenger = np.mean([play_agents(n, frozen, fixed, coder, rng, ch_coder)
                              for _ in range(eval_games)]) / points
+    exact = (best_response(n, agent_bidder(frozen, coder)).value if n <= EXACT_CARDS
+             else None)
     return GoofspielResult(float(vs_random), float(vs_challenger),
-                           one.stats().winning_fraction)
+                           one.stats().winning_fraction, exact)
+
+
+def random_policy_challenges(n: int, challenger_games: int, eval_games: int,
+                             seed: int) -> tuple[float, float | None]:
+    """R under the same challengers as the learners: (v. the thesis's challenger, v. the
+    exact best response or None), the like-for-like baseline of Fig 6.3."""
+    rng = np.random.default_rng([seed, 99])
+    coder, ch_coder = goofspiel_coder(n, seed=seed), challenger_coder(n, seed=seed)
+    random = UniformPolicy()
+    fixed = train_goofspiel_challenger(n, random, coder, challenger_games, rng,
+                                       ch_coder).frozen()
+    value = np.mean([play_agents(n, random, fixed, coder, rng, ch_coder)
+                     for _ in range(eval_games)]) / (n * (n + 1) / 2)
+    exact = (best_response(n, agent_bidder(random, coder)).value if n <= EXACT_CARDS
+             else None)
+    return float(value), exact
 
 
 def validate_goofspiel(sizes: Sequence[int] = (4,), train_games: int = 40_000,
@@ -160,13 +205,30 @@ def validate_goofspiel(sizes: Sequence[int] = (4,), train_games: int = 40_000,
             f"{wolf_random.mean():+.3f}", "Fig 6.4: positive, significant for n = 4, 8, 13",
             bool(wolf_random.mean() > 0),
             f"{train_games} games, {eval_games} eval, seeds {list(seeds)}"))
-        ch = {v: np.mean([r.vs_challenger for r in results[v]]) for v in Variant}
+        random = [random_policy_challenges(n, challenger_games, eval_games, s) for s in seeds]
+        kinds = {"grawolf": ({v: np.mean([r.vs_challenger for r in results[v]])
+                              for v in Variant}, np.mean([r[0] for r in random]))}
+        if n <= EXACT_CARDS:
+            kinds["exact"] = ({v: np.mean([r.vs_exact for r in results[v]]) for v in Variant},
+                              np.mean([r[1] for r in random]))
+        for kind, (values, r_value) in kinds.items():
+            rows.append(Row(
+                f"goofspiel n={n}, v. {kind} challenger", "value, WoLF / Fast / Slow (R)",
+                " / ".join(f"{values[v]:+.3f}" for v in Variant) + f" ({r_value:+.3f})",
+                "Fig 6.3: WoLF above Fast and Slow, all above R",
+                bool(values[Variant.WOLF] > max(values[Variant.FAST], values[Variant.SLOW])
+                     and min(values.values()) > r_value),
+                f"challenger {challenger_games} games, seeds {list(seeds)}"))
+        worst = {v: min((vals[v], kind) for kind, (vals, _) in kinds.items()) for v in Variant}
+        r_worst = min((r_value, kind) for kind, (_, r_value) in kinds.items())
         rows.append(Row(
-            f"goofspiel n={n}, v. challenger", "value, WoLF / Fast / Slow",
-            " / ".join(f"{ch[v]:+.3f}" for v in Variant),
-            "Fig 6.3: WoLF above Fast and Slow (and above R's challenger value)",
-            bool(ch[Variant.WOLF] > max(ch[Variant.FAST], ch[Variant.SLOW])),
-            f"challenger {challenger_games} games, seeds {list(seeds)}"))
+            f"goofspiel n={n}, worst case", "lowest over challenger kinds (found by)",
+            " / ".join(f"{worst[v][0]:+.3f} ({worst[v][1]})" for v in Variant)
+            + f"; R {r_worst[0]:+.3f} ({r_worst[1]})",
+            "Fig 6.3: WoLF above Fast and Slow, all above R",
+            bool(worst[Variant.WOLF][0] > max(worst[Variant.FAST][0], worst[Variant.SLOW][0])
+                 and min(w for w, _ in worst.values()) > r_worst[0]),
+            f"kinds {', '.join(kinds)}; R under the same challengers"))
     return rows
 
 
@@ -176,8 +238,9 @@ SOCCER_PLAYERS = {"WoLF": (PHCVariant.WOLF, False), "PHC(L)": (PHCVariant.PHC, T
 
 def gridsoccer_run(player: str, train_steps: int, extra_steps: int, every: int,
                    challenger_steps: int, eval_steps: int, seed: int,
-                   progress: bool = False) -> float:
-    """§4.4.3: self-play, then the worst % won against a Q-learning challenger over checkpoints."""
+                   progress: bool = False) -> dict[str, float]:
+    """§4.4.3: self-play, then the worst % won over the checkpoints, against the Q-learning
+    challenger (``grawolf``, the thesis's kind) and against the exact best response."""
     from tqdm import tqdm
 
     variant, losing = SOCCER_PLAYERS[player]
@@ -189,28 +252,48 @@ def gridsoccer_run(player: str, train_steps: int, extra_steps: int, every: int,
     for _ in tqdm(range(0, train_steps, chunk), disable=not progress, unit="chunk",
                   desc=f"soccer {player}", mininterval=1.0):
         soccer_train(game, a, b, chunk)
-    worst = percent_won_against_challenger(a, rng, challenger_steps, eval_steps)
+
+    def checkpoint() -> dict[str, float]:
+        return {"grawolf": percent_won_against_challenger(a, rng, challenger_steps,
+                                                          eval_steps),
+                "exact": soccer_best_response(behaviour_table(a)).percent_won}
+
+    worst = checkpoint()
     for _ in range(0, extra_steps, every):
         soccer_train(game, a, b, every)
-        worst = min(worst, percent_won_against_challenger(a, rng, challenger_steps, eval_steps))
+        worst = {k: min(worst[k], v) for k, v in checkpoint().items()}
     return worst
 
 
 def validate_gridsoccer(train_steps: int = 1_000_000, extra_steps: int = 250_000,
-                        every: int = 50_000, challenger_steps: int = 100_000,
+                        every: int = 50_000, challenger_steps: int = CHALLENGER_STEPS,
                         eval_steps: int = 100_000, seeds: Sequence[int] = (0,),
                         progress: bool = False) -> list[Row]:
-    """Fig 4.6: % of games won v. challenger, WoLF > PHC(L), PHC(W); Minimax-Q 37.5%."""
-    won = {p: np.mean([gridsoccer_run(p, train_steps, extra_steps, every, challenger_steps,
-                                      eval_steps, s, progress) for s in seeds])
-           for p in SOCCER_PLAYERS}
-    return [Row(
-        "grid soccer, self-play + Q challenger", "% won v. challenger, WoLF / PHC(L) / PHC(W)",
-        " / ".join(f"{won[p]:.1f}" for p in SOCCER_PLAYERS),
-        "Fig 4.6: WoLF highest (near Minimax-Q's 37.5%), both PHC lower",
-        bool(won["WoLF"] > max(won["PHC(L)"], won["PHC(W)"])),
-        f"{train_steps}+{extra_steps} steps, challenger {challenger_steps}+{eval_steps}, "
-        f"seeds {list(seeds)}")]
+    """Fig 4.6: % of games won v. challenger, WoLF > PHC(L), PHC(W); Minimax-Q 37.5%; the
+    same against the exact best response, and which kind found each worst case."""
+    runs = {p: [gridsoccer_run(p, train_steps, extra_steps, every, challenger_steps,
+                               eval_steps, s, progress) for s in seeds]
+            for p in SOCCER_PLAYERS}
+    rows = []
+    for kind, name in (("grawolf", "Q challenger"), ("exact", "exact best response")):
+        won = {p: np.mean([r[kind] for r in runs[p]]) for p in SOCCER_PLAYERS}
+        rows.append(Row(
+            f"grid soccer, self-play + {name}",
+            "% won v. challenger, WoLF / PHC(L) / PHC(W)",
+            " / ".join(f"{won[p]:.1f}" for p in SOCCER_PLAYERS),
+            "Fig 4.6: WoLF highest (near Minimax-Q's 37.5%), both PHC lower",
+            bool(won["WoLF"] > max(won["PHC(L)"], won["PHC(W)"])),
+            f"{train_steps}+{extra_steps} steps, challenger {challenger_steps}+{eval_steps}, "
+            f"seeds {list(seeds)}"))
+    worst = {p: min((np.mean([r[k] for r in runs[p]]), k) for k in ("grawolf", "exact"))
+             for p in SOCCER_PLAYERS}
+    rows.append(Row(
+        "grid soccer, worst case", "lowest % won over challenger kinds (found by)",
+        " / ".join(f"{worst[p][0]:.1f} ({worst[p][1]})" for p in SOCCER_PLAYERS),
+        "Fig 4.6: WoLF highest", bool(worst["WoLF"][0] > max(worst["PHC(L)"][0],
+                                                              worst["PHC(W)"][0])),
+        "kinds grawolf (Q-learning), exact"))
+    return rows
 
 
 def validate_gridnav(steps: int = 100_000, seeds: Sequence[int] = (0,)) -> list[Row]:

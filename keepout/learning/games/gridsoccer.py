@@ -11,6 +11,7 @@ Other moves off the grid fail. Discount 0.9 per step (Littman's) *(default)*.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import replace
 
 import numpy as np
@@ -24,6 +25,11 @@ N_ACTIONS = 5
 _MOVES = ((-1, 0), (1, 0), (0, 1), (0, -1), (0, 0))  # N, S, E, W, H
 _GOAL_ROWS = (1, 2)
 START = ((1, 3), (2, 1))  # A, B
+
+
+CHALLENGER_STEPS = 1_000_000
+"""Steps a full-strength Q challenger trains (§4.4.3 does not say; Littman's 100,000 had
+not converged; README)."""
 
 
 def state_index(a: tuple[int, int], b: tuple[int, int], ball: int) -> int:
@@ -49,22 +55,34 @@ class GridSoccer:
     def step(self, action_a: int, action_b: int) -> float:
         """Play a joint action; returns A's reward (+1 A scored, -1 B scored, else 0)."""
         order = (0, 1) if self.rng.random() < 0.5 else (1, 0)
-        actions = (action_a, action_b)
-        for mover in order:
-            dr, dc = _MOVES[actions[mover]]
-            r, c = self.pos[mover][0] + dr, self.pos[mover][1] + dc
-            other = 1 - mover
-            if self.ball == mover and r in _GOAL_ROWS and c == (-1 if mover == 0 else COLS):
-                self.reset()
-                return 1.0 if mover == 0 else -1.0
-            if not (0 <= r < ROWS and 0 <= c < COLS):
-                continue
-            if (r, c) == self.pos[other]:
-                if self.ball == mover:
-                    self.ball = other
-                continue
-            self.pos[mover] = (r, c)
-        return 0.0
+        reward, pos, ball = resolve(self.pos, self.ball, (action_a, action_b), order)
+        if reward:
+            self.reset()
+        else:
+            self.pos, self.ball = list(pos), ball
+        return reward
+
+
+def resolve(pos: Sequence[tuple[int, int]], ball: int, actions: tuple[int, int],
+            order: tuple[int, int]) -> tuple[float, tuple[tuple[int, int], ...], int]:
+    """One joint action executed in ``order``: (A's reward, positions, ball holder); the
+    positions are meaningless after a goal (the game restarts). The rule the game and the
+    exact model (:mod:`keepout.learning.games.gridsoccer_exact`) share."""
+    pos = list(pos)
+    for mover in order:
+        dr, dc = _MOVES[actions[mover]]
+        r, c = pos[mover][0] + dr, pos[mover][1] + dc
+        other = 1 - mover
+        if ball == mover and r in _GOAL_ROWS and c == (-1 if mover == 0 else COLS):
+            return (1.0 if mover == 0 else -1.0), tuple(pos), ball
+        if not (0 <= r < ROWS and 0 <= c < COLS):
+            continue
+        if (r, c) == pos[other]:
+            if ball == mover:
+                ball = other
+            continue
+        pos[mover] = (r, c)
+    return 0.0, tuple(pos), ball
 
 
 def soccer_config(variant: PHCVariant, losing_rate: bool = False) -> PHCConfig:
@@ -93,8 +111,8 @@ def train(game: GridSoccer, a: PolicyHillClimber, b: PolicyHillClimber,
         nxt = None if reward != 0.0 else game.state
         if reward:
             goals[0 if reward > 0 else 1] += 1
-        a.learn(s, x, reward, nxt)
-        b.learn(s, y, -reward, nxt)
+        a.learn(s, x, reward, nxt, rng)
+        b.learn(s, y, -reward, nxt, rng)
     return goals[0], goals[1]
 
 
@@ -105,16 +123,34 @@ def _frozen_copy(learner: PolicyHillClimber) -> PolicyHillClimber:
     return copy
 
 
+def behaviour_table(learner: PolicyHillClimber) -> np.ndarray:
+    """The action distribution a learner samples in every state (pi with exploration)."""
+    return np.stack([learner.behaviour(s) for s in range(learner.config.n_states)])
+
+
+def train_challenger(policy: PolicyHillClimber, rng: np.random.Generator, steps: int,
+                     challenger: PolicyHillClimber | None = None) -> PolicyHillClimber:
+    """§4.4.3's challenger: Q-learning (the soccer rates, optimistic Q = 1) in B's seat,
+    ``steps`` joint actions against A's frozen policy; pass ``challenger`` to go on."""
+    frozen = _frozen_copy(policy)
+    if challenger is None:
+        challenger = PolicyHillClimber(soccer_config(PHCVariant.Q))
+    _challenge(GridSoccer(rng), frozen, challenger, steps, learn=True)
+    return challenger
+
+
 def percent_won_against_challenger(policy: PolicyHillClimber, rng: np.random.Generator,
                                    challenger_steps: int, eval_steps: int) -> float:
     """Freeze A's policy, train a Q-learning challenger as B, then count A's share of goals."""
-    frozen = _frozen_copy(policy)
-    challenger = PolicyHillClimber(soccer_config(PHCVariant.Q))
-    game = GridSoccer(rng)
-    # The challenger learns in B's seat; A's frozen policy plays but does not learn.
-    _challenge(game, frozen, challenger, challenger_steps, learn=True)
-    won, lost = _challenge(game, frozen, challenger, eval_steps, learn=False)
+    challenger = train_challenger(policy, rng, challenger_steps)
+    won, lost = evaluate_challenger(policy, challenger, rng, eval_steps)
     return 100.0 * won / max(won + lost, 1)
+
+
+def evaluate_challenger(policy: PolicyHillClimber, challenger: PolicyHillClimber,
+                        rng: np.random.Generator, steps: int) -> tuple[int, int]:
+    """Goals of (A, B) over ``steps`` joint actions from the start, neither learning."""
+    return _challenge(GridSoccer(rng), _frozen_copy(policy), challenger, steps, learn=False)
 
 
 def _challenge(game: GridSoccer, frozen: PolicyHillClimber, challenger: PolicyHillClimber,
@@ -128,5 +164,5 @@ def _challenge(game: GridSoccer, frozen: PolicyHillClimber, challenger: PolicyHi
         if reward:
             goals[0 if reward > 0 else 1] += 1
         if learn:
-            challenger.learn(s, y, -reward, None if reward else game.state)
+            challenger.learn(s, y, -reward, None if reward else game.state, rng)
     return goals[0], goals[1]
