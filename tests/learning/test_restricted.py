@@ -28,6 +28,7 @@ from keepout.learning.restricted import (
     Restriction,
     Setting,
     existence_guarantee,
+    implicit_game,
     implicit_payoffs,
     is_restricted_equilibrium,
     matrix_guarantee,
@@ -118,6 +119,8 @@ def test_blotto_random_armies_bases_by_hand():
     # Implicit game, first row by hand: 1/4 (4,2,1,0) + 1/2 (1,3,0,-1) + 1/4 (-2,2,2,-2).
     a = implicit_payoffs(COLONEL_BLOTTO, (blotto_random_armies(), None))[0]
     assert same(a[0], (1, F(5, 2), F(3, 4), -1))
+    implicit = implicit_game(COLONEL_BLOTTO, (blotto_random_armies(), None))
+    assert implicit.payoffs.shape == (2, 3, 4) and np.allclose(implicit.payoffs.sum(axis=0), 0)
     with pytest.raises(ValueError, match="reading"):
         blotto_random_armies(reading="fair")
     with pytest.raises(ValueError, match="cannot control"):
