@@ -1,8 +1,10 @@
-"""The ``expensive`` marker: slow tests (campaigns, long runs) stay out of the default run.
+"""The ``expensive`` marker: slow tests (campaigns, thesis-sized runs) stay out of the default run.
 
-``pytest`` skips them; ``pytest -m expensive`` runs only them, and any other ``-m``
-expression that names the marker decides for itself.
+``pytest`` skips them; ``pytest -m expensive`` (or ``KEEPOUT_EXPENSIVE=1 pytest``) runs them,
+and any other ``-m`` expression that names the marker decides for itself.
 """
+
+import os
 
 import pytest
 
@@ -12,7 +14,7 @@ def pytest_configure(config):
 
 
 def pytest_collection_modifyitems(config, items):
-    if "expensive" in (config.option.markexpr or ""):
+    if "expensive" in (config.option.markexpr or "") or os.environ.get("KEEPOUT_EXPENSIVE") == "1":
         return
     skip = pytest.mark.skip(reason="expensive: run with `pytest -m expensive`")
     for item in items:
