@@ -10,9 +10,9 @@ saturation factor: a robot braking while it turns shares one torque budget betwe
 and brakes less hard than one that only brakes. A diff robot's sideways component follows
 its grip instead, never saturated here. The joints' damping slows the body a little
 throughout, which brakes harder than it accelerates; and as the body turns, its momentum
-stays put in the field, so its velocity turns in the robot frame. The tracker uses this model to predict
-its own robot through the latency from the commands it has sent but that have not yet been
-executed (§6.1.2, §7.1.1).
+stays put in the field, so its velocity turns in the robot frame. The tracker uses this
+model to predict its own robot through the latency from the commands it has sent but that
+have not yet been executed (§6.1.2, §7.1.1).
 
 States are ``[x, y, theta, vx, vy, omega]`` in the field frame (m, rad, m/s, rad/s); commands
 are body velocities ``[vx, vy, omega]`` in the robot frame. The kernel is compiled with numba
