@@ -2,9 +2,12 @@
 
 Per frame: wheel commands enter the command delay line; the physics advances
 ``steps_per_frame`` steps, switching the motors' set-points at the exact step each
-delayed command falls due; the camera captures the new true state; the observation delay
-line releases what has arrived. Everything random draws from the one Generator made from
-the world's seed.
+delayed command falls due; the camera captures the true state once, ``capture_offset``
+steps before the frame's end; the observation delay line releases what has arrived. The
+offset is the observation latency modulo a frame, so every frame arrives exactly at the end
+of a frame -- when the agents next run -- and both delays are exact to a physics step (as
+in a system whose control loop runs on the arrival of each vision frame). Everything random
+draws from the one Generator made from the world's seed.
 """
 
 from __future__ import annotations
@@ -200,6 +203,9 @@ class World:
         self._frame = np.empty(self.observations.rows.shape[1])  # the camera's, scratch
         self.step_count = 0
         self.steps_per_frame = self.config.steps_per_frame
+        #: steps before each frame's end at which the camera captures: its frames then fall
+        #: due at frame ends, where step_frame hands them out
+        self.capture_offset = self.observations.delay_steps % self.steps_per_frame
         self._initial_poses = dict(poses or {})
         self._initial_ball = ball_position
         self.reset()
@@ -353,12 +359,15 @@ class World:
             line.push(self.step_count, frame)
 
     def step_frame(self, commands: Mapping[str, np.ndarray] | None = None) -> list[Observation]:
-        """Send ``commands``, advance one camera frame, capture it, and return the
-        observations whose observation latency has now elapsed (oldest first)."""
+        """Send ``commands``, advance one camera frame (the camera capturing
+        ``capture_offset`` steps before its end), and return the observations whose
+        observation latency elapses at its end (oldest first): each arrives exactly then."""
         if commands:
             self.send(commands)
-        self.advance(self.steps_per_frame)
+        self.advance(self.steps_per_frame - self.capture_offset)
         self.capture()
+        if self.capture_offset:
+            self.advance(self.capture_offset)
         return [self.observation(row) for row in self.observations.pop_due(self.step_count)]
 
     def observation(self, row: np.ndarray) -> Observation:

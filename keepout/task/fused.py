@@ -9,12 +9,12 @@ Each frame there is what the reference does:
 
 * both agents' frames (:func:`agent_frame`) and their wheel commands into the world's
   command delay line;
-* the physics (:func:`~keepout.sim.world.advance_steps`, MuJoCo's own ``mj_step``) and the
-  pair's contact sensor;
+* the physics (:func:`~keepout.sim.world.advance_steps`, MuJoCo's own ``mj_step``), with
+  the camera's frame into the observation delay line (:func:`capture_into`) at the world's
+  ``capture_offset`` steps before the frame's end, and the pair's contact sensor;
 * :func:`sense_frame`: the true poses and the referee's ruling on them
-  (:func:`~keepout.task.rules.referee`), the camera's frame into the observation delay line
-  (:func:`capture_frame`), and every frame that has arrived folded into both trackers
-  (:func:`observe_robots`). That fold starts the next frame in the reference; here it
+  (:func:`~keepout.task.rules.referee`), and every frame that has arrived folded into both
+  trackers (:func:`observe_robots`). That fold starts the next frame in the reference; here it
   closes this one, which changes nothing the trial computes.
 
 One call runs frames until the trial ends, the frames asked for are done (the next decision
@@ -105,7 +105,7 @@ def needs_python(fused: FusedArrays, n_commands_1: int, n_commands_2: int,
 @numba.njit(cache=True)
 def run_frames(
     fused: FusedArrays, mj_step: int, model: int, data: int, steps_per_frame: int,
-    physics_dt: float, command_delay: int, observation_delay: int,
+    physics_dt: float, command_delay: int, observation_delay: int, capture_offset: int,
     robot_1: int, latency_1: float, own_row_1: int, robot_2: int, latency_2: float,
     own_row_2: int, block: int, touch_sensor: int, drop_probability: float,
     circle_radius: float, collision_rule: bool, time_limit: float,
@@ -113,7 +113,8 @@ def run_frames(
     n_commands_2: int, last_2: float, refill_after_2: int,
 ) -> tuple[int, int, int, int, int, int, int, int, float, float]:
     """Up to ``frames`` frames from physics step ``step``. The arguments before ``frames``
-    hold for the whole trial: the stepping, each robot's row in the world, its agent's
+    hold for the whole trial: the stepping (and the camera's offset before a frame's end,
+    :attr:`World.capture_offset`), each robot's row in the world, its agent's
     command latency (s) and its tracker's own row, the camera's block, the robots' contact
     sensor, the camera's drop rate and the rules. After it: each agent's commands in
     flight, last capture time and navigator's refill point. Stops after a frame the referee
@@ -146,11 +147,15 @@ def run_frames(
             return k + 1, step, 0, 1, 0, 0, n_commands_1, n_commands_2, last_1, last_2
         if push_command(due, rows, state, step + command_delay, robot_2, fused.wheels_2) < 0:
             return k + 1, step, 0, 2, 0, 0, n_commands_1, n_commands_2, last_1, last_2
-        step = advance_steps(mj_step, model, data, due, rows, state, step, steps_per_frame,
-                             fused.ctrl, fused.wheel_ids)
+        step = advance_steps(mj_step, model, data, due, rows, state, step,
+                             steps_per_frame - capture_offset, fused.ctrl, fused.wheel_ids)
+        capture_into(fused, drop_probability, step * physics_dt, step + observation_delay)
+        if capture_offset:
+            step = advance_steps(mj_step, model, data, due, rows, state, step, capture_offset,
+                                 fused.ctrl, fused.wheel_ids)
         ruling, n_commands_1, n_commands_2, last_1, last_2 = sense_frame(
-            fused, drop_probability, step * physics_dt, step + observation_delay, step,
-            own_row_1, n_commands_1, last_1, own_row_2, n_commands_2, last_2,
+            fused, step * physics_dt, step, own_row_1, n_commands_1, last_1, own_row_2,
+            n_commands_2, last_2,
             fused.sensordata[touch_sensor] > 0, circle_radius, collision_rule, time_limit)
         if ruling:
             return k + 1, step, ruling, 0, 0, 0, n_commands_1, n_commands_2, last_1, last_2
@@ -158,26 +163,30 @@ def run_frames(
 
 
 @numba.njit(cache=True)
+def capture_into(fused: FusedArrays, drop_probability: float, time: float, at: int) -> None:
+    """The camera's frame of the true state at ``time`` (no ball) into the observation
+    delay line, due at step ``at`` (it has room), unless the frame is lost."""
+    if capture_frame(fused.qpos, fused.qpos_index, -1, fused.noise, fused.drops, fused.cursor,
+                     fused.sigma, 0.0, drop_probability, time, fused.frame):
+        push_row(fused.arrivals_due, fused.arrivals_rows, fused.arrivals_state, at, fused.frame)
+
+
+@numba.njit(cache=True)
 def sense_frame(
-    fused: FusedArrays, drop_probability: float, time: float, at: int, step: int,
-    own_row_1: int, n_commands_1: int, last_1: float,
+    fused: FusedArrays, time: float, step: int, own_row_1: int, n_commands_1: int, last_1: float,
     own_row_2: int, n_commands_2: int, last_2: float,
     touching: bool, circle_radius: float, collision_rule: bool, time_limit: float,
 ) -> tuple[int, int, int, float, float]:
     """After the physics: the referee's ruling on the true poses (:func:`referee`: the
-    world's first robot is the attacker); the camera's frame (no ball) into the observation
-    delay line at step ``at`` (it has room); then each frame due by ``step``, oldest first,
+    world's first robot is the attacker); then each camera frame due by ``step``, oldest first,
     folded into both agents' trackers as :meth:`Tracker.observe` does (frames no newer than
     a tracker's last are skipped). Returns the ruling, then both trackers' commands in
     flight and last capture times."""
-    qpos, qpos_index, frame = fused.qpos, fused.qpos_index, fused.frame
+    qpos_index = fused.qpos_index
     due, rows, state = fused.arrivals_due, fused.arrivals_rows, fused.arrivals_state
-    poses = gather_poses(qpos, qpos_index)
+    poses = gather_poses(fused.qpos, qpos_index)
     ruling = referee(poses[0, 0], poses[0, 1], poses[1, 0], poses[1, 1], touching, time,
                      circle_radius, collision_rule, time_limit)
-    if capture_frame(qpos, qpos_index, -1, fused.noise, fused.drops, fused.cursor, fused.sigma,
-                     0.0, drop_probability, time, frame):
-        push_row(due, rows, state, at, frame)
     n = qpos_index.shape[0]
     a, b = fused.tracked_1, fused.tracked_2
     slot = pop_due_row(due, state, step)
@@ -236,6 +245,7 @@ class FusedFrames:
         self._trial_arguments = (  # run_frames's arguments that hold for the trial
             MJ_STEP, world.model_address, world.data_address, world.steps_per_frame,
             stepping.physics_dt, world.commands.delay_steps, world.observations.delay_steps,
+            world.capture_offset,
             self._robots[0], first.command_latency, first.tracker.own_row,
             self._robots[1], second.command_latency, second.tracker.own_row,
             Camera.BLOCK, world.touch_sensors[pair], world.camera.drop_probability,
