@@ -150,7 +150,7 @@ class FrameArrays(structref.StructRefProxy):
 structref.define_proxy(FrameArrays, FrameArraysType, (
     "opponent_radii", "extra", "pool", "pad", "bounds", "settings", "cache", "counts",
     "nodes", "parents", "path", "free_goal", "goal", "limits", "motion", "plan_info",
-    "request", "wheel_matrix", "wheel_pinv", "max_wheel_speed",
+    "request", "wheel_matrix", "wheel_pinv", "max_wheel_speed", "goal_memory",
 ))
 
 
@@ -161,11 +161,11 @@ def frame_arrays(
     nodes: np.ndarray, parents: np.ndarray, path: np.ndarray, free_goal: np.ndarray,
     goal: np.ndarray, limits: np.ndarray, motion: np.ndarray, plan_info: np.ndarray,
     request: np.ndarray, wheel_matrix: np.ndarray, wheel_pinv: np.ndarray,
-    max_wheel_speed: float,
+    max_wheel_speed: float, goal_memory: np.ndarray,
 ) -> FrameArrays:
     return FrameArrays(opponent_radii, extra, pool, pad, bounds, settings, cache, counts, nodes,
                        parents, path, free_goal, goal, limits, motion, plan_info, request,
-                       wheel_matrix, wheel_pinv, max_wheel_speed)
+                       wheel_matrix, wheel_pinv, max_wheel_speed, goal_memory)
 
 
 @numba.njit(cache=True)
@@ -217,7 +217,7 @@ def agent_frame(
             circles[n_others + j, 2] = extra[j, 2] + pad
         m, n, reached, straight, escaped = plan_path(
             predicted[:2], goal[_TX:_TY + 1], circles, bounds, settings, cache, counts, pool,
-            nodes, parents, path, free_goal,
+            nodes, parents, path, free_goal, arrays.goal_memory,
         )
         plan_info[0], plan_info[1] = m, n
         plan_info[2], plan_info[3], plan_info[4] = reached, straight, escaped
@@ -455,7 +455,7 @@ class Agent:
                 nav.settings, nav.cache_store, nav.counts, nav.nodes, nav.parents, nav.path,
                 self._free_goal, self._goal, motion.limit_numbers, motion.setting_numbers,
                 self._plan_info, self._request, self._wheel_matrix, self._wheel_pinv,
-                self._max_wheel_speed)
+                self._max_wheel_speed, nav.goal_memory)
             held = self._bundle = (bundle, self._opponent_radii, self.obstacles, nav.pool)
         return held[0]
 

@@ -40,6 +40,9 @@ class ERRTConfig:
         cache_size: waypoints remembered between plans.
         clearance: gap kept to obstacles beyond the two robots' radii, m.
         wall_clearance: gap kept to the walls beyond the robot's radius, m.
+        goal_margin: how far beyond an obstacle's grown circle a target inside it is moved
+            (the moved goal is then kept while it stays outside the circle:
+            :func:`settle_goal`), m.
     """
 
     p_goal: float = 0.1
@@ -50,6 +53,7 @@ class ERRTConfig:
     cache_size: int = 64
     clearance: float = 0.02
     wall_clearance: float = 0.01
+    goal_margin: float = 0.02
 
     def __post_init__(self) -> None:
         if not (0 <= self.p_goal and 0 <= self.p_waypoint and self.p_goal + self.p_waypoint <= 1):
@@ -59,8 +63,8 @@ class ERRTConfig:
         for name in ("step", "max_nodes", "max_iterations", "cache_size"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"ERRTConfig.{name} must be positive, got {getattr(self, name)!r}")
-        if self.clearance < 0 or self.wall_clearance < 0:
-            raise ValueError("clearances must be non-negative")
+        if self.clearance < 0 or self.wall_clearance < 0 or not self.goal_margin >= 0:
+            raise ValueError("clearances and the goal margin must be non-negative")
 
 
 _NO_NODES = np.zeros((0, 2))  # shared by every straight plan: read-only
@@ -79,7 +83,8 @@ class Plan:
             the nearest free point (``escaped``) and only the segments after it are checked.
         reached: the path ends at the goal; False means no path was found and ``path`` leads
             to the tree node nearest the goal.
-        goal: the goal planned to (the target, moved out of any obstacle it lay in), m.
+        goal: the goal planned to (the target, moved out of any obstacle it lay in and in
+            from the walls), m.
         nodes, parents: the search tree (empty when the straight line was clear), for
             recordings.
         straight: the straight line to the goal was clear.
@@ -237,6 +242,71 @@ def free_point(
     out[1] = y
 
 
+#: slots of a navigator's goal memory (:func:`settle_goal`): 1 + the circle a target was
+#: moved out of (0: none), that target and the goal it was moved to
+_LATCHED, _TX, _TY, _GX, _GY = range(5)
+GOAL_MEMORY = 5
+
+
+@numba.njit(cache=True)
+def settle_goal(
+    start: np.ndarray, goal: np.ndarray, circles: np.ndarray, bounds: np.ndarray,
+    margin: float, memory: np.ndarray, out: np.ndarray,
+) -> None:
+    """Write to ``out`` the free point a goal is planned to: the goal itself when free; a
+    goal inside a circle is moved out of it to ``margin`` beyond its edge, and that point is
+    remembered in ``memory`` and kept while the target stays the same and within ``margin``
+    of the circle -- moved out again on the same side should the circle come over it; then
+    (:func:`free_point`) into the bounds and out of any other circle.
+
+    Why remembered: the circles are tracked robots, extrapolated, whose centres jitter by a
+    centimetre or two from frame to frame. A target near a centre would otherwise be pushed
+    out on a different side each frame -- the robot would circle and never settle -- and
+    even on one side a goal that jitters toward a braking robot makes it overshoot into
+    what it avoids. The side is chosen once: away from the centre when the target lies in
+    the outer half of the circle (the nearest free point), else toward the robot's start
+    (the near side).
+    """
+    x, y = goal[0], goal[1]
+    k = int(memory[_LATCHED]) - 1
+    if k >= 0:
+        if memory[_TX] == x and memory[_TY] == y and k < circles.shape[0]:
+            cx, cy, r = circles[k, 0], circles[k, 1], circles[k, 2]
+            if math.hypot(x - cx, y - cy) >= r + margin:
+                k = -1  # the circle has left the target
+            else:
+                dx, dy = memory[_GX] - cx, memory[_GY] - cy
+                d = math.sqrt(dx * dx + dy * dy)
+                if d < r:  # it has come over the goal: out again, on the same side
+                    if d < 1e-9:
+                        dx, dy, d = 1.0, 0.0, 1.0
+                    reach = (r + margin) / d
+                    memory[_GX], memory[_GY] = cx + dx * reach, cy + dy * reach
+        else:
+            k = -1
+    if k < 0:
+        memory[_LATCHED] = 0.0
+        for i in range(circles.shape[0]):
+            cx, cy, r = circles[i, 0], circles[i, 1], circles[i, 2]
+            dx, dy = x - cx, y - cy
+            d = math.sqrt(dx * dx + dy * dy)
+            if d >= r:
+                continue
+            if d < 0.5 * r:
+                dx, dy = start[0] - cx, start[1] - cy
+                d = math.sqrt(dx * dx + dy * dy)
+            if d < 1e-9:
+                dx, dy, d = 1.0, 0.0, 1.0
+            reach = r + margin
+            memory[_LATCHED], memory[_TX], memory[_TY] = i + 1.0, x, y
+            memory[_GX], memory[_GY] = cx + dx / d * reach, cy + dy / d * reach
+            k = i
+            break
+    if k >= 0:
+        x, y = memory[_GX], memory[_GY]
+    free_point(x, y, circles, bounds, out)
+
+
 @numba.njit(cache=True)
 def inflate(circles: np.ndarray, pad: float, out: np.ndarray) -> bool:
     """Copy obstacle rows ``[x, y, radius]`` into ``out`` with radii grown by ``pad``; False
@@ -254,12 +324,13 @@ def inflate(circles: np.ndarray, pad: float, out: np.ndarray) -> bool:
 @numba.njit(cache=True)
 def prepare(
     start: np.ndarray, goal: np.ndarray, circles: np.ndarray, bounds: np.ndarray,
-    points: np.ndarray,
+    margin: float, memory: np.ndarray, points: np.ndarray,
 ) -> tuple[bool, bool]:
-    """The quick part of a plan: writes the free goal to ``points[0]`` and the free origin
-    (the start, or where it escapes to) to ``points[1]``; returns (escaped, straight), where
+    """The quick part of a plan: writes the free goal (:func:`settle_goal`, with its
+    ``margin`` and the goal memory ``memory``) to ``points[0]`` and the free origin (the
+    start, or where it escapes to) to ``points[1]``; returns (escaped, straight), where
     straight means the segment from the origin to the goal is clear."""
-    free_point(goal[0], goal[1], circles, bounds, points[0])
+    settle_goal(start, goal, circles, bounds, margin, memory, points[0])
     escaped = not point_free(start[0], start[1], circles, bounds)
     if escaped:
         free_point(start[0], start[1], circles, bounds, points[1])
@@ -311,11 +382,13 @@ def plan_path(
     parents: np.ndarray,
     path: np.ndarray,
     free_goal: np.ndarray,
+    memory: np.ndarray,
 ) -> tuple[int, int, bool, bool, bool]:
     """One whole ERRT plan (``circles`` already inflated): straight line when clear, else
-    grow a tree, shortcut it and refresh the waypoint cache.
+    grow a tree, shortcut it and refresh the waypoint cache. ``memory`` is the navigator's
+    goal memory (:func:`settle_goal`), read and updated.
 
-    ``settings`` is ``[p_goal, p_waypoint, step, max_iterations]``; ``counts`` holds
+    ``settings`` is ``[p_goal, p_waypoint, step, max_iterations, goal_margin]``; ``counts`` holds
     ``[cached waypoints, next unused row of pool]`` and is advanced; ``pool`` is a store of
     uniform random numbers (rows of 4) with room for ``max_iterations`` rows past the cursor
     and one more per point of the longest path (:meth:`Navigator.refill`). Writes the path
@@ -323,7 +396,7 @@ def plan_path(
     returns (path length, tree nodes, reached, straight, escaped).
     """
     points = np.empty((2, 2))
-    escaped, straight = prepare(start, goal, circles, bounds, points)
+    escaped, straight = prepare(start, goal, circles, bounds, settings[4], memory, points)
     free_goal[0] = points[0, 0]
     free_goal[1] = points[0, 1]
     path[0, 0] = start[0]
@@ -412,13 +485,15 @@ class Navigator:
         self.bounds = np.array([-hx, hx, -hy, hy])
         self.pad = self.robot_radius + self.config.clearance
         cfg = self.config
-        self.settings = np.array([cfg.p_goal, cfg.p_waypoint, cfg.step, cfg.max_iterations],
-                                 dtype=float)
+        self.settings = np.array([cfg.p_goal, cfg.p_waypoint, cfg.step, cfg.max_iterations,
+                                  cfg.goal_margin], dtype=float)
         self.counts = np.zeros(2, dtype=np.int64)  # cached waypoints, pool cursor
         self.cache_store = np.zeros((cfg.cache_size, 2))
         self.nodes = np.empty((cfg.max_nodes, 2))
         self.parents = np.empty(cfg.max_nodes, dtype=np.int64)
         self.path = np.empty((cfg.max_nodes + 2, 2))
+        #: the side a target inside an obstacle was moved out on (:func:`settle_goal`)
+        self.goal_memory = np.zeros(GOAL_MEMORY)
         self.pool = np.empty((0, 4))
         self._last_safe_cursor = -1  # a plan needs a refill once the cursor passes this
 
@@ -426,6 +501,7 @@ class Navigator:
         """Forget earlier plans and draw from ``rng`` from now on (a new trial)."""
         self._rng = rng
         self.counts[:] = 0
+        self.goal_memory[:] = 0.0
         self.pool = np.empty((0, 4))
         self._last_safe_cursor = -1
 
@@ -466,8 +542,10 @@ class Navigator:
     ) -> Plan:
         """Plan from ``start`` to ``goal`` (field frame, m) among ``obstacles`` (m, 3).
 
-        A goal outside the field is an error; one within a robot radius of a wall or inside
-        an obstacle is moved to the nearest free point. A start in collision is escaped.
+        A goal outside the field is an error; one within a robot radius of a wall is moved
+        to the nearest free point, one inside an obstacle out of it, to a point kept from
+        plan to plan while the target and the obstacle stay put (:func:`settle_goal`). A
+        start in collision is escaped.
         """
         start = _point("start", start)
         goal = _point("goal", goal)
@@ -481,7 +559,7 @@ class Navigator:
         free_goal = np.empty(2)
         m, n, reached, straight, escaped = plan_path(
             start, goal, circles, self.bounds, self.settings, self.cache_store, self.counts,
-            self.pool, self.nodes, self.parents, self.path, free_goal,
+            self.pool, self.nodes, self.parents, self.path, free_goal, self.goal_memory,
         )
         return self.plan_made(m, n, reached, straight, escaped, free_goal)
 

@@ -70,7 +70,7 @@ def test_compiled_frame_matches_reference_frame():
         for agent in agents:
             agent.set_obstacles([[0.0, 0.4, 0.1]])
     targets = {"a": [(1.0, 0.3), (0.2, -0.5), None], "b": [(-1.0, -0.3), (0.0, 0.6), None]}
-    trees = 0
+    trees = moved_goals = 0
     for frame in range(150):
         if frame % 50 == 0:
             for n, agents in pairs.items():
@@ -94,9 +94,51 @@ def test_compiled_frame_matches_reference_frame():
                 assert fast.plan.straight == reference.plan.straight
                 trees += not fast.plan.straight
             np.testing.assert_array_equal(fast.navigator.cache, reference.navigator.cache)
+            np.testing.assert_array_equal(fast.navigator.goal_memory,
+                                          reference.navigator.goal_memory)
+            moved_goals += fast.navigator.goal_memory[0] > 0
         observations = world.step_frame(commands)
     assert trees > 5  # the comparison covered tree plans, not only straight lines
+    assert moved_goals > 5  # and a target inside the extra obstacle, moved out of it
     assert len(pairs["a"][0].tracker.command_times) > 16  # the buffers grew on the way
+
+
+# approach directions (deg) per kind: the diff robot only along the field's axes until it
+# accelerates alike at every heading (issue 13, item 1)
+APPROACHES = [("omni", bearing) for bearing in range(0, 360, 45)] + [
+    ("diff", bearing) for bearing in range(0, 360, 90)]
+
+
+@pytest.mark.parametrize("kind, bearing", APPROACHES)
+def test_sent_into_a_parked_robot_it_stops_beside_it_without_touching(kind, bearing):
+    """A target inside a parked robot (the centre, or off it by up to most of the grown
+    radius): the robot approaches from ``bearing``, stops outside the robot and stays,
+    never touching it, through camera noise and 100 ms latency."""
+    rng = np.random.default_rng(bearing + len(kind))
+    angle = np.radians(bearing)
+    start = (0.8 * np.cos(angle), 0.8 * np.sin(angle), float(rng.uniform(-np.pi, np.pi)))
+    offset = rng.uniform(0.0, 0.17) * np.array([np.cos(a := rng.uniform(-np.pi, np.pi)),
+                                                np.sin(a)])
+    poses = {"driver": start, "parked": (0.0, 0.0, 0.0)}
+    cfg = WorldConfig()
+    world = World([("driver", kind), ("parked", "omni")], config=cfg, ball=False,
+                  seed=bearing, poses=poses)
+    observations = world.reset(poses=poses)
+    agent = Agent("driver", world.kind("driver"), cfg, world.field, np.random.default_rng(1))
+    agent.set_target(offset)
+    goals = []
+    for _ in range(int(5.0 / world.frame_dt)):
+        wheels = agent.step(observations, world.time)
+        observations = world.step_frame({"driver": wheels})
+        assert frozenset(("driver", "parked")) not in world.contacts()
+        goals.append(agent.plan.goal.copy() if agent.plan is not None else np.full(2, np.nan))
+    assert np.hypot(*world.true_pose("parked")[:2]) < 1e-3  # never pushed
+    assert np.hypot(*world.true_velocity("driver")[:2]) < 0.02  # settled
+    # at its goal (a diff robot, which cannot strafe, creeps the last centimetres in line)
+    assert np.hypot(*(world.true_pose("driver")[:2] - goals[-1])) < 0.05
+    last = np.array(goals[-60:])  # the last two seconds: the goal stayed put, give or take
+    spread = np.hypot(*(last - last[-1]).T).max()  # the odd renewal of a centimetre or two
+    assert spread < 0.03, spread
 
 
 def test_a_reset_agent_behaves_as_a_new_one():

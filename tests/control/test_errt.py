@@ -8,6 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from keepout.control.errt import (
+    GOAL_MEMORY,
     ERRTConfig,
     Navigator,
     grow_tree,
@@ -142,21 +143,26 @@ def test_compiled_plan_matches_reference():
     plain Python agree exactly, and draw the same numbers from the pool."""
     rng = np.random.default_rng(11)
     bounds = np.array([-1.3, 1.3, -1.05, 1.05])
-    settings = np.array([0.1, 0.6, 0.15, 300.0])
+    settings = np.array([0.1, 0.6, 0.15, 300.0, 0.02])
     pool = rng.random((2000, 4))
     cache = [rng.uniform(-1, 1, (8, 2))]
     cache.append(cache[0].copy())
     counts = [np.array([3, 0]), np.array([3, 0])]
-    for _ in range(40):
+    memory = [np.zeros(GOAL_MEMORY), np.zeros(GOAL_MEMORY)]
+    moved = 0
+    for i in range(40):
         circles = np.column_stack([rng.uniform(-1, 1, (5, 2)), rng.uniform(0.05, 0.3, 5)])
         start, goal = rng.uniform(-1.2, 1.2, 2), rng.uniform(-1.2, 1.2, 2)
+        if i % 2:  # one goal inside an obstacle that jitters: the goal memory kept, renewed
+            goal = np.array([0.31, -0.2])
+            circles[0] = [0.3 + rng.uniform(-0.03, 0.03), -0.2 + rng.uniform(-0.03, 0.03), 0.2]
         results = []
         for k, fn in enumerate((plan_path, plan_path.py_func)):
             counts[k][1] = 0
             nodes, parents = np.zeros((200, 2)), np.zeros(200, dtype=np.int64)
             path, free_goal = np.zeros((202, 2)), np.zeros(2)
             m, n, *flags = fn(start, goal, circles, bounds, settings, cache[k], counts[k],
-                              pool, nodes, parents, path, free_goal)
+                              pool, nodes, parents, path, free_goal, memory[k])
             results.append((m, n, flags, path[:m].copy(), free_goal, counts[k].copy()))
         fast, plain = results
         assert fast[:3] == plain[:3]
@@ -164,7 +170,10 @@ def test_compiled_plan_matches_reference():
         np.testing.assert_array_equal(fast[4], plain[4])
         np.testing.assert_array_equal(fast[5], plain[5])
         np.testing.assert_array_equal(cache[0], cache[1])
+        np.testing.assert_array_equal(memory[0], memory[1])
+        moved += memory[0][0] > 0
     assert counts[0][0] == 8  # the cache filled up and was refreshed
+    assert moved >= 10  # goals were moved out of obstacles and remembered
 
 
 def test_bad_input_and_recovery():
@@ -204,3 +213,31 @@ def test_the_random_pool_always_holds_a_whole_plan():
         assert room >= config.max_iterations + config.max_nodes + 2
         nav.plan(start, goal, obstacles)
         assert nav.counts[1] <= len(nav.pool)
+
+
+@pytest.mark.parametrize("offset", [(0.0, 0.0), (0.03, -0.02), (0.0, 0.15), (-0.12, -0.1)])
+def test_a_target_inside_a_jittering_obstacle_keeps_one_goal(offset):
+    """A target inside a tracked robot: its estimate jitters by a centimetre a frame, and
+    the goal planned to must stay the one point, outside the grown circle by the margin,
+    on the robot's side for a target near the centre and on the target's side otherwise."""
+    nav = _navigator(3)
+    rng = np.random.default_rng(7)
+    start, centre = np.array([-0.8, 0.3]), np.array([0.2, -0.1])
+    target = centre + offset
+    goals = []
+    for _ in range(40):
+        jitter = rng.uniform(-0.01, 0.01, 2)
+        obstacle = np.array([[*(centre + jitter), RADIUS]])
+        plan = nav.plan(start, target, obstacle)
+        goals.append(plan.goal.copy())
+        grown = RADIUS + nav.pad
+        assert np.hypot(*(plan.goal - centre - jitter)) >= grown
+    assert all(np.array_equal(goal, goals[0]) for goal in goals)
+    reach = RADIUS + nav.pad + nav.config.goal_margin
+    assert np.hypot(*(goals[0] - centre)) == pytest.approx(reach, abs=0.011)
+    side = np.asarray(offset) if np.hypot(*offset) >= 0.5 * (RADIUS + nav.pad) else start - centre
+    assert np.dot(goals[0] - centre, side) > 0.9 * reach * np.hypot(*side)
+    # a new target, or the obstacle moved away from under it, is planned afresh
+    assert not np.array_equal(nav.plan(start, target + 0.01, obstacle).goal, goals[0])
+    far = np.array([[*(centre + 0.5), RADIUS]])
+    np.testing.assert_array_equal(nav.plan(start, target, far).goal, target)
