@@ -23,6 +23,7 @@ reference, which the tests hold the compiled frame to.
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING
 
@@ -262,6 +263,11 @@ def agent_frame(
 # -- the agent ---------------------------------------------------------------------------------
 
 
+class UnreachableTargetWarning(UserWarning):
+    """A target the robot's body cannot reach (its centre too near a wall) was clamped."""
+
+
+
 class Agent:
     """One robot's control stack, with its own tracker, waypoint cache and target.
 
@@ -342,7 +348,13 @@ class Agent:
         self, xy: Sequence[float] | np.ndarray | None, heading: float | None = None
     ) -> None:
         """Drive to ``xy`` (field frame, m), optionally arriving facing ``heading`` (rad);
-        None stops the robot. A target outside the field, or not finite, is a ValueError."""
+        None stops the robot. A target outside the field, or not finite, is a ValueError.
+
+        A target inside the field that the robot's centre cannot reach -- nearer a wall than
+        its radius plus the navigator's wall clearance -- is clamped into the reachable field
+        (the nearest reachable point) with an :class:`UnreachableTargetWarning`; ``target``
+        is then the clamped point, the one the robot drives to and can arrive at.
+        """
         goal = self._goal
         if xy is None:
             self.target, self.heading = None, None
@@ -361,6 +373,16 @@ class Agent:
             )
         if heading is not None and not math.isfinite(heading):
             raise ValueError(f"heading must be finite, got {heading!r}")
+        xmin, xmax, ymin, ymax = self.navigator.bounds.tolist()
+        if not (xmin <= x <= xmax and ymin <= y <= ymax):
+            reach_x, reach_y = min(max(x, xmin), xmax), min(max(y, ymin), ymax)
+            warnings.warn(
+                f"target {[x, y]} of {self.name!r} is nearer a wall than the robot can reach "
+                f"(|x| <= {xmax:.3f}, |y| <= {ymax:.3f}: its radius plus the wall clearance "
+                f"inside the walls); clamped to {[reach_x, reach_y]}",
+                UnreachableTargetWarning, stacklevel=2)
+            x, y = reach_x, reach_y
+            target = np.array([x, y])
         self.target, self.heading = target, heading
         goal[_HAS_TARGET], goal[_TX], goal[_TY] = 1.0, x, y
         goal[_HEADING] = math.nan if heading is None else heading

@@ -26,7 +26,8 @@ class DriveResult:
 
     Attributes:
         kind: robot kind driven.
-        arrival_error: distance from the target at the end, m.
+        arrival_error: distance from the target at the end, m (the target as the agent
+            took it: clamped into the reachable field when nearer a wall).
         arrival_time: first time (since the first command could act) the robot was within
             ``tolerance`` of the target and stayed there, s; NaN if never.
         min_clearance: smallest gap between the two hulls, m.
@@ -82,7 +83,7 @@ def drive_around(
     observations = world.reset(poses=poses)
     agent = Agent("driver", world.kind("driver"), cfg, world.field, np.random.default_rng(seed))
     agent.set_target(target)
-    goal = np.asarray(target, dtype=float)
+    goal = agent.target  # (clamped into the reachable field, with a warning, if need be)
     radii = world.kind("driver").radius + world.kind("parked").radius
     act_from = cfg.observation_latency + cfg.command_latency
     min_clearance, touched, max_speed, max_wheel = np.inf, False, 0.0, 0.0

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pytest
 
-from keepout.control.agent import Agent
+from keepout.control.agent import Agent, UnreachableTargetWarning
 from keepout.control.drive import drive_around
 from keepout.sim import World, WorldConfig
 
@@ -139,6 +141,33 @@ def test_sent_into_a_parked_robot_it_stops_beside_it_without_touching(kind, bear
     last = np.array(goals[-60:])  # the last two seconds: the goal stayed put, give or take
     spread = np.hypot(*(last - last[-1]).T).max()  # the odd renewal of a centimetre or two
     assert spread < 0.03, spread
+
+
+@pytest.mark.parametrize("kind", ["omni", "diff"])
+def test_a_target_the_body_cannot_reach_is_clamped_with_a_warning_and_reached(kind):
+    """Targets nearer a wall than the robot's radius (against a wall, in a corner) are
+    clamped to the nearest point its centre can reach, with a warning naming them; the
+    robot then arrives there. Reachable targets are taken as they are, silently."""
+    world, _, cfg = _world()
+    name = {"omni": "a", "diff": "b"}[kind]  # _world's robots
+    agent = Agent(name, world.kind(name), cfg, world.field, 0)
+    field, radius = world.field, agent.kind.radius
+    reach_x = field.half_length - radius - agent.navigator.config.wall_clearance
+    reach_y = field.half_width - radius - agent.navigator.config.wall_clearance
+    for target, clamped in [((1.4, 0.3), (reach_x, 0.3)), ((-0.2, -1.1), (-0.2, -reach_y)),
+                            ((-1.38, 1.15), (-reach_x, reach_y))]:
+        with pytest.warns(UnreachableTargetWarning, match=r"nearer a wall.*clamped to"):
+            agent.set_target(target)
+        np.testing.assert_allclose(agent.target, clamped, atol=1e-12)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        agent.set_target((reach_x, -reach_y))
+    np.testing.assert_array_equal(agent.target, (reach_x, -reach_y))
+    with pytest.warns(UnreachableTargetWarning):
+        result = drive_around(kind, start=(0.2, 1.0, 0.0), target=(1.4, 1.15),
+                              parked=(-0.5, -0.5, 0.0), duration=4.0)
+    assert result.arrival_error < 0.03 and result.reached
+    assert not result.touched
 
 
 def test_a_reset_agent_behaves_as_a_new_one():
