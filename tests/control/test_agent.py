@@ -128,19 +128,21 @@ def test_sent_into_a_parked_robot_it_stops_beside_it_without_touching(kind, bear
     observations = world.reset(poses=poses)
     agent = Agent("driver", world.kind("driver"), cfg, world.field, np.random.default_rng(1))
     agent.set_target(offset)
-    goals = []
+    goals, positions = [], []
     for _ in range(int(5.0 / world.frame_dt)):
         wheels = agent.step(observations, world.time)
         observations = world.step_frame({"driver": wheels})
         assert frozenset(("driver", "parked")) not in world.contacts()
         goals.append(agent.plan.goal.copy() if agent.plan is not None else np.full(2, np.nan))
+        positions.append(world.true_pose("driver")[:2])
     assert np.hypot(*world.true_pose("parked")[:2]) < 1e-3  # never pushed
-    assert np.hypot(*world.true_velocity("driver")[:2]) < 0.02  # settled
-    # at its goal (a diff robot, which cannot strafe, creeps the last centimetres in line)
-    assert np.hypot(*(world.true_pose("driver")[:2] - goals[-1])) < 0.05
-    last = np.array(goals[-60:])  # the last two seconds: the goal stayed put, give or take
-    spread = np.hypot(*(last - last[-1]).T).max()  # the odd renewal of a centimetre or two
-    assert spread < 0.03, spread
+    # the last two seconds: the goal stayed put, give or take the odd renewal of a
+    # centimetre or two, and the robot stayed at it (a diff robot, which cannot strafe,
+    # creeps the last centimetres in line)
+    last, stay = np.array(goals[-60:]), np.array(positions[-60:])
+    assert np.hypot(*(last - last[-1]).T).max() < 0.03
+    assert np.hypot(*(stay - stay[-1]).T).max() < 0.03
+    assert np.hypot(*(stay[-1] - last[-1])) < 0.05
 
 
 @pytest.mark.parametrize("kind", ["omni", "diff"])
