@@ -23,6 +23,7 @@ reference, which the tests hold the compiled frame to.
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING
 
@@ -150,7 +151,7 @@ class FrameArrays(structref.StructRefProxy):
 structref.define_proxy(FrameArrays, FrameArraysType, (
     "opponent_radii", "extra", "pool", "pad", "bounds", "settings", "cache", "counts",
     "nodes", "parents", "path", "free_goal", "goal", "limits", "motion", "plan_info",
-    "request", "wheel_matrix", "wheel_pinv", "max_wheel_speed",
+    "request", "wheel_matrix", "wheel_pinv", "max_wheel_speed", "goal_memory",
 ))
 
 
@@ -161,11 +162,11 @@ def frame_arrays(
     nodes: np.ndarray, parents: np.ndarray, path: np.ndarray, free_goal: np.ndarray,
     goal: np.ndarray, limits: np.ndarray, motion: np.ndarray, plan_info: np.ndarray,
     request: np.ndarray, wheel_matrix: np.ndarray, wheel_pinv: np.ndarray,
-    max_wheel_speed: float,
+    max_wheel_speed: float, goal_memory: np.ndarray,
 ) -> FrameArrays:
     return FrameArrays(opponent_radii, extra, pool, pad, bounds, settings, cache, counts, nodes,
                        parents, path, free_goal, goal, limits, motion, plan_info, request,
-                       wheel_matrix, wheel_pinv, max_wheel_speed)
+                       wheel_matrix, wheel_pinv, max_wheel_speed, goal_memory)
 
 
 @numba.njit(cache=True)
@@ -217,7 +218,7 @@ def agent_frame(
             circles[n_others + j, 2] = extra[j, 2] + pad
         m, n, reached, straight, escaped = plan_path(
             predicted[:2], goal[_TX:_TY + 1], circles, bounds, settings, cache, counts, pool,
-            nodes, parents, path, free_goal,
+            nodes, parents, path, free_goal, arrays.goal_memory,
         )
         plan_info[0], plan_info[1] = m, n
         plan_info[2], plan_info[3], plan_info[4] = reached, straight, escaped
@@ -260,6 +261,11 @@ def agent_frame(
 
 
 # -- the agent ---------------------------------------------------------------------------------
+
+
+class UnreachableTargetWarning(UserWarning):
+    """A target the robot's body cannot reach (its centre too near a wall) was clamped."""
+
 
 
 class Agent:
@@ -342,7 +348,13 @@ class Agent:
         self, xy: Sequence[float] | np.ndarray | None, heading: float | None = None
     ) -> None:
         """Drive to ``xy`` (field frame, m), optionally arriving facing ``heading`` (rad);
-        None stops the robot. A target outside the field, or not finite, is a ValueError."""
+        None stops the robot. A target outside the field, or not finite, is a ValueError.
+
+        A target inside the field that the robot's centre cannot reach -- nearer a wall than
+        its radius plus the navigator's wall clearance -- is clamped into the reachable field
+        (the nearest reachable point) with an :class:`UnreachableTargetWarning`; ``target``
+        is then the clamped point, the one the robot drives to and can arrive at.
+        """
         goal = self._goal
         if xy is None:
             self.target, self.heading = None, None
@@ -361,6 +373,16 @@ class Agent:
             )
         if heading is not None and not math.isfinite(heading):
             raise ValueError(f"heading must be finite, got {heading!r}")
+        xmin, xmax, ymin, ymax = self.navigator.bounds.tolist()
+        if not (xmin <= x <= xmax and ymin <= y <= ymax):
+            reach_x, reach_y = min(max(x, xmin), xmax), min(max(y, ymin), ymax)
+            warnings.warn(
+                f"target {[x, y]} of {self.name!r} is nearer a wall than the robot can reach "
+                f"(|x| <= {xmax:.3f}, |y| <= {ymax:.3f}: its radius plus the wall clearance "
+                f"inside the walls); clamped to {[reach_x, reach_y]}",
+                UnreachableTargetWarning, stacklevel=2)
+            x, y = reach_x, reach_y
+            target = np.array([x, y])
         self.target, self.heading = target, heading
         goal[_HAS_TARGET], goal[_TX], goal[_TY] = 1.0, x, y
         goal[_HEADING] = math.nan if heading is None else heading
@@ -455,7 +477,7 @@ class Agent:
                 nav.settings, nav.cache_store, nav.counts, nav.nodes, nav.parents, nav.path,
                 self._free_goal, self._goal, motion.limit_numbers, motion.setting_numbers,
                 self._plan_info, self._request, self._wheel_matrix, self._wheel_pinv,
-                self._max_wheel_speed)
+                self._max_wheel_speed, nav.goal_memory)
             held = self._bundle = (bundle, self._opponent_radii, self.obstacles, nav.pool)
         return held[0]
 

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pytest
 
-from keepout.control.agent import Agent
+from keepout.control.agent import Agent, UnreachableTargetWarning
 from keepout.control.drive import drive_around
 from keepout.sim import World, WorldConfig
 
@@ -70,7 +72,7 @@ def test_compiled_frame_matches_reference_frame():
         for agent in agents:
             agent.set_obstacles([[0.0, 0.4, 0.1]])
     targets = {"a": [(1.0, 0.3), (0.2, -0.5), None], "b": [(-1.0, -0.3), (0.0, 0.6), None]}
-    trees = 0
+    trees = moved_goals = 0
     for frame in range(150):
         if frame % 50 == 0:
             for n, agents in pairs.items():
@@ -94,9 +96,80 @@ def test_compiled_frame_matches_reference_frame():
                 assert fast.plan.straight == reference.plan.straight
                 trees += not fast.plan.straight
             np.testing.assert_array_equal(fast.navigator.cache, reference.navigator.cache)
+            np.testing.assert_array_equal(fast.navigator.goal_memory,
+                                          reference.navigator.goal_memory)
+            moved_goals += fast.navigator.goal_memory[0] > 0
         observations = world.step_frame(commands)
     assert trees > 5  # the comparison covered tree plans, not only straight lines
+    assert moved_goals > 5  # and a target inside the extra obstacle, moved out of it
     assert len(pairs["a"][0].tracker.command_times) > 16  # the buffers grew on the way
+
+
+# approach directions (deg) per kind: the diff robot only along the field's axes until it
+# accelerates alike at every heading (issue 13, item 1)
+APPROACHES = [("omni", bearing) for bearing in range(0, 360, 45)] + [
+    ("diff", bearing) for bearing in range(0, 360, 90)]
+
+
+@pytest.mark.parametrize("kind, bearing", APPROACHES)
+def test_sent_into_a_parked_robot_it_stops_beside_it_without_touching(kind, bearing):
+    """A target inside a parked robot (the centre, or off it by up to most of the grown
+    radius): the robot approaches from ``bearing``, stops outside the robot and stays,
+    never touching it, through camera noise and 100 ms latency."""
+    rng = np.random.default_rng(bearing + len(kind))
+    angle = np.radians(bearing)
+    start = (0.8 * np.cos(angle), 0.8 * np.sin(angle), float(rng.uniform(-np.pi, np.pi)))
+    offset = rng.uniform(0.0, 0.17) * np.array([np.cos(a := rng.uniform(-np.pi, np.pi)),
+                                                np.sin(a)])
+    poses = {"driver": start, "parked": (0.0, 0.0, 0.0)}
+    cfg = WorldConfig()
+    world = World([("driver", kind), ("parked", "omni")], config=cfg, ball=False,
+                  seed=bearing, poses=poses)
+    observations = world.reset(poses=poses)
+    agent = Agent("driver", world.kind("driver"), cfg, world.field, np.random.default_rng(1))
+    agent.set_target(offset)
+    goals, positions = [], []
+    for _ in range(int(5.0 / world.frame_dt)):
+        wheels = agent.step(observations, world.time)
+        observations = world.step_frame({"driver": wheels})
+        assert frozenset(("driver", "parked")) not in world.contacts()
+        goals.append(agent.plan.goal.copy() if agent.plan is not None else np.full(2, np.nan))
+        positions.append(world.true_pose("driver")[:2])
+    assert np.hypot(*world.true_pose("parked")[:2]) < 1e-3  # never pushed
+    # the last two seconds: the goal stayed put, give or take the odd renewal of a
+    # centimetre or two, and the robot stayed at it (a diff robot, which cannot strafe,
+    # creeps the last centimetres in line)
+    last, stay = np.array(goals[-60:]), np.array(positions[-60:])
+    assert np.hypot(*(last - last[-1]).T).max() < 0.03
+    assert np.hypot(*(stay - stay[-1]).T).max() < 0.03
+    assert np.hypot(*(stay[-1] - last[-1])) < 0.05
+
+
+@pytest.mark.parametrize("kind", ["omni", "diff"])
+def test_a_target_the_body_cannot_reach_is_clamped_with_a_warning_and_reached(kind):
+    """Targets nearer a wall than the robot's radius (against a wall, in a corner) are
+    clamped to the nearest point its centre can reach, with a warning naming them; the
+    robot then arrives there. Reachable targets are taken as they are, silently."""
+    world, _, cfg = _world()
+    name = {"omni": "a", "diff": "b"}[kind]  # _world's robots
+    agent = Agent(name, world.kind(name), cfg, world.field, 0)
+    field, radius = world.field, agent.kind.radius
+    reach_x = field.half_length - radius - agent.navigator.config.wall_clearance
+    reach_y = field.half_width - radius - agent.navigator.config.wall_clearance
+    for target, clamped in [((1.4, 0.3), (reach_x, 0.3)), ((-0.2, -1.1), (-0.2, -reach_y)),
+                            ((-1.38, 1.15), (-reach_x, reach_y))]:
+        with pytest.warns(UnreachableTargetWarning, match=r"nearer a wall.*clamped to"):
+            agent.set_target(target)
+        np.testing.assert_allclose(agent.target, clamped, atol=1e-12)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        agent.set_target((reach_x, -reach_y))
+    np.testing.assert_array_equal(agent.target, (reach_x, -reach_y))
+    with pytest.warns(UnreachableTargetWarning):
+        result = drive_around(kind, start=(0.2, 1.0, 0.0), target=(1.4, 1.15),
+                              parked=(-0.5, -0.5, 0.0), duration=4.0)
+    assert result.arrival_error < 0.03 and result.reached
+    assert not result.touched
 
 
 def test_a_reset_agent_behaves_as_a_new_one():
