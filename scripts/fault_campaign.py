@@ -237,8 +237,14 @@ def main() -> int:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--trials", type=int, default=12)
     parser.add_argument("--checkpoint-every", type=int, default=3)
+    parser.add_argument("--writes", help="comma-separated atomic writes to kill in the "
+                                         "middle of (default: every one of the run)")
+    parser.add_argument("--log-lines", help="comma-separated log lines to kill half-way "
+                                            "through (default: the first, middle and last)")
     args = parser.parse_args()
-    tally = campaign(args.out, args.kills, args.seed, args.trials, args.checkpoint_every)
+    numbers = lambda text: None if text is None else [int(v) for v in text.split(",")]  # noqa: E731
+    tally = campaign(args.out, args.kills, args.seed, args.trials, args.checkpoint_every,
+                     numbers(args.writes), numbers(args.log_lines))
     print(tally.line())
     for failure in tally.failures:
         print("  lost:", failure)
