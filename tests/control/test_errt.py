@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 from keepout.control.errt import (
     ERRTConfig,
     Navigator,
+    Plan,
     grow_tree,
     plan_path,
     shortcut,
@@ -235,3 +236,16 @@ def test_the_random_pool_always_holds_a_whole_plan():
         assert room >= config.max_iterations + config.max_nodes + 2
         nav.plan(start, goal, obstacles)
         assert nav.counts[1] <= len(nav.pool)
+
+
+@pytest.mark.xfail(strict=True, reason="known defect (issue 18 note): free_point gives up after "
+                   "8 rounds of pushing out of overlapping circles and may leave the field")
+def test_a_start_cornered_against_a_wall_escapes_into_the_field():
+    """Found by the independent oracle: a start inside two overlapping obstacles on the
+    x axis near the +x wall is pushed out along +x, past the wall margin (x = 1.36 m where
+    the free field ends at 1.3 m), because the escape never turns aside."""
+    nav = _navigator()
+    obstacles = np.array([[1.125, 0.0, 0.125], [0.875, 0.0, 0.25]])
+    plan = nav.plan(np.array([1.0, 0.0]), np.array([0.0, 0.0]), obstacles)
+    assert plan.escaped
+    _path_ok(nav, Plan(plan.path, plan.reached, plan.goal), obstacles)  # the escape included
