@@ -11,6 +11,7 @@ from keepout.control.errt import (
     GOAL_MEMORY,
     ERRTConfig,
     Navigator,
+    Plan,
     grow_tree,
     plan_path,
     shortcut,
@@ -272,3 +273,16 @@ def test_a_target_inside_a_jittering_obstacle_keeps_one_goal(offset):
     assert not np.array_equal(nav.plan(start, target + 0.01, obstacle).goal, goals[0])
     far = np.array([[*(centre + 0.5), RADIUS]])
     np.testing.assert_array_equal(nav.plan(start, target, far).goal, target)
+
+
+@pytest.mark.xfail(strict=True, reason="known defect (issue 18 note): free_point gives up after "
+                   "8 rounds of pushing out of overlapping circles and may leave the field")
+def test_a_start_cornered_against_a_wall_escapes_into_the_field():
+    """Found by the independent oracle: a start inside two overlapping obstacles on the
+    x axis near the +x wall is pushed out along +x, past the wall margin (x = 1.36 m where
+    the free field ends at 1.3 m), because the escape never turns aside."""
+    nav = _navigator()
+    obstacles = np.array([[1.125, 0.0, 0.125], [0.875, 0.0, 0.25]])
+    plan = nav.plan(np.array([1.0, 0.0]), np.array([0.0, 0.0]), obstacles)
+    assert plan.escaped
+    _path_ok(nav, Plan(plan.path, plan.reached, plan.goal), obstacles)  # the escape included
