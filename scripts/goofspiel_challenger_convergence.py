@@ -35,7 +35,10 @@ def main() -> None:
     parser.add_argument("--games", type=int, nargs="+", default=[10_000, 40_000])
     parser.add_argument("--eval-games", type=int, default=2_000)
     parser.add_argument("--first", default="hands", choices=["hands", "own", "own-bid"],
-                        help="the first tiling's inputs (both coders)")
+                        help="the first tiling's inputs (the learners' coder)")
+    parser.add_argument("--challenger-first", default=None,
+                        choices=["hands", "own", "own-bid"],
+                        help="the challenger coder's first tiling (default: --first)")
     parser.add_argument("--small", action="store_true",
                         help="n = 4, 2 seeds, 5,000 training games, tilings 4 16, "
                              "challengers 2,000 and 8,000 games")
@@ -60,7 +63,8 @@ def main() -> None:
         if exact:
             worst.append(best_response(n, agent_bidder(frozen, coder)).value)
         for tilings in args.tilings:
-            ch_coder = goofspiel_coder(n, seed=seed, tilings=tilings, first=args.first)
+            ch_coder = goofspiel_coder(n, seed=seed, tilings=tilings,
+                                       first=args.challenger_first or args.first)
             ch_rng = np.random.default_rng([seed, 2, tilings])
             challenger, done = None, 0
             for count in games:
@@ -81,7 +85,8 @@ def main() -> None:
         print(f"seed {seed} done ({time.time() - start:.0f} s)", flush=True)
     kind = "exact" if exact else f"{args.eval_games} games"
     print(f"\ngoofspiel n = {n}, {args.variant} trained {args.train_games} games, seeds "
-          f"0..{args.seeds - 1}, first tiling {args.first}; challenger value ({kind}), "
+          f"0..{args.seeds - 1}, first tiling {args.first} (challenger's "
+          f"{args.challenger_first or args.first}); challenger value ({kind}), "
           "mean ± sd over seeds" + ("; share of the exact exploitability" if exact else ""))
     if exact:
         print(f"exact best response: {np.mean(worst):+.4f} ± {np.std(worst):.4f}")
