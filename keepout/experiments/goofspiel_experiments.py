@@ -54,8 +54,8 @@ class GoofspielExperimentConfig:
     snapshot_every: games between frozen snapshots that are challenged (5,000).
     challenger_games: games a challenger trains (40,000, where its value has converged;
         the thesis's 10,000 had not).
-    challenger_tilings: tilings of the challenger's own coder (16; 0: the learners' coder,
-        as the thesis).
+    challenger_tilings: tilings of the challenger's own coder (16, with its own hand and
+        bid in the first tiling; 0: the learners' coder, as the thesis).
     eval_games: games of every evaluation (1,000).
     curve_size: n of the value-while-learning experiment (13).
     curve_runs: runs per algorithm of that experiment (1, as in the thesis).
@@ -201,14 +201,14 @@ def challenge_task(params: dict, folder: Path, report: Report, inputs: dict) -> 
     """A challenger for player one's snapshot, then the pair's evaluation; for n <= 5 also
     the exact best response's value."""
     from keepout.learning import GraWoLF
-    from keepout.learning.games.goofspiel import goofspiel_coder
+    from keepout.learning.games.goofspiel import challenger_coder, goofspiel_coder
     from keepout.learning.games.goofspiel_exact import agent_bidder, best_response
     from keepout.learning.validation import EXACT_CARDS
 
     n, table_size = params["n"], params["table_size"]
     coder = goofspiel_coder(n, table_size)
     tilings = params.get("challenger_tilings", 0)
-    ch_coder = goofspiel_coder(n, table_size, tilings=tilings) if tilings else coder
+    ch_coder = challenger_coder(n, table_size, tilings=tilings) if tilings else coder
     frozen = GraWoLF.load(inputs[params["selfplay"]]["snapshots"][str(params["games"])]["one"],
                           table_size).frozen()
     challenger = _learner(params["algorithm"], table_size, challenger=True)
@@ -523,7 +523,8 @@ NOTES = (
     "Difference from the thesis: the challenger learns with GraWoLF at the fixed rate δ_l "
     "(as keepout's challengers do); the thesis says only 'identical learning rate "
     "parameters'. It trains 40,000 games (not 10,000) on its own coder with 16 tilings (the "
-    "learners have 4 or 8), where more games or tilings no longer change its value; for "
+    "learners have 4 or 8) and its own hand tiled with its bid (Table 6.2's groups leave "
+    "its own hand out of its bid features); for "
     "n <= 5 the exact best response is measured too (pairing 'LL v. exact'), and each "
     "claim compares R under the same kind of challenger.",
 )

@@ -130,7 +130,7 @@ class GoofspielResult:
 
 
 def train_goofspiel_challenger(n: int, frozen, coder: TileCoder, games: int,
-                               rng: np.random.Generator, challenger_coder: TileCoder,
+                               rng: np.random.Generator, ch_coder: TileCoder,
                                challenger: GraWoLF | None = None,
                                progress: bool = False) -> GraWoLF:
     """The thesis's challenger (GraWoLF at the fixed rate delta_l, Appendix A's goofspiel
@@ -139,10 +139,10 @@ def train_goofspiel_challenger(n: int, frozen, coder: TileCoder, games: int,
     from tqdm import tqdm
 
     if challenger is None:
-        challenger = GraWoLF(challenger_config(goofspiel_config(challenger_coder.table_size)))
+        challenger = GraWoLF(challenger_config(goofspiel_config(ch_coder.table_size)))
     for _ in tqdm(range(games), disable=not progress, desc="challenger", unit="game",
                   mininterval=1.0):
-        play_agents(n, frozen, challenger, coder, rng, challenger_coder)
+        play_agents(n, frozen, challenger, coder, rng, ch_coder)
     return challenger
 
 

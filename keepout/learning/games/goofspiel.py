@@ -15,8 +15,8 @@ bid, and the opponent's hand with the upturned card and bid. The deck includes t
 card, as in Table 2.2. Tile width ``ceil(n / 2)`` cards ("roughly half the number of
 cards"); the number of tilings is "greater than the tile sizes": by default the smallest
 power of two above the width (4, 8, 8 for n = 4, 8, 13), which the learners use; a
-challenger passes more (``tilings``, see :data:`CHALLENGER_TILINGS`). All hashed into one
-million entries.
+challenger has its own coder (:func:`challenger_coder`: more tilings, and its own hand with
+its bid). All hashed into one million entries.
 """
 
 from __future__ import annotations
@@ -74,9 +74,19 @@ def goofspiel_coder(n: int, table_size: int = 1_000_000, seed: int = 0,
     return TileCoder(groups, table_size, seed)
 
 
-def challenger_coder(n: int, table_size: int = 1_000_000, seed: int = 0) -> TileCoder:
-    """The challenger's features: the learners' groups with :data:`CHALLENGER_TILINGS`."""
-    return goofspiel_coder(n, table_size, seed, max(CHALLENGER_TILINGS, thesis_tilings(n)))
+CHALLENGER_FIRST = "own-bid"
+"""The first tiling of the challenger's coder: its own hand with its bid. With Table 6.2's
+groups (``"hands"``) a challenger's bid features hold the deck and the opponent's hand but
+not its own, and it recovered 29% of a policy's exact exploitability at n = 4 where this
+one recovered 60% after 10,000 games (README)."""
+
+
+def challenger_coder(n: int, table_size: int = 1_000_000, seed: int = 0,
+                     tilings: int | None = None) -> TileCoder:
+    """The challenger's features: :data:`CHALLENGER_FIRST` and :data:`CHALLENGER_TILINGS`
+    (never fewer than the learners')."""
+    tilings = max(CHALLENGER_TILINGS if tilings is None else tilings, thesis_tilings(n))
+    return goofspiel_coder(n, table_size, seed, tilings, CHALLENGER_FIRST)
 
 
 def state_points(hand: Sequence[int], opp_hand: Sequence[int], deck: Sequence[int],
