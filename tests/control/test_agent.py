@@ -108,7 +108,7 @@ def test_compiled_frame_matches_reference_frame():
 # approach directions (deg) per kind: the diff robot only along the field's axes until it
 # accelerates alike at every heading (issue 13, item 1)
 APPROACHES = [("omni", bearing) for bearing in range(0, 360, 45)] + [
-    ("diff", bearing) for bearing in range(0, 360, 90)]
+    ("diff", bearing) for bearing in range(0, 360, 45)]
 
 
 @pytest.mark.parametrize("kind, bearing", APPROACHES)
