@@ -1,0 +1,89 @@
+"""``keepout soccer``: the play language and playbook adaptation (thesis §7.2-7.3).
+
+``show FILE`` parses a play and prints its structure; ``adapt`` computes the expected
+success rate of playbook adaptation on a success table (Table 7.8 by default, or a measured
+one as CSV) and draws Figure 7.5. The match itself comes later.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "soccer", help="robot soccer's plays and playbook adaptation (§7.2-7.3)",
+        description="Robot soccer's strategy layer: parse plays, simulate playbook "
+                    "adaptation on a success table.")
+    sub = parser.add_subparsers(dest="soccer_command", metavar="SUBCOMMAND", required=True)
+
+    show = sub.add_parser("show", help="parse a play file and print its structure",
+                          description="Parse FILE in the play language (Tables 7.2, 7.4, "
+                                      "7.5) and print it: the parsed structure (metres), "
+                                      "then the play in canonical spelling (millimetres).")
+    show.add_argument("file", metavar="FILE")
+    show.set_defaults(func=_show)
+
+    adapt = sub.add_parser(
+        "adapt", help="expected success rate of playbook adaptation (Figure 7.5)",
+        description="Simulate the normalized rule of §7.3.2 (and the competition rule, "
+                    "and WoLF-PHC over plays) on a play-v.-defence success table: ESR over "
+                    "TRIALS trials averaged over RUNS runs, against each defence, plus a "
+                    "defence that switches half-way. Writes OUT/adaptation.png and "
+                    "OUT/adaptation.csv and prints the key numbers.")
+    adapt.add_argument("--table", metavar="CSV",
+                       help="success table 'play,<defence>,...' (default: Table 7.8)")
+    adapt.add_argument("--defences", default="block,active_def",
+                       help="defences of the ESR panels, comma-separated")
+    adapt.add_argument("--switch", default="block,active_def", metavar="FIRST,SECOND",
+                       help="the defence that switches half-way ('' for none)")
+    adapt.add_argument("--trials", type=int, default=100)
+    adapt.add_argument("--runs", type=int, default=50_000)
+    adapt.add_argument("--seed", type=int, default=0)
+    adapt.add_argument("--miss-as", default="completed",
+                       choices=("completed", "aborted", "failed"),
+                       help="the result a miss counts as under the competition rule")
+    adapt.add_argument("--no-wolf", action="store_true", help="leave out WoLF-PHC")
+    adapt.add_argument("--out", default="soccer-adapt", metavar="DIR")
+    adapt.set_defaults(func=_adapt)
+
+
+def _show(args: argparse.Namespace) -> int:
+    from keepout.soccer.play_language import load_play
+
+    print(load_play(args.file).describe())
+    return 0
+
+
+def _adapt(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from keepout.soccer.adaptation import THESIS_TABLE_7_8, WoLFPlays, load_table
+    from keepout.soccer.adaptation_report import draw_figure, run_study, summary, write_csv
+    from keepout.soccer.play import Result
+
+    if args.trials < 2 or args.runs < 2:
+        raise ValueError(f"--trials and --runs must be at least 2, got {args.trials}, "
+                         f"{args.runs}")
+    table = load_table(args.table) if args.table else THESIS_TABLE_7_8
+    defences = tuple(d.strip() for d in args.defences.split(",") if d.strip())
+    if not defences:
+        raise ValueError("--defences names no defence")
+    for defence in defences:
+        table.against(defence)
+    switch = tuple(d.strip() for d in args.switch.split(",") if d.strip())
+    if switch and len(switch) != 2:
+        raise ValueError(f"--switch needs FIRST,SECOND, got {args.switch!r}")
+    for defence in switch:
+        table.against(defence)
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"--out {out} exists and is not a folder")
+    study = run_study(table, defences, trials=args.trials, runs=args.runs, seed=args.seed,
+                      miss=Result(args.miss_as), wolf=None if args.no_wolf else WoLFPlays(),
+                      switch=switch or None)
+    print(summary(study))
+    csv_path = write_csv(study, out / "adaptation.csv")
+    png_path = draw_figure(study, out / "adaptation.png")
+    print(f"wrote {csv_path} and {png_path}")
+    return 0

@@ -1,0 +1,18 @@
+"""Robot soccer's strategy layer (thesis §7.2-7.3), the parts that need no match yet.
+
+* :mod:`keepout.soccer.tactic_specs`: the tactics of Tables 7.1 and 7.6 and the parameters
+  each accepts (their behaviour comes with the match);
+* :mod:`keepout.soccer.play`: the typed, frozen structure of a parsed play;
+* :mod:`keepout.soccer.play_language`: the parser for the text format of Tables 7.2, 7.4 and
+  7.5 (millimetres in the text, metres inside);
+* :mod:`keepout.soccer.view` and :mod:`keepout.soccer.predicates`: a team's tracked view and
+  the state predicates of Table 7.3 evaluated on it;
+* :mod:`keepout.soccer.playbook`: play selection Pr(p|w) = w_p / sum w, the competition and
+  normalized adaptation rules, playbooks as folders of play files, weights saved atomically;
+* :mod:`keepout.soccer.adaptation`: the expected success rate of adaptation on a table of
+  play-v.-defence success rates (Table 7.8, Figure 7.5).
+
+The plays of Tables 7.2, 7.4 and 7.5 ship in ``keepout/soccer/plays/``. The multi-robot
+match, the tactics' behaviour and the play executor (§7.2.3) come later; the view here is
+the interface they will fill.
+"""

@@ -1,0 +1,149 @@
+"""Figure 7.5 and the numbers behind it: the ESR of each rule against each defence, the
+selection probabilities over time, and a defence that switches half-way (beyond the
+thesis). Computation in :mod:`keepout.soccer.adaptation`; files written atomically here."""
+
+from __future__ import annotations
+
+import csv
+import io
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from keepout.atomic import write_bytes_atomic, write_text_atomic
+from keepout.soccer.adaptation import (
+    AdaptationCurves,
+    SuccessTable,
+    WoLFPlays,
+    simulate_rule,
+    simulate_wolf,
+)
+from keepout.soccer.play import Result
+from keepout.soccer.playbook import CompetitionRule, NormalizedRule
+
+#: Trials whose ESR the report prints (1-based, as a match counts them).
+KEY_TRIALS = (1, 10, 50, 100)
+
+
+@dataclass(frozen=True)
+class AdaptationStudy:
+    """What ``keepout soccer adapt`` computes.
+
+    Attributes:
+        table: the success table simulated.
+        defences: the defences of panels (a), (b), ...; the last panel shows the selection
+            probabilities of the normalized rule against the first.
+        curves: curves[rule][scenario], scenario a defence or ``"a->b"`` (switching).
+        switch: the switching scenario's name, or None.
+    """
+
+    table: SuccessTable
+    defences: tuple[str, ...]
+    curves: dict[str, dict[str, AdaptationCurves]]
+    switch: str | None
+
+
+def run_study(table: SuccessTable, defences: tuple[str, ...], *, trials: int, runs: int,
+              seed: int, miss: Result = Result.COMPLETED, wolf: WoLFPlays | None = None,
+              switch: tuple[str, str] | None = None) -> AdaptationStudy:
+    """Every rule on every scenario, each with its own seeded generator
+    ``[seed, rule index, scenario index]`` so adding one changes no other."""
+    scenarios = {d: table.against(d) for d in defences}
+    switch_name = None
+    if switch is not None:
+        first, second = (table.against(d) for d in switch)
+        half = trials // 2
+        switch_name = f"{switch[0]}->{switch[1]}"
+        scenarios[switch_name] = np.vstack([np.broadcast_to(first, (half, len(first))),
+                                            np.broadcast_to(second,
+                                                            (trials - half, len(first)))])
+    rules = {
+        "normalized": lambda r, g: simulate_rule(r, NormalizedRule(), g, trials=trials,
+                                                 runs=runs),
+        f"competition (miss {miss.value})": lambda r, g: simulate_rule(
+            r, CompetitionRule(), g, trials=trials, runs=runs, miss=miss),
+    }
+    if wolf is not None:
+        rules["WoLF-PHC"] = lambda r, g: simulate_wolf(r, wolf, g, trials=trials, runs=runs)
+    curves = {
+        name: {scenario: simulate(rates, np.random.default_rng([seed, i, j]))
+               for j, (scenario, rates) in enumerate(scenarios.items())}
+        for i, (name, simulate) in enumerate(rules.items())}
+    return AdaptationStudy(table, tuple(defences), curves, switch_name)
+
+
+def summary(study: AdaptationStudy) -> str:
+    """The key numbers: ESR at trials 1, 10, 50, 100 (as available) and the bounds."""
+    lines = [f"success table: {study.table.source}; plays: {', '.join(study.table.plays)}"]
+    for name, by_scenario in study.curves.items():
+        for scenario, c in by_scenario.items():
+            trials = [t for t in KEY_TRIALS if t <= len(c.esr)]
+            values = ", ".join(f"t={t}: {c.esr[t - 1]:.4f}±{c.esr_half_width[t - 1]:.4f}"
+                               for t in trials)
+            lines.append(f"{name:>28} v. {scenario:<18} ESR {values}; mean over trials "
+                         f"{c.esr.mean():.4f}; random {c.random_bound[-1]:.4f}, "
+                         f"best play {c.best_bound[-1]:.4f} ({c.runs} runs)")
+    return "\n".join(lines)
+
+
+def write_csv(study: AdaptationStudy, path: Path) -> Path:
+    """One row per rule, scenario and trial: ESR, its half-width, bounds, probabilities."""
+    buffer = io.StringIO()
+    writer = csv.writer(buffer)
+    writer.writerow(["rule", "scenario", "trial", "esr", "half_width", "random", "best",
+                     *(f"p[{p}]" for p in study.table.plays)])
+    for name, by_scenario in study.curves.items():
+        for scenario, c in by_scenario.items():
+            for t in range(len(c.esr)):
+                writer.writerow([name, scenario, t + 1, f"{c.esr[t]:.6f}",
+                                 f"{c.esr_half_width[t]:.6f}", f"{c.random_bound[t]:.6f}",
+                                 f"{c.best_bound[t]:.6f}",
+                                 *(f"{v:.6f}" for v in c.probabilities[t])])
+    return write_text_atomic(path, buffer.getvalue())
+
+
+def draw_figure(study: AdaptationStudy, path: Path) -> Path:
+    """Figure 7.5: ESR panels with the random and best-play bounds, then the normalized
+    rule's selection probabilities against the first defence, then the switching case."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    panels = list(study.defences) + ["probabilities"] + ([study.switch] if study.switch
+                                                         else [])
+    figure, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 3.6),
+                                squeeze=False)
+    letters = "abcdefgh"
+    for axis, panel, letter in zip(axes[0], panels, letters, strict=False):
+        if panel == "probabilities":
+            c = study.curves["normalized"][study.defences[0]]
+            x = np.arange(1, len(c.esr) + 1)
+            for p, name in enumerate(study.table.plays):
+                axis.plot(x, c.probabilities[:, p], label=name)
+            axis.set_ylim(0, 1)
+            axis.set_ylabel("selection probability")
+            axis.set_title(f"({letter}) normalized rule v. {study.defences[0]}")
+        else:
+            for name, by_scenario in study.curves.items():
+                c = by_scenario[panel]
+                x = np.arange(1, len(c.esr) + 1)
+                axis.plot(x, c.esr, label=name)
+                axis.fill_between(x, c.esr - c.esr_half_width, c.esr + c.esr_half_width,
+                                  alpha=0.25)
+            axis.plot(x, c.random_bound, "k:", label="random play")
+            axis.plot(x, c.best_bound, "k--", label="best play")
+            low, high = float(c.random_bound.min()), float(c.best_bound.max())
+            axis.set_ylim(low - 0.1 * (high - low) - 0.01, high + 0.05 * (high - low) + 0.01)
+            axis.set_ylabel("expected success rate")
+            axis.set_title(f"({letter}) v. {panel}")
+        axis.set_xlabel("trial")
+        axis.legend(fontsize=7)
+    figure.suptitle(f"Playbook adaptation on {study.table.source} "
+                    f"({next(iter(next(iter(study.curves.values())).values())).runs} runs)",
+                    fontsize=9)
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format="png", dpi=110, bbox_inches="tight")
+    plt.close(figure)
+    return write_bytes_atomic(path, buffer.getvalue())
