@@ -57,7 +57,7 @@ from keepout.soccer.tactic_specs import TACTICS, ParamKind, ParamSpec
 #: Opponent-role criteria, in the order the executor will fill them.
 OPPONENT_CRITERIA = ("closest_to_ball", "closest_to_our_goal", "closest_to_their_goal")
 
-_MM = 1e-3
+_MM_PER_M = 1000.0  # divide, so that 1400 mm is exactly 1.4 m
 _TOKEN = re.compile(r"[{}]|[^\s{}]+")
 _FLOAT = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]{1,4})?")
 _INT = re.compile(r"[+-]?[0-9]{1,9}")
@@ -143,14 +143,15 @@ def _coordinate(line: _Line, what: str) -> Coordinate:
     y = line.number(f"y (mm) of {what}")
     line.expect("}", f"'}}' to close {what}")
     axis = "".join(letter for letter in "SO" if letter in flags)
-    return Coordinate(x * _MM, y * _MM, ball_relative="B" in flags, y_axis=YAxis(axis))
+    return Coordinate(x / _MM_PER_M, y / _MM_PER_M, ball_relative="B" in flags,
+                      y_axis=YAxis(axis))
 
 
 def _distance(line: _Line, what: str) -> float:
     value = line.number(f"{what} (mm)")
     if value < 0:
         raise line.error(f"{what} must be >= 0, got {value:g}")
-    return value * _MM
+    return value / _MM_PER_M
 
 
 def _region(line: _Line, what: str) -> Rectangle | Circle:
@@ -182,7 +183,7 @@ def _argument(line: _Line, tactic: str, param: ParamSpec) -> list[Argument]:
     elif kind is ParamKind.DISTANCE:
         value = _distance(line, what)
     elif kind is ParamKind.SPEED:
-        value = line.number(f"{what} (mm/s)") * _MM
+        value = line.number(f"{what} (mm/s)") / _MM_PER_M
     elif kind in (ParamKind.ANGLE, ParamKind.ANGULAR_SPEED):
         value = line.number(f"{what} (rad)" if kind is ParamKind.ANGLE else f"{what} (rad/s)")
     elif kind is ParamKind.SIDE:
@@ -238,7 +239,7 @@ def _literals(line: _Line, where: str) -> tuple[Literal, ...]:
         args = []
         for kind in PREDICATES[name].params:
             if kind == "distance":
-                args.append(line.number(f"{name}'s distance (mm)") * _MM)
+                args.append(line.number(f"{name}'s distance (mm)") / _MM_PER_M)
             else:
                 count = line.integer(f"{name}'s count")
                 if count < 0:
