@@ -43,6 +43,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     adapt.add_argument("--miss-as", default="completed",
                        choices=("completed", "aborted", "failed"),
                        help="the result a miss counts as under the competition rule")
+    adapt.add_argument("--min-weight", type=float, default=1e-6,
+                       help="floor of the weights relative to the largest (the rules' bound)")
     adapt.add_argument("--no-wolf", action="store_true", help="leave out WoLF-PHC")
     adapt.add_argument("--out", default="soccer-adapt", metavar="DIR")
     adapt.set_defaults(func=_adapt)
@@ -62,6 +64,8 @@ def _adapt(args: argparse.Namespace) -> int:
     from keepout.soccer.adaptation_report import draw_figure, run_study, summary, write_csv
     from keepout.soccer.play import Result
 
+    if not 0 < args.min_weight <= 1:
+        raise ValueError(f"--min-weight must lie in (0, 1], got {args.min_weight}")
     if args.trials < 2 or args.runs < 2:
         raise ValueError(f"--trials and --runs must be at least 2, got {args.trials}, "
                          f"{args.runs}")
@@ -81,7 +85,7 @@ def _adapt(args: argparse.Namespace) -> int:
         raise ValueError(f"--out {out} exists and is not a folder")
     study = run_study(table, defences, trials=args.trials, runs=args.runs, seed=args.seed,
                       miss=Result(args.miss_as), wolf=None if args.no_wolf else WoLFPlays(),
-                      switch=switch or None)
+                      switch=switch or None, min_weight=args.min_weight)
     print(summary(study))
     csv_path = write_csv(study, out / "adaptation.csv")
     png_path = draw_figure(study, out / "adaptation.png")

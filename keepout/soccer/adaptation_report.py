@@ -20,7 +20,7 @@ from keepout.soccer.adaptation import (
     simulate_wolf,
 )
 from keepout.soccer.play import Result
-from keepout.soccer.playbook import CompetitionRule, NormalizedRule
+from keepout.soccer.playbook import DEFAULT_MIN_WEIGHT, CompetitionRule, NormalizedRule
 
 #: Trials whose ESR the report prints (1-based, as a match counts them).
 KEY_TRIALS = (1, 10, 50, 100)
@@ -46,7 +46,8 @@ class AdaptationStudy:
 
 def run_study(table: SuccessTable, defences: tuple[str, ...], *, trials: int, runs: int,
               seed: int, miss: Result = Result.COMPLETED, wolf: WoLFPlays | None = None,
-              switch: tuple[str, str] | None = None) -> AdaptationStudy:
+              switch: tuple[str, str] | None = None,
+              min_weight: float = DEFAULT_MIN_WEIGHT) -> AdaptationStudy:
     """Every rule on every scenario, each with its own seeded generator
     ``[seed, rule index, scenario index]`` so adding one changes no other."""
     scenarios = {d: table.against(d) for d in defences}
@@ -60,9 +61,10 @@ def run_study(table: SuccessTable, defences: tuple[str, ...], *, trials: int, ru
                                                             (trials - half, len(first)))])
     rules = {
         "normalized": lambda r, g: simulate_rule(r, NormalizedRule(), g, trials=trials,
-                                                 runs=runs),
+                                                 runs=runs, min_weight=min_weight),
         f"competition (miss {miss.value})": lambda r, g: simulate_rule(
-            r, CompetitionRule(), g, trials=trials, runs=runs, miss=miss),
+            r, CompetitionRule(), g, trials=trials, runs=runs, miss=miss,
+            min_weight=min_weight),
     }
     if wolf is not None:
         rules["WoLF-PHC"] = lambda r, g: simulate_wolf(r, wolf, g, trials=trials, runs=runs)
@@ -82,9 +84,15 @@ def summary(study: AdaptationStudy) -> str:
             values = ", ".join(f"t={t}: {c.esr[t - 1]:.4f}±{c.esr_half_width[t - 1]:.4f}"
                                for t in trials)
             lines.append(f"{name:>28} v. {scenario:<18} ESR {values}; mean over trials "
-                         f"{c.esr.mean():.4f}; random {c.random_bound[-1]:.4f}, "
-                         f"best play {c.best_bound[-1]:.4f} ({c.runs} runs)")
+                         f"{c.esr.mean():.4f}; random {_bound(c.random_bound)}, "
+                         f"best play {_bound(c.best_bound)} ({c.runs} runs)")
     return "\n".join(lines)
+
+
+def _bound(values: np.ndarray) -> str:
+    """A bound, or 'first -> last' where the defence switches."""
+    first, last = float(values[0]), float(values[-1])
+    return f"{first:.4f}" if first == last else f"{first:.4f} -> {last:.4f}"
 
 
 def write_csv(study: AdaptationStudy, path: Path) -> Path:
@@ -134,12 +142,15 @@ def draw_figure(study: AdaptationStudy, path: Path) -> Path:
                                   alpha=0.25)
             axis.plot(x, c.random_bound, "k:", label="random play")
             axis.plot(x, c.best_bound, "k--", label="best play")
-            low, high = float(c.random_bound.min()), float(c.best_bound.max())
-            axis.set_ylim(low - 0.1 * (high - low) - 0.01, high + 0.05 * (high - low) + 0.01)
+            shown = [c.random_bound, c.best_bound] + [b[panel].esr
+                                                      for b in study.curves.values()]
+            low = float(min(v.min() for v in shown))
+            high = float(max(v.max() for v in shown))
+            axis.set_ylim(low - 0.05 * (high - low) - 0.005, high + 0.05 * (high - low) + 0.005)
             axis.set_ylabel("expected success rate")
             axis.set_title(f"({letter}) v. {panel}")
         axis.set_xlabel("trial")
-        axis.legend(fontsize=7)
+        axis.legend(fontsize=7, loc="lower right")
     figure.suptitle(f"Playbook adaptation on {study.table.source} "
                     f"({next(iter(next(iter(study.curves.values())).values())).runs} runs)",
                     fontsize=9)

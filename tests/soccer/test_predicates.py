@@ -17,7 +17,7 @@ from keepout.soccer.predicates import (
 )
 from keepout.soccer.view import FieldGeometry, GameState, Possession, TeamView, possession_now
 
-O, L, T = Possession.OURS, Possession.LOOSE, Possession.THEIRS
+OURS, LOOSE, THEIRS = Possession.OURS, Possession.LOOSE, Possession.THEIRS
 
 
 def view(ball=(0.0, 0.0), history=(), opponents=((1.0, 0.5),), own=((-1.0, 0.0),),
@@ -31,14 +31,14 @@ def truth(name, v, *args):
 
 
 @pytest.mark.parametrize("history, ball_x, offense", [
-    ((O,), -1.2, True),            # we have it, even deep in our half
-    ((T,), 1.2, False),            # they have it, even deep in theirs
-    ((O, L), 0.5, True),           # we lost touch in their half: still attacking
-    ((O, L, L), -0.2, True),       # loose within the midfield band after our possession
-    ((O, L), -0.8, False),         # loose deep in our half: back to the ball's side
-    ((T, L), -0.2, False),         # they had it last
-    ((T, L), 0.8, True),           # loose deep in their half after their possession
-    ((), 0.1, True), ((), -0.1, False), ((L, L), 0.1, True),  # no possessor: ball's side
+    ((OURS,), -1.2, True),            # we have it, even deep in our half
+    ((THEIRS,), 1.2, False),            # they have it, even deep in theirs
+    ((OURS, LOOSE), 0.5, True),           # we lost touch in their half: still attacking
+    ((OURS, LOOSE, LOOSE), -0.2, True),       # loose within the midfield band after our possession
+    ((OURS, LOOSE), -0.8, False),         # loose deep in our half: back to the ball's side
+    ((THEIRS, LOOSE), -0.2, False),         # they had it last
+    ((THEIRS, LOOSE), 0.8, True),           # loose deep in their half after their possession
+    ((), 0.1, True), ((), -0.1, False), ((LOOSE, LOOSE), 0.1, True),  # no possessor: ball's side
 ])
 def test_offense_and_defense_from_possession_history_and_ball(history, ball_x, offense):
     v = view(ball=(ball_x, 0.0), history=history)
@@ -47,8 +47,8 @@ def test_offense_and_defense_from_possession_history_and_ball(history, ball_x, o
 
 
 @pytest.mark.parametrize("history, ours, theirs, loose", [
-    ((T, O), True, False, False), ((O, T), False, True, False), ((O, L), False, False, True),
-    ((), False, False, True)])
+    ((THEIRS, OURS), True, False, False), ((OURS, THEIRS), False, True, False),
+    ((OURS, LOOSE), False, False, True), ((), False, False, True)])
 def test_possession_predicates_read_the_newest_entry(history, ours, theirs, loose):
     v = view(history=history)
     assert (truth("our_ball", v), truth("their_ball", v), truth("loose_ball", v)) == (
@@ -119,12 +119,12 @@ def test_a_play_is_applicable_on_any_disjunct_and_done_on_the_first_condition():
     play = parse_play("PLAY P\nAPPLICABLE our_ball ball_their_side\nAPPLICABLE our_kickoff\n"
                       "DONE aborted !offense\nDONE completed ball_x_gt 1000\n"
                       "ROLE 1\n shoot A\n none\n")
-    assert applicable(play, view(ball=(0.5, 0), history=(O,)))
-    assert not applicable(play, view(ball=(-0.5, 0), history=(O,)))
+    assert applicable(play, view(ball=(0.5, 0), history=(OURS,)))
+    assert not applicable(play, view(ball=(-0.5, 0), history=(OURS,)))
     assert applicable(play, view(ball=(-0.5, 0), state=GameState.OUR_KICKOFF))
-    assert done(play, view(ball=(0.5, 0), history=(O,))) is None
-    assert done(play, view(ball=(1.2, 0), history=(O,))).value == "completed"
-    assert done(play, view(ball=(1.2, 0), history=(T,))).value == "aborted"
+    assert done(play, view(ball=(0.5, 0), history=(OURS,))) is None
+    assert done(play, view(ball=(1.2, 0), history=(OURS,))).value == "completed"
+    assert done(play, view(ball=(1.2, 0), history=(THEIRS,))).value == "aborted"
 
 
 def test_y_axis_sign_by_ball_and_opponents():
@@ -140,11 +140,11 @@ def test_y_axis_sign_by_ball_and_opponents():
 def test_possession_now_needs_a_close_and_strictly_nearest_robot():
     g = FieldGeometry()
     ball = np.array([0.0, 0.0])
-    assert possession_now(ball, np.array([[0.1, 0.0]]), np.array([[0.5, 0]]), g) is O
-    assert possession_now(ball, np.array([[0.5, 0.0]]), np.array([[0, 0.12]]), g) is T
-    assert possession_now(ball, np.array([[0.3, 0.0]]), np.array([[0, 0.3]]), g) is L
-    assert possession_now(ball, np.array([[0.1, 0.0]]), np.array([[0, 0.1]]), g) is L
-    assert possession_now(ball, np.zeros((0, 2)), np.array([[0, 0.1]]), g) is T
+    assert possession_now(ball, np.array([[0.1, 0.0]]), np.array([[0.5, 0]]), g) is OURS
+    assert possession_now(ball, np.array([[0.5, 0.0]]), np.array([[0, 0.12]]), g) is THEIRS
+    assert possession_now(ball, np.array([[0.3, 0.0]]), np.array([[0, 0.3]]), g) is LOOSE
+    assert possession_now(ball, np.array([[0.1, 0.0]]), np.array([[0, 0.1]]), g) is LOOSE
+    assert possession_now(ball, np.zeros((0, 2)), np.array([[0, 0.1]]), g) is THEIRS
 
 
 def test_view_rejects_bad_shapes_and_values():
