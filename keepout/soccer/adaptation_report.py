@@ -121,7 +121,7 @@ def draw_figure(study: AdaptationStudy, path: Path) -> Path:
 
     panels = list(study.defences) + ["probabilities"] + ([study.switch] if study.switch
                                                          else [])
-    figure, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 3.6),
+    figure, axes = plt.subplots(1, len(panels), figsize=(4.8 * len(panels), 3.8),
                                 squeeze=False)
     letters = "abcdefgh"
     for axis, panel, letter in zip(axes[0], panels, letters, strict=False):
@@ -150,10 +150,11 @@ def draw_figure(study: AdaptationStudy, path: Path) -> Path:
             axis.set_ylabel("expected success rate")
             axis.set_title(f"({letter}) v. {panel}")
         axis.set_xlabel("trial")
-        axis.legend(fontsize=7, loc="lower right")
+        axis.legend(fontsize=7, loc="best", framealpha=0.6)
     figure.suptitle(f"Playbook adaptation on {study.table.source} "
                     f"({next(iter(next(iter(study.curves.values())).values())).runs} runs)",
                     fontsize=9)
+    figure.tight_layout()
     buffer = io.BytesIO()
     figure.savefig(buffer, format="png", dpi=110, bbox_inches="tight")
     plt.close(figure)

@@ -289,3 +289,14 @@ def test_random_tactic_lines_parse_or_raise_parse_error(lines, ended):
     text = ("PLAY P\nAPPLICABLE offense\nROLE 0 closest_to_ball\nROLE 1\n" + body
             + ("  none\nROLE 2\n  receive_pass\n  none\n" if ended else ""))
     _parses_or_parse_error(text.encode())
+
+
+GOLDEN = Path(__file__).parent / "golden"
+
+
+@pytest.mark.parametrize("path", FILES, ids=lambda p: p.stem)
+def test_parsed_plays_match_their_golden_files(path):
+    # regenerate with `PYTHONPATH=. python scripts/regenerate_play_goldens.py` after a
+    # deliberate change to the parser or the printer
+    parsed = parse_bytes(path.read_bytes(), path.name).describe()
+    assert parsed == (GOLDEN / f"{path.stem}.txt").read_text()
