@@ -342,7 +342,9 @@ def parse_play(text: str, source: str = "<play>") -> Play:
                                                    f"found the end of the play")
                 step = lines[index]
                 index += 1
-                if step.tokens == ["none"]:
+                if step.tokens[0] == "none":
+                    step.pos = 1
+                    step.end(f"'none' (it ends ROLE {number} alone on its line)")
                     break
                 if step.tokens[0].upper() in _KEYWORDS:
                     raise step.error(f"expected a tactic or 'none' to end ROLE {number}, "

@@ -132,7 +132,7 @@ def _check_weights(weights: np.ndarray, count: int, where: str) -> np.ndarray:
     return weights
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Playbook:
     """Plays with their weights; adapting returns a new playbook."""
 

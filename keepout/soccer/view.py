@@ -88,7 +88,7 @@ def _points(name: str, value: object, rows: int | None) -> np.ndarray:
     return array
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class TeamView:
     """One team's view at one decision, in its own frame.
 

@@ -168,6 +168,7 @@ def test_shoot_deflect_takes_a_role_and_predicates_take_millimetres():
     ("PLAY P\nAPPLICABLE offense\nROLE 1\n  shoot A\n", 4, "expected 'none' to end ROLE 1"),
     ("PLAY P\nAPPLICABLE offense\nROLE 2\n  shoot A\n  none\n", 3, "expected ROLE 1"),
     ("PLAY P\nAPPLICABLE offense\nROLE 1\n  none\n", 4, "at least one tactic"),
+    ("PLAY P\nAPPLICABLE offense\nROLE 1\n  shoot A\n  none more\n", 5, "unexpected 'more'"),
     ("PLAY P\nAPPLICABLE offense\nROLE 1\n  block 900 320 -1\n  none\n", 4, "exceeds"),
     ("PLAY P\nAPPLICABLE offense\nROLE 1\n  block 320 900 2\n  none\n", 4, "-1, 0 or 1"),
     ("PLAY P\nAPPLICABLE offense\nROLE 1\n  defend_point {0 0 0} 0 1\n  none\n", 4, "'}'"),
