@@ -301,3 +301,70 @@ def test_parsed_plays_match_their_golden_files(path):
     # deliberate change to the parser or the printer
     parsed = parse_bytes(path.read_bytes(), path.name).describe()
     assert parsed == (GOLDEN / f"{path.stem}.txt").read_text()
+
+
+_MM_VALUES = st.integers(-3000, 3000).map(str)
+
+
+@st.composite
+def _coordinate_text(draw):
+    flags = draw(st.sampled_from(["", "B ", "S ", "BSO ", "O "]))
+    return f"{{{flags}{draw(_MM_VALUES)} {draw(_MM_VALUES)}}}"
+
+
+@st.composite
+def _argument_text(draw, param, roles):
+    from keepout.soccer.tactic_specs import ParamKind as K
+
+    kind = param.kind
+    if kind is K.COORDINATE:
+        return draw(_coordinate_text())
+    if kind is K.REGION:
+        if draw(st.booleans()):
+            return (f"{{R {draw(_coordinate_text())} {draw(_coordinate_text())} "
+                    f"{draw(st.integers(0, 900))}}}")
+        return f"{{C {draw(_coordinate_text())} {draw(st.integers(1, 900))}}}"
+    if kind in (K.DISTANCE, K.SPEED):
+        return str(draw(st.integers(0, 2000)))
+    if kind in (K.ANGLE, K.ANGULAR_SPEED):
+        return draw(st.sampled_from(["0", "1.5", "-3.14159"]))
+    if kind is K.SIDE:
+        return draw(st.sampled_from(["-1", "0", "1"]))
+    if kind in (K.ROLE, K.OPPONENT_ROLE):
+        return str(draw(st.sampled_from(roles if kind is K.ROLE else [0])))
+    word = draw(st.sampled_from(sorted(param.aliases)))
+    follow = param.follow.get(param.canonical(word), ())
+    return " ".join([word, *(draw(_argument_text(p, roles)) for p in follow)])
+
+
+@st.composite
+def _valid_play(draw):
+    count = draw(st.integers(2, 4))
+    lines = ["PLAY Generated", "APPLICABLE offense !ball_x_gt -250",
+             "DONE completed ball_in_their_corner", "TIMEOUT 12.5", "ROLE 0 closest_to_ball"]
+    for number in range(1, count + 1):
+        others = [n for n in range(1, count + 1) if n != number]
+        lines.append(f"ROLE {number}")
+        for name in draw(st.lists(st.sampled_from(sorted(TACTICS)), min_size=1, max_size=3)):
+            spec = TACTICS[name]
+            params = [p for p in spec.params if not p.optional or draw(st.booleans())]
+            if name in ("defend_line", "defend_point", "block"):
+                low, high = sorted(draw(st.lists(st.integers(0, 2000), min_size=2,
+                                                 max_size=2)))
+                words = [draw(_argument_text(p, others)) for p in params]
+                names = [p.name for p in params]
+                words[names.index("min_dist")], words[names.index("max_dist")] = (
+                    str(low), str(high))
+            else:
+                words = [draw(_argument_text(p, others)) for p in params]
+            lines.append("  " + " ".join([name, *words]))
+        lines.append("  none")
+    return "\n".join(lines) + "\n"
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(_valid_play())
+def test_generated_plays_parse_and_print_back_to_themselves(text):
+    play = parse_play(text)
+    assert parse_play(play.text()).text() == play.text()
+    assert len(play.roles) == text.count("\nROLE ") - 1
