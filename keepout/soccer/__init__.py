@@ -10,7 +10,9 @@
 * :mod:`keepout.soccer.playbook`: play selection Pr(p|w) = w_p / sum w, the competition and
   normalized adaptation rules, playbooks as folders of play files, weights saved atomically;
 * :mod:`keepout.soccer.adaptation`: the expected success rate of adaptation on a table of
-  play-v.-defence success rates (Table 7.8, Figure 7.5).
+  play-v.-defence success rates (Table 7.8, Figure 7.5), and WoLF-PHC over plays;
+* :mod:`keepout.soccer.adaptation_report`: the study ``keepout soccer adapt`` runs, its
+  summary, CSV and figure.
 
 The plays of Tables 7.2, 7.4 and 7.5 ship in ``keepout/soccer/plays/``. The multi-robot
 match, the tactics' behaviour and the play executor (§7.2.3) come later; the view here is
