@@ -28,8 +28,8 @@ from keepout.task.geometry import (
     STATE_DIMS,
     action_coordinates,
     decision_geometry,
-    navigation_target,
     make_tile_coder,
+    navigation_target,
     unit_offsets,
 )
 from keepout.task.rules import PAYOFFS, Outcome, discounted_return, judge

@@ -62,7 +62,8 @@ def test_commands_respect_limits_on_an_ideal_robot(kind_name):
         assert np.hypot(*v_field) <= limits.speed + 1e-9
         assert abs(body[2]) <= limits.angular_speed + 1e-9
         if kind.holonomic:
-            assert np.hypot(*(v_field - previous)) <= limits.acceleration * dt * 1.3 + 1e-9
+            # the trapezoid's per-axis bound recombined: within 1% of the rated value
+            assert np.hypot(*(v_field - previous)) <= limits.acceleration * dt * 1.01 + 1e-9
         else:
             assert abs(body[1]) == 0.0
         previous = v_field

@@ -40,14 +40,24 @@ def test_diff_robot_cannot_strafe_under_any_wheel_command():
 
 
 def test_diff_tyres_hold_a_sideways_push_up_to_their_friction_limit():
+    """The grip holds any push below the tyres' friction (its force limit, 0.8 m g = 19.6 N)
+    (creeping only at the damper's F / kv) and gives way to any push above it: tested at 5%
+    either side."""
+    limit = 19.6
+    world = solo("diff")
+    grip = world.model.actuator("robot/grip")
+    assert grip.forcerange[1] == pytest.approx(limit)
     drift = {}
-    for push in (10.0, 30.0):  # N sideways; tyre friction is 0.8 m g = 19.6 N
+    for push in (0.95 * limit, 1.05 * limit):  # N sideways
         world = solo("diff")
         world.data.xfrc_applied[world.model.body("robot/chassis").id, 1] = push
         run(world, np.zeros(2), 0.5)
         drift[push] = world.true_pose("robot")[1]
-    assert drift[10.0] < 0.002
-    assert drift[30.0] > 0.1
+    held, slid = drift[0.95 * limit], drift[1.05 * limit]
+    creep = 0.95 * limit / float(grip.gainprm[0]) * 0.5  # the grip is a damper: F / kv for 0.5 s
+    assert 0 < held <= 1.1 * creep
+    # past the limit it slides: 5% of the push left over accelerates 2.5 kg for 0.5 s
+    assert slid > 0.5 * 0.5 * (0.05 * limit / 2.5) * 0.5**2
 
 
 def test_omni_robot_strafes_while_turning():
@@ -321,19 +331,26 @@ def test_compiled_camera_and_pose_kernels_match_numpy():
 
 
 def test_delay_line_keeps_order_across_wrap_and_growth():
+    """Each row comes out at exactly the step it entered plus the delay: not a step early
+    (it is not due) and not a step late (it was due), across a wrap and two growths."""
     from keepout.sim.latency import DelayLine
 
-    line = DelayLine(delay_steps=3, width=2, capacity=4)
-    released = []
+    delay = 3
+    line = DelayLine(delay_steps=delay, width=2, capacity=4)
+    released = []  # (step popped, row)
     for step in range(40):
         for _ in range(1 + step // 10):  # ever more rows a step: the ring wraps, then grows
             line.push(step, np.array([step, len(released) + len(line)]))
-        released += [row.tolist() for row in line.pop_due(step)]
+        released += [(step, row.tolist()) for row in line.pop_due(step)]
         assert line.next_due() is None or line.next_due() > step
     assert len(line.due) > 4
-    released += [row.tolist() for row in line.pop_due(10**6)]
-    assert [row[1] for row in released] == list(range(len(released)))
-    assert all(a[0] <= b[0] for a, b in zip(released, released[1:]))
+    final = 10**6
+    released += [(final, row.tolist()) for row in line.pop_due(final)]
+    assert [row[1] for _, row in released] == list(range(len(released)))
+    for popped, (entered, _) in released:
+        if popped != final:
+            assert popped == entered + delay, (popped, entered)
+    assert all(popped == final for popped, (entered, _) in released if entered > 39 - delay)
     assert len(line) == 0
     with pytest.raises(ValueError, match="non-negative"):
         DelayLine(-1, 2)
