@@ -74,11 +74,12 @@ def test_own_prediction_survives_reversal_opponent_lags():
     speed, flip = 1.0, 1.0
     cfg = WorldConfig()
     records, truth, _ = _run(lambda t: (speed if t < flip else -speed, 0.0, 0.0), cfg, 70)
-    own_err, own_v, opp_v, true_v = [], [], [], []
+    own_err, opp_err, own_v, opp_v, true_v = [], [], [], [], []
     for land, own, other, _ in records:
         key = round(land, 6)
         if key in truth:
             own_err.append(np.hypot(*(own.state[:2] - truth[key][0][:2])))
+            opp_err.append(np.hypot(*(other.state[:2] - truth[key][1][:2])))
             own_v.append((land, own.state[3]))
             opp_v.append((land, other.state[3]))
             true_v.append((land, truth[key][2][0]))
@@ -87,7 +88,10 @@ def test_own_prediction_survives_reversal_opponent_lags():
         return next(t for t, v in series if t > flip - 0.2 and v < 0.0)
 
     frame = 1 / 30
-    assert max(own_err) < 0.04  # "within a few centimetres"
+    # prediction through the latency: 6 mm at worst here, where extrapolating the same
+    # motion (the opponent's estimate of a twin robot) is 35 mm off at the reversal
+    assert max(own_err) < 0.015
+    assert max(opp_err) > 2 * 0.015
     assert abs(turn(own_v) - turn(true_v)) <= 1.5 * frame
     assert turn(opp_v) - turn(true_v) >= 0.8 * cfg.total_latency
     # position lag of the opponent estimate while the robots run back at full speed
