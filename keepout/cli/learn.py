@@ -71,14 +71,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     restricted.add_argument("--basis", default=None,
                             help='own restriction: basis strategies as rows, e.g. '
                             '"1/2,1/2,0;0,1/2,1/2" (overrides --restriction)')
-    restricted.add_argument("--player", type=int, default=1, choices=[1, 2],
+    restricted.add_argument("--player", type=numbers.count, default=1, choices=[1, 2],
                             help="the player --basis restricts")
     restricted.add_argument("--steps", type=numbers.count0, default=None,
                             help="learning steps (default 100000 rps, 400000 blotto; 0: none)")
     restricted.add_argument("--seed", type=numbers.seed, default=0)
     restricted.add_argument("--threshold", type=numbers.positive, default=0.05,
                             help="distance from the equilibrium set that counts as converged")
-    restricted.add_argument("--figure", type=Path, default=None,
+    restricted.add_argument("--figure", default=None, metavar="PNG",
                             help="write the strategy trajectories (PNG) here")
     restricted.set_defaults(func=_restricted)
 
@@ -248,7 +248,7 @@ def _restricted(args: argparse.Namespace) -> int:
     if args.figure is not None:
         from keepout.experiments.trajectories import trajectory_figure
 
-        path = trajectory_figure(args.figure, run.record, run.record_every, solution.sets,
+        path = trajectory_figure(Path(args.figure), run.record, run.record_every, solution.sets,
                                  names, f"{args.game}, restriction {limitation.name}, "
                                  f"WoLF-PHC seed {args.seed}")
         print(f"figure: {path}")

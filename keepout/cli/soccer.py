@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import argparse
 
+from keepout.cli import numbers
+
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
@@ -37,13 +39,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                        help="defences of the ESR panels, comma-separated")
     adapt.add_argument("--switch", default="block,active_def", metavar="FIRST,SECOND",
                        help="the defence that switches half-way ('' for none)")
-    adapt.add_argument("--trials", type=int, default=100)
-    adapt.add_argument("--runs", type=int, default=50_000)
-    adapt.add_argument("--seed", type=int, default=0)
+    adapt.add_argument("--trials", type=numbers.count, default=100)
+    adapt.add_argument("--runs", type=numbers.count, default=50_000)
+    adapt.add_argument("--seed", type=numbers.seed, default=0)
     adapt.add_argument("--miss-as", default="completed",
                        choices=("completed", "aborted", "failed"),
                        help="the result a miss counts as under the competition rule")
-    adapt.add_argument("--min-weight", type=float, default=1e-6,
+    adapt.add_argument("--min-weight", type=numbers.positive, default=1e-6,
                        help="floor of the weights relative to the largest (the rules' bound)")
     adapt.add_argument("--no-wolf", action="store_true", help="leave out WoLF-PHC")
     adapt.add_argument("--out", default="soccer-adapt", metavar="DIR")

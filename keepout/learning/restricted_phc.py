@@ -58,12 +58,14 @@ class RestrictedLearner:
         return min(int(np.searchsorted(np.cumsum(p), rng.random(), side="right")),
                    p.shape[0] - 1)
 
-    def learn(self, state: int, action: int, reward: float, next_state: int | None) -> None:
+    def learn(self, state: int, action: int, reward: float, next_state: int | None,
+              rng: np.random.Generator | None = None) -> None:
         """Update the chosen basis strategy's Q-value and hill-climb (``action`` is the
-        explicit action drawn; the value belongs to the basis strategy that drew it)."""
+        explicit action drawn; the value belongs to the basis strategy that drew it). Ties
+        in Q are broken with ``rng``, as :meth:`PolicyHillClimber.learn` does."""
         if state not in self._chosen:
             raise RuntimeError("learn() before act() in this state")
-        self.inner.learn(state, self._chosen.pop(state), reward, next_state)
+        self.inner.learn(state, self._chosen.pop(state), reward, next_state, rng)
 
 
 def restricted_learner(restriction: Restriction, rates: tuple[Hyperbolic, Hyperbolic],
