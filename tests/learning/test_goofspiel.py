@@ -66,9 +66,16 @@ def test_grawolf_in_self_play_beats_the_random_policy():
     assert 0.0 < one.stats().winning_fraction < 1.0
 
 
+@pytest.mark.expensive
 def test_wolf_beats_fast_and_slow_against_challengers():
-    # Reduced Fig 6.3 at n = 8 (at n = 4 the three variants lie within one standard error
-    # of each other on one seed; README, learning validation): two seeds, ~25 s.
-    values = {v: np.mean([goofspiel_run(8, v, 10_000, 3_000, 1_000, s).vs_challenger
+    """Reduced Fig 6.3 at n = 8, two seeds, against the challenger at its converged size.
+
+    Expensive: the challenger's own coder (16 tilings) needs its 40,000 games; at the 3,000
+    this test once used, one Fast policy met a challenger that had barely learnt (−0.05
+    against −0.11 for the other seed), and the comparison said nothing.
+    """
+    from keepout.learning.games.goofspiel import CHALLENGER_GAMES
+
+    values = {v: np.mean([goofspiel_run(8, v, 10_000, CHALLENGER_GAMES, 1_000, s).vs_challenger
                           for s in range(2)]) for v in Variant}
     assert values[Variant.WOLF] > max(values[Variant.FAST], values[Variant.SLOW])
