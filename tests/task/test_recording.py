@@ -188,13 +188,18 @@ def test_blueprint_plots_the_decision_scalars(recorded):
     expected = {f"/{scalar_path(s, leaf)}" for s in SIDES for leaf, _, _ in DECISION_SCALARS}
     assert plotted == expected
     n = match.config.n_actions
-    for side in SIDES:  # uniform players: every action has probability 1/n, entropy ln n
-        values = {leaf: [v[0] for _, _, v in _rows(entities[scalar_path(side, leaf)],
-                                                    "Scalars:scalars")]
+    for side in SIDES:
+        values = {leaf: np.array([v[0] for _, _, v in _rows(entities[scalar_path(side, leaf)],
+                                                             "Scalars:scalars")])
                   for leaf, _, _ in DECISION_SCALARS}
-        assert values["action"] and set(values["action"]) <= set(range(n))
-        np.testing.assert_allclose(values["chosen_probability"], 1 / n)
-        np.testing.assert_allclose(values["entropy"], np.log(n))
+        assert values["action"].size and set(values["action"]) <= set(range(n))
+        if side == "attacker":  # uniform: every action has probability 1/n, entropy ln n
+            np.testing.assert_allclose(values["chosen_probability"], 1 / n)
+            np.testing.assert_allclose(values["entropy"], np.log(n))
+        else:  # the fixture's Gibbs defender: a policy of unequal probabilities
+            assert np.all((values["chosen_probability"] > 0) & (values["chosen_probability"] < 1))
+            assert np.ptp(values["chosen_probability"]) > 0.01
+            assert np.all((values["entropy"] > 0) & (values["entropy"] < np.log(n) - 1e-6))
 
 
 def test_file_verifies_with_rerun_cli(recorded, tmp_path):
