@@ -68,3 +68,20 @@ def test_a_command_step_is_seen_exactly_both_latencies_and_the_camera_sampling_l
     assert 1 <= capture_step - acts <= frame
     assert arrived == capture_step + observation_steps
     assert arrived - sent <= observation_steps + command_steps + frame
+
+
+@pytest.mark.parametrize("observation_steps, command_steps", SPLITS)
+def test_a_command_acts_at_exactly_its_due_step(observation_steps, command_steps):
+    """Stepped one physics step at a time, the robot is at rest through step ``s + c`` and
+    moving after the next: the command delay is exact to the step, not to a camera frame."""
+    world = _world(observation_steps, command_steps)
+    world.advance(7)  # start off a frame boundary
+    sent = world.step_count
+    world.send({"robot": world.kind("robot").body_to_wheels([1.0, 0.0, 0.0])})
+    speeds = []
+    for _ in range(command_steps + 3):
+        world.advance(1)
+        speeds.append(float(np.hypot(*world.true_velocity("robot")[:2])))
+    moving = [world_step for world_step, v in enumerate(speeds, start=sent + 1) if v > 1e-9]
+    assert moving[0] == sent + command_steps + 1
+
