@@ -19,7 +19,7 @@ def golden_text(path: Path) -> str:
 
 
 def main() -> None:
-    for path in sorted(PLAYS.glob("*.play")):
+    for path in sorted(PLAYS.rglob("*.play")):  # the Table 7.7 folders too
         target = GOLDEN / f"{path.stem}.txt"
         write_text_atomic(target, golden_text(path))
         print(f"wrote {target.relative_to(ROOT)}")

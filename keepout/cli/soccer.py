@@ -2,7 +2,8 @@
 
 ``show FILE`` parses a play and prints its structure; ``adapt`` computes the expected
 success rate of playbook adaptation on a success table (Table 7.8 by default, or a measured
-one as CSV) and draws Figure 7.5. The match itself comes later.
+one as CSV, e.g. the ``table.csv`` that ``plays`` writes) and draws Figure 7.5; ``plays``
+runs the play evaluation of §7.3.2 with a pluggable trial function.
 """
 
 from __future__ import annotations
@@ -50,6 +51,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     adapt.add_argument("--no-wolf", action="store_true", help="leave out WoLF-PHC")
     adapt.add_argument("--out", default="soccer-adapt", metavar="DIR")
     adapt.set_defaults(func=_adapt)
+    _register_plays(sub)
 
 
 def _show(args: argparse.Namespace) -> int:
@@ -92,4 +94,68 @@ def _adapt(args: argparse.Namespace) -> int:
     csv_path = write_csv(study, out / "adaptation.csv")
     png_path = draw_figure(study, out / "adaptation.png")
     print(f"wrote {csv_path} and {png_path}")
+    return 0
+
+
+def _register_plays(sub: argparse._SubParsersAction) -> None:
+    plays = sub.add_parser(
+        "plays", help="the play evaluation of §7.3.2 (Table 7.8)",
+        description="Run the four offensive plays of Table 7.7 against the three defences "
+                    "(two attackers v. one defender from kick-off; success = a goal within "
+                    "the time limit), TRIALS trials a pairing spread over cores by the "
+                    "experiments runner (resumable), and print the table beside Table 7.8 "
+                    "with 95%% intervals and the thesis's claims checked on it. Writes "
+                    "OUT/table.csv (what 'adapt --table' reads), OUT/pairings.csv and "
+                    "OUT/report.md.")
+    plays.add_argument("--trials", type=numbers.count, default=750, help="per pairing")
+    plays.add_argument("--seed", type=numbers.seed, default=0)
+    plays.add_argument("--chunk", type=numbers.count, default=125, help="trials per task")
+    plays.add_argument("--time-limit", type=numbers.positive, default=20.0, metavar="S")
+    plays.add_argument("--trial", default=None, metavar="MODULE:FUNCTION",
+                       help="the trial function (default: the soccer match's; "
+                            "keepout.soccer.evaluation:table_trial resamples Table 7.8)")
+    plays.add_argument("--bootstrap", type=numbers.count0, default=200,
+                       help="parametric bootstrap resamples for the best-response claim "
+                            "(a linear programme per play each, some ms apiece)")
+    plays.add_argument("--in-process", action="store_true",
+                       help="run the tasks one by one in this process, without Ray")
+    plays.add_argument("--address", help="join a Ray cluster (auto, ray://host:10001)")
+    plays.add_argument("--num-cpus", type=numbers.count, help="CPUs of the local Ray instance")
+    plays.add_argument("--max-retries", type=numbers.count0, default=3)
+    plays.add_argument("--quiet", action="store_true", help="no progress bar")
+    plays.add_argument("--out", default="soccer-plays", metavar="DIR")
+    plays.set_defaults(func=_plays)
+
+
+def _plays(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from keepout.experiments.runner import RayOptions
+    from keepout.soccer.evaluation import (
+        MATCH_TRIAL,
+        EvaluationConfig,
+        check_claims,
+        render_claims,
+        render_table,
+        run_evaluation,
+        thesis_counts,
+    )
+
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"--out {out} exists and is not a folder")
+    config = EvaluationConfig(trials=args.trials, seed=args.seed, chunk=args.chunk,
+                              time_limit=args.time_limit, trial=args.trial or MATCH_TRIAL)
+    options = RayOptions(address=args.address, num_cpus=args.num_cpus,
+                         max_retries=args.max_retries)
+    measured, check, paths = run_evaluation(config, out, options, in_process=args.in_process,
+                                            show_progress=not args.quiet,
+                                            bootstrap=args.bootstrap)
+    thesis = thesis_counts()
+    print(render_table(measured))
+    print(render_claims(check, measured.defences))
+    print("\nthesis Table 7.8:")
+    print(render_claims(check_claims(thesis, bootstrap=args.bootstrap, seed=args.seed),
+                        thesis.defences))
+    print(f"\nwrote {paths['table']}, {paths['pairings']} and {paths['report']}")
     return 0
