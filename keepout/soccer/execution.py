@@ -196,6 +196,7 @@ class Decision:
         statuses: robot -> its tactic's status.
         result: the play's result if it ended at this decision, else None.
         reason: why it ended ("referee goal_for", "DONE line 4", "timeout", "completed").
+        play: the play's name.
     """
 
     time: float
@@ -208,6 +209,7 @@ class Decision:
     statuses: Mapping[int, TacticStatus]
     result: Result | None = None
     reason: str = ""
+    play: str = ""
 
 
 def fill_opponent_roles(play: Play, view: TeamView) -> dict[int, int]:
@@ -326,7 +328,7 @@ class PlayExecutor:
                         MappingProxyType(dict(opponents or {})),
                         MappingProxyType(kwargs.get("tactics", {})), kwargs.get("active"),
                         kwargs.get("opportunist"), MappingProxyType(kwargs.get("statuses", {})),
-                        result, reason)
+                        result, reason, self.play.name)
 
     def decide(self, view: TeamView, time: float, commands: CommandRecord,
                event: RefereeEvent | None = None) -> Decision:
@@ -387,7 +389,7 @@ class PlayExecutor:
             self.step_index += 1
         return Decision(time, step, MappingProxyType(roles), MappingProxyType(opponents),
                         MappingProxyType(tactics), active_robot, opportunist,
-                        MappingProxyType(statuses))
+                        MappingProxyType(statuses), play=self.play.name)
 
     def _holder_map(self) -> dict[int, int]:
         return {role.number: robot for role, robot in zip(self.play.roles, self._holders,

@@ -1,6 +1,6 @@
 """Play execution (§7.2.3) on scripted situations.
 
-The tactics here are doubles of the match's tactics (defined in this file): each rates
+The tactics here are doubles of the match's tactics (``tactic_doubles.py``): each rates
 robots from a table the test sets and reports the status the test scripts, and writes a
 recognisable command, so every rule of the executor is checked on its own.
 """
@@ -12,11 +12,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from tactic_doubles import Scripts, Shots
 
 from keepout.engine.command import CommandMode, CommandRecord
 from keepout.soccer.execution import (
     REFEREE_RESULTS,
-    Bindings,
     ExecutorConfig,
     PlayExecutor,
     RefereeEvent,
@@ -25,67 +25,12 @@ from keepout.soccer.execution import (
     assign_roles,
     fill_opponent_roles,
 )
-from keepout.soccer.play import Result, TacticCall
+from keepout.soccer.play import Result
 from keepout.soccer.play_language import load_play, parse_play
 from keepout.soccer.tactic_adapter import RegistryFactory
 from keepout.soccer.view import Possession, TeamView
 
 PLAYS = Path(__file__).parents[2] / "keepout" / "soccer" / "plays"
-
-
-class ScriptedTactic:
-    """A tactic double: cost from ``costs[robot]`` (default by robot index), status popped
-    from ``script`` (RUNNING once empty); remembers who ran it and what it was bound to."""
-
-    def __init__(self, call: TacticCall, world: Scripts) -> None:
-        self.call = call
-        self.world = world
-        self.runs: list[int] = []
-        self.bindings: list[Bindings] = []
-
-    def cost(self, robot, view, bindings):
-        table = self.world.costs.get(self.call.tactic, {})
-        return table.get(robot, float(robot))
-
-    def step(self, robot, view, bindings, commands):
-        self.runs.append(robot)
-        self.bindings.append(bindings)
-        commands.go_to(robot, float(self.call.line), 0.0)  # the tactic's line marks its row
-        script = self.world.statuses.get(self.call.tactic, [])
-        return script.pop(0) if script else TacticStatus.RUNNING
-
-
-class Scripts:
-    """The tests' control of the doubles: costs by tactic and robot, statuses by tactic."""
-
-    def __init__(self) -> None:
-        self.costs: dict[str, dict[int, float]] = {}
-        self.statuses: dict[str, list[TacticStatus]] = {}
-        self.made: list[ScriptedTactic] = []
-
-    def __call__(self, call: TacticCall) -> ScriptedTactic:
-        tactic = ScriptedTactic(call, self)
-        self.made.append(tactic)
-        return tactic
-
-    def succeed(self, tactic: str) -> None:
-        self.statuses.setdefault(tactic, []).append(TacticStatus.SUCCEEDED)
-
-
-class Shots:
-    """An opportunism double: a chance per robot, set by the test."""
-
-    def __init__(self) -> None:
-        self.chances: dict[int, ShotChance] = {}
-        self.shot: list[int] = []
-
-    def chance(self, robot, view):
-        return self.chances.get(robot, ShotChance(math.inf, 0.0))
-
-    def shoot(self, robot, view, commands):
-        self.shot.append(robot)
-        commands.kick(robot, 5.0)
-        return TacticStatus.RUNNING
 
 
 def view(ball=(0.5, 0.0), own=None, opponents=None, possession=Possession.OURS) -> TeamView:
