@@ -12,9 +12,16 @@
 * :mod:`keepout.soccer.adaptation`: the expected success rate of adaptation on a table of
   play-v.-defence success rates (Table 7.8, Figure 7.5), and WoLF-PHC over plays;
 * :mod:`keepout.soccer.adaptation_report`: the study ``keepout soccer adapt`` runs, its
-  summary, CSV and figure.
+  summary, CSV and figure;
+* :mod:`keepout.soccer.execution`: play execution (§7.2.3) against a small tactic protocol,
+  and :mod:`keepout.soccer.tactic_adapter`, where the match's tactics plug in;
+* :mod:`keepout.soccer.match_playbook`: a match's playbook, adapted and saved atomically
+  after every play, resumable; :mod:`keepout.soccer.strategy`: select, execute, adapt;
+* :mod:`keepout.soccer.evaluation`: the play evaluation of §7.3.2 (``keepout soccer
+  plays``), its table beside Table 7.8 and the thesis's claims checked on a table.
 
-The plays of Tables 7.2, 7.4 and 7.5 ship in ``keepout/soccer/plays/``. The multi-robot
-match, the tactics' behaviour and the play executor (§7.2.3) come later; the view here is
-the interface they will fill.
+The plays of Tables 7.2, 7.4 and 7.5 ship in ``keepout/soccer/plays/``, those of Table 7.7
+in ``plays/table_7_7/`` and the three defences in ``plays/defences/``. The multi-robot match
+and the tactics' behaviour come later; the view and the tactic protocol here are the
+interfaces they will fill.
 """

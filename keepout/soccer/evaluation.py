@@ -57,7 +57,12 @@ THESIS_TRIALS = 750
 
 #: ``trial(offence, defence, rng, time_limit) -> scored``: one trial of two attackers running
 #: ``offence`` against one defender running ``defence`` from the kick-off; True when the
-#: offense scores within ``time_limit`` s. It draws every random number from ``rng``.
+#: offense scores within ``time_limit`` s. It draws every random number from ``rng``. What
+#: the match's version is expected to do: the attackers'
+#: :class:`keepout.soccer.execution.PlayExecutor` runs
+#: ``offence`` (no goalie; field robots = the two attackers) and is started again on the same
+#: play whenever it ends without a goal (a shot taken completes it); the defender's runs
+#: ``defence`` likewise; the trial ends at the first goal or at ``time_limit``.
 TrialFn = Callable[[Play, Play, np.random.Generator, float], bool]
 
 
