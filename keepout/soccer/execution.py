@@ -338,6 +338,9 @@ class PlayExecutor:
                                f"({self.result.value}); select a new play")
         if not math.isfinite(time):
             raise ValueError(f"decision time must be finite, got {time}")
+        if max(self.robots) >= len(view.own_positions):
+            raise ValueError(f"field robot {max(self.robots)} is not in the view's "
+                             f"{len(view.own_positions)} own robots")
         if self.start_time is None:
             self.start_time = time
         step = self.step_index

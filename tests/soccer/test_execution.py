@@ -300,3 +300,5 @@ def test_bad_robots_and_time_are_clear_errors():
     ex, _ = executor()
     with pytest.raises(ValueError, match="finite"):
         ex.decide(view(), math.nan, CommandRecord(5))
+    with pytest.raises(ValueError, match="field robot 4 is not in the view's 3 own robots"):
+        ex.decide(view(own=np.zeros((3, 2))), 0.0, CommandRecord(5))
