@@ -264,7 +264,8 @@ def best_response_mix(rates: np.ndarray, play: int) -> tuple[np.ndarray, float]:
                               method="highs")
     if not result.success:  # pragma: no cover - the programme is always feasible
         raise RuntimeError(f"best-response programme failed: {result.message}")
-    return result.x[:m], float(result.x[m])
+    mix = np.clip(result.x[:m], 0.0, None)  # the solver's -1e-17s
+    return mix / mix.sum(), float(result.x[m])
 
 
 @dataclass(frozen=True)
