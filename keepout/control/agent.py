@@ -58,8 +58,11 @@ if TYPE_CHECKING:
     from keepout.sim.config import FieldGeometry, WorldConfig
     from keepout.sim.robots import RobotKind
 
-# slots of Agent._goal, the target as the kernels read it
-_HAS_TARGET, _TX, _TY, _HEADING, _HOLD = range(5)
+# slots of Agent._goal, the command as the kernels read it: the mode (the command record's,
+# keepout.engine.command.CommandMode: 0 stop, 1 go to a pose, 2 hold a velocity), the target,
+# its heading, the heading an omni robot keeps on the way, the velocity to hold
+_HAS_TARGET, _TX, _TY, _HEADING, _HOLD, _VX, _VY, _OMEGA = range(8)
+_STOP, _POSE, _VELOCITY = 0.0, 1.0, 2.0
 # slots of Agent._request past ruckig's twelve xy inputs: the leg the frame drives
 _WX, _WY, _LEG_HEADING, _FINAL, _TURN_GOAL = range(12, 17)
 
@@ -133,6 +136,33 @@ def finish_frame(
     drive_wheels(body, wheel_matrix, wheel_pinv, max_wheel_speed, wheels, executed)
 
 
+@numba.njit(cache=True)
+def velocity_frame(
+    predicted: np.ndarray, goal: np.ndarray, limits: np.ndarray, motion: np.ndarray,
+    wheel_matrix: np.ndarray, wheel_pinv: np.ndarray, max_wheel_speed: float,
+    wheels: np.ndarray, executed: np.ndarray,
+) -> None:
+    """A held velocity (``goal``'s field velocity and turn rate), approached from the
+    predicted one by at most the rated accelerations over the lookahead and held to the
+    rated speeds, as saturated wheel speeds and the body velocity they produce. No plan:
+    the caller steers."""
+    horizon = motion[0]
+    dvx, dvy = goal[_VX] - predicted[3], goal[_VY] - predicted[4]
+    change, most = math.hypot(dvx, dvy), limits[1] * horizon
+    if change > most:
+        dvx, dvy = dvx * most / change, dvy * most / change
+    fx, fy = predicted[3] + dvx, predicted[4] + dvy
+    speed = math.hypot(fx, fy)
+    if speed > limits[0]:
+        fx, fy = fx * limits[0] / speed, fy * limits[0] / speed
+    wanted = min(max(goal[_OMEGA], -limits[2]), limits[2])
+    turn, most_turn = wanted - predicted[5], limits[3] * horizon
+    w = predicted[5] + min(max(turn, -most_turn), most_turn)
+    body = np.empty(3)
+    body_velocity(predicted[2], fx, fy, w, limits, motion, body)
+    drive_wheels(body, wheel_matrix, wheel_pinv, max_wheel_speed, wheels, executed)
+
+
 # which solve of agent_frame failed (its first result)
 _XY_FAILED, _TURN_FAILED = 1, 2
 
@@ -201,7 +231,14 @@ def agent_frame(
     predict_mean_into(means, times, own_row, land, command_times, commands, n_commands, response,
                       predicted)
     px, py, theta, vx, vy = predicted[0], predicted[1], predicted[2], predicted[3], predicted[4]
-    if goal[_HAS_TARGET] == 0.0:
+    if goal[_HAS_TARGET] == _VELOCITY:
+        plan_info[:] = 0
+        velocity_frame(predicted, goal, limits, motion, wheel_matrix, wheel_pinv,
+                       max_wheel_speed, wheels, executed)
+        command_times[n_commands] = land
+        commands[n_commands] = executed
+        return 0, 0
+    if goal[_HAS_TARGET] == _STOP:
         plan_info[:] = 0
         wx, wy, tvx, tvy, final, heading = px, py, 0.0, 0.0, True, theta
     else:  # plan round the opponents, extrapolated to ``land``, and the extra circles
@@ -317,7 +354,7 @@ class Agent:
         self.predicted: np.ndarray | None = None
         self.command = np.zeros(3)
         self._plan: Plan | None = None
-        self._goal = np.array([0.0, 0.0, 0.0, math.nan, math.nan])  # see _HAS_TARGET ...
+        self._goal = np.array([_STOP, 0.0, 0.0, math.nan, math.nan, 0.0, 0.0, 0.0])  # _HAS_TARGET..
         self._request = np.empty(_TURN_GOAL + 1)
         self._plan_info = np.zeros(5, dtype=np.int64)
         self._planned = False  # the compiled frame left a plan in the navigator's buffers
@@ -358,7 +395,7 @@ class Agent:
         goal = self._goal
         if xy is None:
             self.target, self.heading = None, None
-            goal[_HAS_TARGET], goal[_HEADING], goal[_HOLD] = 0.0, math.nan, math.nan
+            goal[_HAS_TARGET], goal[_HEADING], goal[_HOLD] = _STOP, math.nan, math.nan
             return
         target = np.asarray(xy, dtype=float)
         if target.shape != (2,):
@@ -384,9 +421,21 @@ class Agent:
             x, y = reach_x, reach_y
             target = np.array([x, y])
         self.target, self.heading = target, heading
-        goal[_HAS_TARGET], goal[_TX], goal[_TY] = 1.0, x, y
+        goal[_HAS_TARGET], goal[_TX], goal[_TY] = _POSE, x, y
         goal[_HEADING] = math.nan if heading is None else heading
         goal[_HOLD] = math.nan  # the heading an omni robot keeps: taken at the next frame
+
+    def hold_velocity(self, vx: float, vy: float, omega: float = 0.0) -> None:
+        """Hold the field velocity ``(vx, vy)`` (m/s) turning at ``omega`` (rad/s), reached
+        at the rated accelerations and held to the rated speeds; no planning (the caller
+        steers round the others). Replaces any target."""
+        for value in (vx, vy, omega):
+            if not math.isfinite(value):
+                raise ValueError(f"velocity must be three finite numbers, got {(vx, vy, omega)!r}")
+        self.target, self.heading = None, None
+        goal = self._goal
+        goal[_HAS_TARGET], goal[_HEADING], goal[_HOLD] = _VELOCITY, math.nan, math.nan
+        goal[_VX], goal[_VY], goal[_OMEGA] = vx, vy, omega
 
     def set_obstacles(self, circles: np.ndarray | Sequence[Sequence[float]]) -> None:
         """Extra circular obstacles ``[x, y, radius]`` (m) to avoid besides the other robots."""
@@ -503,6 +552,15 @@ class Agent:
         land = time + self.command_latency
         own = self.tracker.predict_own(land).state
         self.predicted = own
+        if self._goal[_HAS_TARGET] == _VELOCITY:
+            self._plan = None
+            wheels, executed = np.empty(len(self._wheel_matrix)), np.empty(3)
+            velocity_frame(own, self._goal, self.motion.limit_numbers,
+                           self.motion.setting_numbers, self._wheel_matrix, self._wheel_pinv,
+                           self._max_wheel_speed, wheels, executed)
+            self.command = executed
+            self.tracker.record_command(time, executed)
+            return wheels
         if self.target is None:
             self._plan = None
             return self._send(time, self.motion.command(own, own[:2], heading=own[2]))

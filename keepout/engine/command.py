@@ -43,6 +43,7 @@ COMMAND_DTYPE = np.dtype([
     ("omega", np.float64),  # VELOCITY: rad/s
     ("kick_speed", np.float64),  # m/s, 0: do not kick
     ("dribble", np.float64),  # 0..1
+    ("serial", np.int64),  # bumped by every write: the engine applies a row once per write
 ])
 
 
@@ -67,9 +68,13 @@ class CommandRecord:
         return len(self.array)
 
     def _row(self, robot: int) -> np.void:
+        """Robot ``robot``'s row, for a write (its ``serial`` is bumped: a command repeated
+        is still a new command, which restarts what the robot holds)."""
         if not 0 <= robot < len(self.array):
             raise IndexError(f"robot {robot} is not in a record of {len(self.array)} robots")
-        return self.array[robot]
+        row = self.array[robot]
+        row["serial"] += 1
+        return row
 
     def stop(self, robot: int) -> None:
         """Brake ``robot`` to rest."""

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
+from keepout.engine.referee import REFEREE_SIGNATURE
 from keepout.task.config import KeepoutConfig
 
 
@@ -71,6 +72,25 @@ def referee(attacker_x: float, attacker_y: float, defender_x: float, defender_y:
     if time >= time_limit - 1e-9:
         return 3
     return 0
+
+
+@numba.cfunc(REFEREE_SIGNATURE, cache=True)
+def keepout_referee(time, poses, n_robots, ball, sensordata, n_sensors, params, n_params):  # noqa: ARG001
+    """:func:`referee` as the engine calls it (:mod:`keepout.engine.referee`): the world's
+    first robot is the attacker, the second the defender; ``params`` is
+    :func:`referee_params`."""
+    p = numba.carray(poses, (n_robots, 3))
+    rules = numba.carray(params, n_params)
+    touching = numba.carray(sensordata, n_sensors)[int(rules[3])] > 0
+    return referee(p[0, 0], p[0, 1], p[1, 0], p[1, 1], touching, time, rules[0],
+                   rules[1] != 0.0, rules[2])
+
+
+def referee_params(config: KeepoutConfig, touch_sensor: int) -> list[float]:
+    """:func:`keepout_referee`'s parameters: the rules, and the sensordata address of the
+    two robots' contact sensor."""
+    return [config.circle_radius, float(config.collision_rule), config.time_limit,
+            float(touch_sensor)]
 
 
 def discounted_return(outcome: Outcome, time: float, config: KeepoutConfig) -> float:

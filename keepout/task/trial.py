@@ -17,13 +17,13 @@ import numpy as np
 
 from keepout.control.agent import Agent as RobotAgent
 from keepout.control.tracker import extrapolate_mean_into, predict_mean_into
+from keepout.engine import Engine
 from keepout.learning.grawolf import GraWoLF, act_kernel
 from keepout.learning.policy import Agent as Player
 from keepout.learning.policy import Decision
 from keepout.learning.tiles import tiles_kernel
 from keepout.sim import World, WorldConfig
 from keepout.task.config import KeepoutConfig
-from keepout.task.fused import FusedFrames
 from keepout.task.geometry import (
     STATE_DIMS,
     action_coordinates,
@@ -32,11 +32,17 @@ from keepout.task.geometry import (
     navigation_target,
     unit_offsets,
 )
-from keepout.task.rules import PAYOFFS, Outcome, discounted_return, judge
+from keepout.task.rules import (
+    OUTCOMES,
+    PAYOFFS,
+    Outcome,
+    discounted_return,
+    keepout_referee,
+    referee_params,
+)
 
 ATTACKER, DEFENDER = "attacker", "defender"
 SIDES = (ATTACKER, DEFENDER)
-_BOTH = frozenset(SIDES)
 _XY_VELOCITY = np.array([0, 1, 3, 4])  # [x, y, vx, vy] of a tracked [x, y, theta, vx, vy, omega]
 _NO_TILES = np.zeros((0, 0), dtype=np.int64)  # a side's tiles before its first decision
 _UNIFORM_BLOCK = 64  # uniforms drawn at once for a compiled learner (two a decision)
@@ -176,8 +182,8 @@ class KeepoutMatch:
 
     def __init__(self, config: KeepoutConfig | None = None,
                  world_config: WorldConfig | None = None, *, fused: bool = True) -> None:
-        """``fused`` False runs every frame through the objects' methods (the reference
-        the tests hold :class:`~keepout.task.fused.FusedFrames` to)."""
+        """``fused`` False runs every frame through the objects' methods (the path the tests
+        hold the engine's compiled frames to)."""
         self.config = config if config is not None else KeepoutConfig()
         self.fused = fused
         self.world = World(
@@ -198,6 +204,10 @@ class KeepoutMatch:
             for side in SIDES
         }
         self.frames_per_decision = max(1, round(self.config.decision_period / self.world.frame_dt))
+        touch = world.touch_sensors[frozenset(SIDES)]
+        self.engine = Engine(world, [self.agents[side] for side in SIDES],
+                             referee=keepout_referee.address,
+                             referee_params=referee_params(self.config, touch), compiled=fused)
 
     def begin(self, seed: int | list[int]) -> Trial:
         """Start a trial; ``seed`` fixes the start, the camera and the planners' draws."""
@@ -247,12 +257,14 @@ class Trial:
         sequence = np.random.SeedSequence(seed)
         start_seed, camera_seed, *side_seeds = sequence.spawn(2 + 2 * len(SIDES))
         self.bearing = float(np.random.default_rng(start_seed).uniform(-np.pi, np.pi))
-        self._observations = world.reset(start_poses(self.bearing, config), seed=camera_seed)
+        world.reset(start_poses(self.bearing, config), seed=camera_seed)
         self.agents = match.agents
         self.player_rngs: dict[str, np.random.Generator] = {}
         for i, side in enumerate(SIDES):
             self.agents[side].reset(np.random.default_rng(side_seeds[2 * i]))
             self.player_rngs[side] = np.random.default_rng(side_seeds[2 * i + 1])
+        self.engine = match.engine
+        self.engine.reset()
         # a compiled player's uniforms, drawn a block at a time from its generator
         self._uniforms = {side: np.empty(0) for side in SIDES}
         self._cursors = dict.fromkeys(SIDES, 0)
@@ -261,7 +273,6 @@ class Trial:
         self.outcome: Outcome | None = None
         self._since_decision = dict.fromkeys(SIDES, match.frames_per_decision)
         self._ready: set[str] = set()  # sides whose trackers have seen both robots
-        self._fused: FusedFrames | None = None  # runs the frames once both sides are ready
         margin = max(world.kind(side).radius for side in SIDES) + 0.01  # off the walls, m
         self._target_limit = (world.field.half_length - margin, world.field.half_width - margin)
 
@@ -270,17 +281,11 @@ class Trial:
         return self.world.time
 
     def sense(self) -> None:
-        """Fold the camera frames that have arrived into both trackers. Once both sides are
-        ready, the match's fused frames take over, and fold them in at the end of
-        :meth:`advance` instead (so that an ``on_frame`` hook sees them a frame earlier)."""
-        if self._fused is not None:
-            return
-        for agent in self.agents.values():
-            for observation in self._observations:
-                agent.tracker.observe(observation)
-        self._observations = []
-        if self.match.fused and self.ready(ATTACKER) and self.ready(DEFENDER):
-            self._fused = FusedFrames(self)
+        """Fold the camera frames that have arrived into both trackers
+        (:meth:`Engine.sense`). Once both sides are ready the engine's compiled frames fold
+        them in at the end of each frame instead (so that an ``on_frame`` hook sees them a
+        frame earlier)."""
+        self.engine.sense()
 
     def ready(self, side: str) -> bool:
         """Whether ``side``'s tracker has seen both robots (it can form a state)."""
@@ -391,7 +396,7 @@ class Trial:
 
     def _chose(self, side: str, action: int, target: np.ndarray,
                decision: Decision | None) -> None:
-        self.agents[side].set_target(target)
+        self.engine.record.go_to(SIDES.index(side), float(target[0]), float(target[1]))
         view = self.views[side]
         view.action, view.target = int(action), target
         view.probabilities = None if decision is None else decision.probabilities
@@ -409,35 +414,18 @@ class Trial:
 
     def run_frames(self, frames: int) -> tuple[int, Outcome | None]:
         """Up to ``frames`` frames of :meth:`advance`, with no decisions between them (the
-        fused frames run them in one compiled call); stops at the outcome. Returns how many
-        ran and the outcome."""
+        engine runs them in one compiled call once both sides are ready); stops at the
+        outcome. Returns how many ran and the outcome."""
         if frames < 1:
             raise ValueError(f"frames must be at least 1, got {frames}")
-        since, ran = self._since_decision, 0
-        while ran < frames and self.outcome is None:
-            if ran:
-                self.sense()  # the driver sensed before the first
-            if self._fused is not None:
-                fused, self.outcome = self._fused.advance(frames - ran)
-                ran += fused
-            else:
-                self.outcome = self._reference_frame()
-                ran += 1
+        ran = 0
+        if self.outcome is None:
+            ran, ruling = self.engine.advance(frames)
+            self.outcome = OUTCOMES[ruling]
+        since = self._since_decision
         since[ATTACKER] += ran
         since[DEFENDER] += ran
         return ran, self.outcome
-
-    def _reference_frame(self) -> Outcome | None:
-        """One frame through the objects' methods."""
-        world = self.world
-        time = world.time
-        agents = self.agents
-        commands = {ATTACKER: agents[ATTACKER].step((), time),
-                    DEFENDER: agents[DEFENDER].step((), time)}
-        self._observations = world.step_frame(commands)
-        poses = world.true_poses().tolist()
-        touching = _BOTH in world.contacts()
-        return judge(poses[0], poses[1], touching, world.time, self.config)
 
     def result(self) -> TrialResult:
         if self.outcome is None:

@@ -1,0 +1,301 @@
+"""A match of N robots on the engine: the Python side of :mod:`keepout.engine.frame`.
+
+A task plugs in with three things, in the shape of dm_control's ``composer.Task``:
+
+* the arena: the :class:`~keepout.sim.world.World` it builds (robots, ball or not, MuJoCo
+  contact sensors for the touches it rules on: ``touch_pairs``);
+* a compiled referee over the true state and the sensors (:mod:`keepout.engine.referee`),
+  with its parameters, given to :class:`Engine`;
+* its own Python at decision rate around :meth:`Engine.advance`: start an episode
+  (reset the world and the controllers, then :meth:`Engine.reset`), before each decision
+  read the views (each robot's tracker, :meth:`Engine.ball`) and write the command record
+  (:attr:`Engine.record`), and after each run of frames turn the ruling into rewards.
+
+Each frame every robot runs its whole stack (its :class:`RobotController`, one per robot of
+the world, in the world's order): until every robot's tracker has seen every robot the
+frames run through the objects (:meth:`RobotController.step`, :meth:`World.step_frame`),
+then as compiled calls of many frames (:func:`~keepout.engine.frame.run_frames`) that stop
+only for a ruling, for what needs Python (a random pool or the camera's noise to refill, a
+buffer to grow), or after the frames asked for (the next decision).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import NamedTuple
+
+import numpy as np
+from numba.typed import List
+
+from keepout.control.agent import Agent as RobotController
+from keepout.engine.ball import BallFilterConfig, ball_extrapolate_into, ball_observe
+from keepout.engine.command import CommandMode, CommandRecord
+from keepout.engine.frame import (
+    EngineArrays,
+    RobotArrays,
+    Stepping,
+    engine_arrays,
+    robot_arrays,
+    rule,
+    run_frames,
+)
+from keepout.engine.referee import no_referee
+from keepout.sim.camera import Camera
+from keepout.sim.native import MJ_STEP1, MJ_STEP2
+from keepout.sim.world import World
+
+
+class FramesRun(NamedTuple):
+    """What :meth:`Engine.advance` did: frames run and the referee's ruling (0: none)."""
+
+    frames: int
+    ruling: int
+
+
+class Engine:
+    """N robots, each with its whole control stack, in one world, frame after frame.
+
+    ``controllers`` holds one :class:`RobotController` per robot of ``world``, in its order.
+    ``referee`` is a compiled referee's address (``cfunc.address``, default: none) and
+    ``referee_params`` its parameters. ``ball_filter`` sets the views' ball filters.
+    ``compiled`` False runs every frame through the objects (the path the tests hold the
+    compiled frames to).
+    """
+
+    def __init__(self, world: World, controllers: Sequence[RobotController], *,
+                 referee: int | None = None, referee_params: Sequence[float] = (),
+                 ball_filter: BallFilterConfig | None = None, compiled: bool = True) -> None:
+        names = tuple(c.name for c in controllers)
+        if names != world.robot_names:
+            raise ValueError(f"an engine needs one controller per robot in the world's order "
+                             f"{list(world.robot_names)}, got {list(names)}")
+        self.world = world
+        self.compiled = compiled
+        self.controllers = tuple(controllers)
+        n = len(controllers)
+        self.record = CommandRecord(n)
+        self._applied = np.zeros(n, dtype=np.int64)  # the serial of each row applied
+        self.referee = no_referee.address if referee is None else int(referee)
+        self.referee_params = np.ascontiguousarray(referee_params, dtype=float)
+        self.ball_filter = ball_filter if ball_filter is not None else BallFilterConfig()
+        self._ball_numbers = self.ball_filter.numbers(max(world.config.position_noise, 1e-4))
+        self.ball_means = np.zeros((n, 4))
+        self.ball_covariances = np.zeros((n, 4, 4))
+        self.ball_states = np.zeros((n, 3))  # [time, seen, restarts], :mod:`.ball`
+        self.n_commands = np.zeros(n, dtype=np.int64)
+        self.last_seen = np.full(n, -math.inf)
+        self.refill_after = np.zeros(n, dtype=np.int64)
+        self.latency = np.array([c.command_latency for c in controllers])
+        self.world_row = np.arange(n, dtype=np.int64)
+        self.own_row = np.zeros(n, dtype=np.int64)
+        self._buffers = [(np.empty(6), np.empty(len(c.kind.wheel_matrix)), np.empty(3))
+                         for c in controllers]
+        self._frame = np.empty(world.observations.rows.shape[1])  # the camera's, scratch
+        config = world.config
+        self.stepping = Stepping(
+            MJ_STEP1, MJ_STEP2, world.model_address, world.data_address, world.steps_per_frame,
+            config.physics_dt, world.commands.delay_steps, world.observations.delay_steps,
+            world.capture_offset, Camera.BLOCK, world.camera.drop_probability, self.referee,
+            world.has_ball)
+        self.reset()
+
+    # -- episodes ------------------------------------------------------------------------
+
+    def reset(self) -> None:
+        """A new episode: call after resetting the world and the controllers."""
+        self._observations: list = []
+        self._compiled = False
+        self._robots: List | None = None
+        self._held: list = []
+        self._bundle: tuple | None = None
+        self.ball_states[:] = 0.0
+        serials = self.record.array["serial"].copy()
+        self.record.array[:] = np.zeros(1, dtype=self.record.array.dtype)
+        self.record.array["heading"] = math.nan
+        self.record.array["serial"] = self._applied[:] = serials
+
+    # -- views ---------------------------------------------------------------------------
+
+    def ball(self, robot: int, time: float | None = None) -> np.ndarray | None:
+        """Robot ``robot``'s view of the ball ``[x, y, vx, vy]`` (m, m/s), carried to
+        ``time`` (default: the world's now); None before it has seen it."""
+        if not self.ball_states[robot, 1]:
+            return None
+        out = np.empty(4)
+        ball_extrapolate_into(self.ball_means[robot], self.ball_states[robot],
+                              self.world.time if time is None else time,
+                              self.ball_filter.rolling_deceleration, out)
+        return out
+
+    # -- frames --------------------------------------------------------------------------
+
+    def sense(self) -> None:
+        """Fold the camera frames that have arrived into every robot's tracker (while the
+        frames run through the objects; compiled frames fold them in themselves)."""
+        if self._compiled:
+            return
+        world = self.world
+        for observation in self._observations:
+            for i, controller in enumerate(self.controllers):
+                tracker = controller.tracker
+                seen_before = tracker.last_observation_time
+                tracker.observe(observation)
+                if (observation.ball is not None
+                        and (seen_before is None or observation.time > seen_before)):
+                    ball_observe(self.ball_means[i], self.ball_covariances[i],
+                                 self.ball_states[i], observation.time, observation.ball,
+                                 self._ball_numbers)
+        self._observations = []
+        if all(c.tracker.layout(world.robot_names) is not None for c in self.controllers):
+            self._compiled = self.compiled
+
+    def advance(self, frames: int = 1) -> FramesRun:
+        """Up to ``frames`` frames (stopping at a ruling), each robot executing its row of
+        the command record. Call :meth:`sense` before each decision."""
+        if frames < 1:
+            raise ValueError(f"frames must be at least 1, got {frames}")
+        self._apply_record()
+        done = 0
+        while done < frames:
+            if not self._compiled:
+                if done:
+                    self.sense()
+                if not self._compiled:
+                    ruling = self._object_frame()
+                    done += 1
+                    if ruling:
+                        return FramesRun(done, ruling)
+                    continue
+            ran, ruling = self._compiled_frames(frames - done)
+            done += ran
+            if ruling:
+                return FramesRun(done, ruling)
+        return FramesRun(done, 0)
+
+    def _apply_record(self) -> None:
+        """Hand each row of the command record written since the last frame to its
+        controller (which checks a target against its robot's reach)."""
+        rows, applied = self.record.array, self._applied
+        for i in np.flatnonzero(rows["serial"] != applied):
+            row, controller = rows[i], self.controllers[i]
+            mode = int(row["mode"])
+            if mode == CommandMode.POSE:
+                heading = float(row["heading"])
+                controller.set_target((float(row["x"]), float(row["y"])),
+                                      None if math.isnan(heading) else heading)
+            elif mode == CommandMode.VELOCITY:
+                controller.hold_velocity(float(row["vx"]), float(row["vy"]),
+                                         float(row["omega"]))
+            else:
+                controller.set_target(None)
+            applied[i] = row["serial"]
+
+    def _object_frame(self) -> int:
+        """One frame through the objects' methods (before every tracker is ready)."""
+        world = self.world
+        time = world.time
+        commands = {c.name: c.step((), time) for c in self.controllers}
+        self._observations = world.step_frame(commands)
+        return rule(self.referee, world.time, world.qpos, world.qpos_index, world.ball_qpos,
+                    world.sensordata, self.referee_params)
+
+    def _compiled_frames(self, frames: int) -> tuple[int, int]:
+        prepared = False
+        while True:
+            bundle = self._engine_arrays()
+            self._export()
+            ran, step, ruling, robot, failed, result = run_frames(
+                self.stepping, bundle, frames, self.world.step_count)
+            self.world.step_count = step
+            if ran or prepared:
+                break
+            self._prepare()  # the next frame needs Python first
+            prepared = True
+        if not ran:
+            raise AssertionError("run_frames still needs Python after _prepare")
+        self._import()
+        if robot >= 0:
+            self._fail(robot, failed, result)
+        return ran, ruling
+
+    def _export(self) -> None:
+        """The controllers' scalars into the engine's per-robot arrays."""
+        for i, controller in enumerate(self.controllers):
+            tracker = controller.tracker
+            self.n_commands[i] = tracker.n_commands
+            last = tracker.last_observation_time
+            self.last_seen[i] = -math.inf if last is None else last
+            self.refill_after[i] = controller.navigator.refill_after
+
+    def _import(self) -> None:
+        """The engine's per-robot results back into the controllers' objects."""
+        for i, (controller, (predicted, _, executed)) in enumerate(
+                zip(self.controllers, self._buffers, strict=True)):
+            controller.frame_done(0, 0, predicted, executed)
+            last = float(self.last_seen[i])
+            controller.tracker.folded(None if last == -math.inf else last,
+                                      int(self.n_commands[i]))
+
+    def _prepare(self) -> None:
+        """What the next frame needs of Python: room in both delay lines, each robot's
+        command slot and random pool, the camera's noise."""
+        world = self.world
+        line, arrivals = world.commands, world.observations
+        while len(line) + len(self.controllers) > len(line.due):
+            line.grow()
+        if len(arrivals) == len(arrivals.due):
+            arrivals.grow()
+        world.camera.ready()
+        for controller in self.controllers:
+            controller.prepare_frame()
+
+    def _engine_arrays(self) -> EngineArrays:
+        """The bundle, built again when an array in it has been replaced."""
+        world, camera = self.world, self.world.camera
+        line, arrivals = world.commands, world.observations
+        self._robot_list()
+        robots = self._robots
+        key = (robots, camera.noise, line.due, arrivals.due)
+        held = self._bundle
+        if held is None or any(a is not b for a, b in zip(key, held[1], strict=True)):
+            bundle = engine_arrays(
+                robots, self.n_commands, self.last_seen, self.refill_after, self.latency,
+                self.own_row, self.world_row, self.ball_means, self.ball_covariances,
+                self.ball_states, self._ball_numbers, line.due, line.rows, line.state,
+                world.qpos, world.data.qvel, world.data.xfrc_applied, world.qpos_index,
+                world.ball_qpos, world.motors, world.sensordata, camera.noise, camera.drops,
+                camera.cursor, camera.sigma, camera.ball_sigma, self._frame, arrivals.due,
+                arrivals.rows, arrivals.state, self.record.array, self.referee_params)
+            self._bundle = held = (bundle, key)
+        return held[0]
+
+    def _robot_list(self) -> None:
+        """Each robot's :class:`~keepout.engine.frame.RobotArrays`, built again when its
+        tracker's or controller's bundle is new."""
+        if self._robots is None:
+            self._robots, self._held = List(), []
+            for i, controller in enumerate(self.controllers):
+                self.own_row[i] = controller.tracker.own_row
+                self._robots.append(self._robot(i))
+                self._held.append((controller.tracker.arrays(), controller.frame_arrays()))
+            return
+        for i, controller in enumerate(self.controllers):
+            tracked, arrays = controller.tracker.arrays(), controller.frame_arrays()
+            if tracked is not self._held[i][0] or arrays is not self._held[i][1]:
+                self._robots[i] = self._robot(i)
+                self._held[i] = (tracked, arrays)
+
+    def _robot(self, i: int) -> RobotArrays:
+        controller = self.controllers[i]
+        predicted, wheels, executed = self._buffers[i]
+        return robot_arrays(controller.tracker.arrays(), controller.frame_arrays(), predicted,
+                            wheels, executed, controller.tracker.layout(self.world.robot_names))
+
+    def _fail(self, robot: int, failed: int, result: int) -> None:
+        """Raise what the object path raises for the failure :func:`run_frames` reported."""
+        culprit, (predicted, wheels, _) = self.controllers[robot], self._buffers[robot]
+        if failed:
+            culprit.frame_done(failed, result, predicted, wheels)
+        self.world.send({culprit.name: wheels})
+        raise AssertionError("the object path accepted a command the compiled frame refused")
