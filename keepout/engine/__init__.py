@@ -13,8 +13,9 @@ from keepout.engine.command import (
     CommandMode,
     CommandRecord,
 )
-from keepout.engine.match import Engine, FramesRun, RobotController
+from keepout.engine.match import Engine, FramesRun, RobotController, controllers_for
 from keepout.engine.referee import REFEREE_SIGNATURE, no_referee
 
 __all__ = ["COMMAND_DTYPE", "REFEREE_SIGNATURE", "BallFilterConfig", "CommandMode",
-           "CommandRecord", "Engine", "FramesRun", "RobotController", "no_referee"]
+           "CommandRecord", "Engine", "FramesRun", "RobotController", "controllers_for",
+           "no_referee"]

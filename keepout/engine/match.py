@@ -46,6 +46,19 @@ from keepout.sim.native import MJ_STEP1, MJ_STEP2
 from keepout.sim.world import World
 
 
+def controllers_for(world: World, seed: int | Sequence[int] | None = None,
+                    **options: object) -> list[RobotController]:
+    """One :class:`RobotController` per robot of ``world``, in its order, each knowing every
+    other robot's radius and planning from its own Generator (spawned from ``seed``);
+    ``options`` go to every controller (``errt_config``, ``tracker_config`` ...)."""
+    names = world.robot_names
+    radii = {name: world.kind(name).radius for name in names}
+    seeds = np.random.SeedSequence(seed).spawn(len(names))
+    return [RobotController(name, world.kind(name), world.config, world.field,
+                            np.random.default_rng(s), radii=radii, **options)
+            for name, s in zip(names, seeds, strict=True)]
+
+
 class FramesRun(NamedTuple):
     """What :meth:`Engine.advance` did: frames run and the referee's ruling (0: none)."""
 
