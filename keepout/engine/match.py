@@ -168,7 +168,7 @@ class Engine:
         the command record. Call :meth:`sense` before each decision."""
         if frames < 1:
             raise ValueError(f"frames must be at least 1, got {frames}")
-        self._apply_record()
+        self.apply_record()
         done = 0
         while done < frames:
             if not self._compiled:
@@ -186,9 +186,10 @@ class Engine:
                 return FramesRun(done, ruling)
         return FramesRun(done, 0)
 
-    def _apply_record(self) -> None:
+    def apply_record(self) -> None:
         """Hand each row of the command record written since the last frame to its
-        controller (which checks a target against its robot's reach)."""
+        controller (which checks a target against its robot's reach); :meth:`advance` does
+        this first."""
         rows, applied = self.record.array, self._applied
         for i in np.flatnonzero(rows["serial"] != applied):
             row, controller = rows[i], self.controllers[i]
