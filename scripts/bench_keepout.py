@@ -27,7 +27,7 @@ from keepout.task.trial import start_poses
 
 CATEGORIES = (  # first match wins: (label, substring of the function's file or name)
     ("physics (mj_step)", "mj_step"),
-    ("fused frames: both agents, both trackers, camera", "keepout/task/fused"),
+    ("engine frames: every robot's stack, trackers, camera", "keepout/engine/"),
     ("world: camera, delay lines, contacts", "keepout/sim/"),
     ("tracker", "keepout/control/tracker"),
     ("tracker", "keepout/control/response"),

@@ -6,7 +6,8 @@ golf ball slows at a near-constant rate until it stops). A kick or a bounce chan
 velocity in one step, which a smooth filter would follow only over many frames; so an
 innovation gate restarts the estimate when a measurement lies more than ``gate`` standard
 deviations from the prediction: at the measured position, moving with the displacement since
-the last estimate.
+the last estimate, that velocity as uncertain as a new ball's (the frame may have caught
+the kick part way), so the next frames set it.
 
 The per-view state is ``mean`` [x, y, vx, vy] (m, m/s), ``covariance`` (4, 4) and ``state``
 [time of the last frame folded in (s), seen (0/1), restarts so far].
@@ -41,8 +42,8 @@ class BallFilterConfig:
         initial_speed_std: velocity uncertainty of a freshly seen ball, m/s.
     """
 
-    rolling_deceleration: float = 0.3
-    acceleration_noise: float = 3.0
+    rolling_deceleration: float = 0.065  # measured: a ball rolled at 0.5 and 1 m/s
+    acceleration_noise: float = 0.5  # a rolling ball is well modelled: kicks pass the gate
     gate: float = 6.0
     initial_speed_std: float = 1.0
 
@@ -96,7 +97,7 @@ def ball_observe(mean: np.ndarray, covariance: np.ndarray, state: np.ndarray, t:
     prior = np.empty(4)
     roll_into(mean, dt, deceleration, prior)
     # the innovation's covariance: H (F P F^T + Q) H^T + R, F constant velocity over dt
-    q_pos, q_cross = sigma * sigma * dt**4 / 4.0, sigma * sigma * dt**3 / 2.0
+    q_pos = sigma * sigma * dt**4 / 4.0
     s = np.empty((2, 2))
     for i in range(2):
         for j in range(2):
@@ -108,7 +109,7 @@ def ball_observe(mean: np.ndarray, covariance: np.ndarray, state: np.ndarray, t:
     distance2 = (s[1, 1] * yx * yx - (s[0, 1] + s[1, 0]) * yx * yy + s[0, 0] * yy * yy) / det
     if distance2 > gate * gate:  # a kick or a bounce: start again from here
         vx, vy = (z[0] - mean[0]) / dt, (z[1] - mean[1]) / dt
-        _restart(mean, covariance, z, vx, vy, r, 2.0 * r / (dt * dt) + q_cross / dt)
+        _restart(mean, covariance, z, vx, vy, r, speed_std * speed_std + 2.0 * r / (dt * dt))
         state[_RESTARTS] += 1.0
     else:
         sigmas = np.array([sigma, sigma])
