@@ -1,7 +1,8 @@
 """keepout: multiagent learning among limited robots, after Bowling (2003).
 
 Layers, each a subpackage, pointing one way: ``sim`` (MuJoCo world, camera, latency) ←
-``control`` (tracker, motion control, ERRT, agent loop) ← task code; ``learning`` stands
+``control`` (tracker, motion control, ERRT, one robot's controller) ← ``engine`` (N robots
+frame after frame, :mod:`keepout.engine`) ← task code; ``learning`` stands
 alone and knows nothing of MuJoCo.
 
 Importing keepout registers the Gymnasium environments ``keepout/Attacker-v0`` and

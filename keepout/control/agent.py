@@ -6,7 +6,7 @@ command latency later), plans with ERRT around the other robots as it tracks the
 extrapolated to that moment, which is all it can know of them -- and turns the first leg of
 the plan into wheel speeds. The loop around it belongs to the caller::
 
-    agents = {name: Agent(name, world.kind(name), world.config, world.field, rng) ...}
+    agents = {name: RobotController(name, world.kind(name), world.config, world.field, rng) ...}
     observations = world.reset(poses=...)
     while ...:
         commands = {n: a.step(observations, world.time) for n, a in agents.items()}
@@ -58,12 +58,12 @@ if TYPE_CHECKING:
     from keepout.sim.config import FieldGeometry, WorldConfig
     from keepout.sim.robots import RobotKind
 
-# slots of Agent._goal, the command as the kernels read it: the mode (the command record's,
-# keepout.engine.command.CommandMode: 0 stop, 1 go to a pose, 2 hold a velocity), the target,
-# its heading, the heading an omni robot keeps on the way, the velocity to hold
+# slots of RobotController._goal, the command as the kernels read it: the mode (the command
+# record's, keepout.engine.command.CommandMode: 0 stop, 1 go to a pose, 2 hold a velocity),
+# the target, its heading, the heading an omni robot keeps on the way, the velocity to hold
 _HAS_TARGET, _TX, _TY, _HEADING, _HOLD, _VX, _VY, _OMEGA = range(8)
 _STOP, _POSE, _VELOCITY = 0.0, 1.0, 2.0
-# slots of Agent._request past ruckig's twelve xy inputs: the leg the frame drives
+# slots of RobotController._request past ruckig's twelve xy inputs: the leg the frame drives
 _WX, _WY, _LEG_HEADING, _FINAL, _TURN_GOAL = range(12, 17)
 
 
@@ -173,9 +173,9 @@ class FrameArraysType(BundleType):
 
 
 class FrameArrays(structref.StructRefProxy):
-    """An agent's own arrays for :func:`agent_frame` (its navigator's, motion controller's
-    and its own buffers) as one argument (:mod:`keepout.compiled`); :meth:`Agent.frame_arrays`
-    builds it."""
+    """A controller's own arrays for :func:`agent_frame` (its navigator's, motion
+    controller's and its own buffers) as one argument (:mod:`keepout.compiled`);
+    :meth:`RobotController.frame_arrays` builds it."""
 
 
 structref.define_proxy(FrameArrays, FrameArraysType, (
@@ -210,9 +210,9 @@ def agent_frame(
     wheels: np.ndarray,
     executed: np.ndarray,
 ) -> tuple[int, int]:
-    """A whole frame in one call, what :meth:`Agent._reference_step` does call by call: the
-    own robot (row ``own_row`` of the tracker's arrays) predicted to ``land``; the opponents
-    extrapolated to it and, with the extra circles, inflated into obstacles; the ERRT plan
+    """A whole frame in one call, what :meth:`RobotController._reference_step` does call by
+    call: the own robot (row ``own_row`` of the tracker's arrays) predicted to ``land``; the
+    opponents extrapolated to it and, with the extra circles, inflated into obstacles; the ERRT plan
     (into the navigator's buffers, ``plan_info`` = [length, nodes, reached, straight,
     escaped]) and its first leg; ruckig's inputs for it (``request``) and the xy trapezoid;
     the orientation to turn to and the turn trapezoid (both through
@@ -305,7 +305,7 @@ class UnreachableTargetWarning(UserWarning):
 
 
 
-class Agent:
+class RobotController:
     """One robot's control stack, with its own tracker, waypoint cache and target.
 
     Attributes:
@@ -588,3 +588,7 @@ class Agent:
         self.command = executed
         self.tracker.record_command(time, executed)
         return wheels
+
+
+#: the name this class had before the engine (the learner is ``keepout.learning.policy.Agent``)
+Agent = RobotController

@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from keepout.control.agent import Agent
+from keepout.control.agent import RobotController
 
 if TYPE_CHECKING:
     from keepout.sim.config import WorldConfig
@@ -81,7 +81,8 @@ def drive_around(
         [("driver", kind), ("parked", "omni")], config=cfg, ball=False, seed=seed, poses=poses
     )
     observations = world.reset(poses=poses)
-    agent = Agent("driver", world.kind("driver"), cfg, world.field, np.random.default_rng(seed))
+    agent = RobotController("driver", world.kind("driver"), cfg, world.field,
+                            np.random.default_rng(seed))
     agent.set_target(target)
     goal = agent.target  # (clamped into the reachable field, with a warning, if need be)
     radii = world.kind("driver").radius + world.kind("parked").radius

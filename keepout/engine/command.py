@@ -56,56 +56,72 @@ def _finite(name: str, *values: float) -> None:
 class CommandRecord:
     """Every robot's command, ``array`` of :data:`COMMAND_DTYPE` with one row per robot
     (all ``STOP`` at first). The setters check what they are given; the engine checks what
-    depends on the robot (a target it cannot reach, a kick above its kicker's limit)."""
+    depends on the robot (a target it cannot reach, a kick above its kicker's limit).
+
+    Every setter bumps the row's ``serial`` and notes the robot in ``written``: a command
+    repeated is still a new command (it restarts what the robot holds), and the engine hands
+    each written row to its robot once (:meth:`Engine.apply_record`)."""
 
     def __init__(self, n_robots: int) -> None:
         if n_robots < 1:
             raise ValueError(f"a command record needs at least one robot, got {n_robots}")
         self.array = np.zeros(n_robots, dtype=COMMAND_DTYPE)
         self.array["heading"] = math.nan
+        #: each field as a view of ``array`` (a write through one is a write to the row)
+        self.fields = {name: self.array[name] for name in COMMAND_DTYPE.names}
+        self.written: set[int] = set()
 
     def __len__(self) -> int:
         return len(self.array)
 
-    def _row(self, robot: int) -> np.void:
-        """Robot ``robot``'s row, for a write (its ``serial`` is bumped: a command repeated
-        is still a new command, which restarts what the robot holds)."""
+    def clear(self) -> None:
+        """Every robot back to ``STOP`` with nothing written (a new episode)."""
+        serials = self.array["serial"].copy()
+        self.array[:] = np.zeros(1, dtype=COMMAND_DTYPE)
+        self.array["heading"] = math.nan
+        self.array["serial"] = serials
+        self.written.clear()
+
+    def _write(self, robot: int) -> dict[str, np.ndarray]:
+        """The fields, for a write to ``robot``'s row (noted, its serial bumped)."""
         if not 0 <= robot < len(self.array):
             raise IndexError(f"robot {robot} is not in a record of {len(self.array)} robots")
-        row = self.array[robot]
-        row["serial"] += 1
-        return row
+        fields = self.fields
+        fields["serial"][robot] += 1
+        self.written.add(robot)
+        return fields
 
     def stop(self, robot: int) -> None:
         """Brake ``robot`` to rest."""
-        row = self._row(robot)
-        row["mode"], row["heading"] = CommandMode.STOP, math.nan
+        f = self._write(robot)
+        f["mode"][robot], f["heading"][robot] = CommandMode.STOP, math.nan
 
     def go_to(self, robot: int, x: float, y: float, heading: float | None = None) -> None:
         """Send ``robot`` to ``(x, y)`` (m), arriving facing ``heading`` (rad) if given."""
         _finite("target", x, y)
         if heading is not None:
             _finite("heading", heading)
-        row = self._row(robot)
-        row["mode"], row["x"], row["y"] = CommandMode.POSE, x, y
-        row["heading"] = math.nan if heading is None else heading
+        f = self._write(robot)
+        f["mode"][robot], f["x"][robot], f["y"][robot] = CommandMode.POSE, x, y
+        f["heading"][robot] = math.nan if heading is None else heading
 
     def hold_velocity(self, robot: int, vx: float, vy: float, omega: float = 0.0) -> None:
         """Hold ``robot`` at field velocity ``(vx, vy)`` (m/s) turning at ``omega`` (rad/s)."""
         _finite("velocity", vx, vy, omega)
-        row = self._row(robot)
-        row["mode"], row["vx"], row["vy"], row["omega"] = CommandMode.VELOCITY, vx, vy, omega
+        f = self._write(robot)
+        f["mode"][robot], f["vx"][robot], f["vy"][robot] = CommandMode.VELOCITY, vx, vy
+        f["omega"][robot] = omega
 
     def kick(self, robot: int, speed: float) -> None:
         """Ask ``robot`` to kick at ``speed`` (m/s) once the ball is at its kicker (0: no)."""
         _finite("kick speed", speed)
         if speed < 0:
             raise ValueError(f"kick speed must be >= 0 m/s, got {speed!r}")
-        self._row(robot)["kick_speed"] = speed
+        self._write(robot)["kick_speed"][robot] = speed
 
     def dribble(self, robot: int, level: float) -> None:
         """Run ``robot``'s dribbler at ``level`` (0: off, 1: full back-spin)."""
         _finite("dribble", level)
         if not 0.0 <= level <= 1.0:
             raise ValueError(f"dribble must be in [0, 1], got {level!r}")
-        self._row(robot)["dribble"] = level
+        self._write(robot)["dribble"][robot] = level

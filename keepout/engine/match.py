@@ -28,7 +28,7 @@ from typing import NamedTuple
 import numpy as np
 from numba.typed import List
 
-from keepout.control.agent import Agent as RobotController
+from keepout.control.agent import RobotController
 from keepout.engine.ball import BallFilterConfig, ball_extrapolate_into, ball_observe
 from keepout.engine.command import CommandMode, CommandRecord
 from keepout.engine.frame import (
@@ -88,7 +88,6 @@ class Engine:
         self.controllers = tuple(controllers)
         n = len(controllers)
         self.record = CommandRecord(n)
-        self._applied = np.zeros(n, dtype=np.int64)  # the serial of each row applied
         self.referee = no_referee.address if referee is None else int(referee)
         self.referee_params = np.ascontiguousarray(referee_params, dtype=float)
         self.ball_filter = ball_filter if ball_filter is not None else BallFilterConfig()
@@ -105,6 +104,9 @@ class Engine:
         self._buffers = [(np.empty(6), np.empty(len(c.kind.wheel_matrix)), np.empty(3))
                          for c in controllers]
         self._frame = np.empty(world.observations.rows.shape[1])  # the camera's, scratch
+        self._robots: List | None = None  # each robot's RobotArrays, kept across episodes
+        self._held: list = []  # what each was built from
+        self._bundle: tuple | None = None  # engine_arrays(), and what it was built from
         config = world.config
         self.stepping = Stepping(
             MJ_STEP1, MJ_STEP2, world.model_address, world.data_address, world.steps_per_frame,
@@ -119,14 +121,9 @@ class Engine:
         """A new episode: call after resetting the world and the controllers."""
         self._observations: list = []
         self._compiled = False
-        self._robots: List | None = None
-        self._held: list = []
-        self._bundle: tuple | None = None
+        self._fresh = True  # the robots' rows in their trackers are to be read again
         self.ball_states[:] = 0.0
-        serials = self.record.array["serial"].copy()
-        self.record.array[:] = np.zeros(1, dtype=self.record.array.dtype)
-        self.record.array["heading"] = math.nan
-        self.record.array["serial"] = self._applied[:] = serials
+        self.record.clear()
 
     # -- views ---------------------------------------------------------------------------
 
@@ -190,20 +187,23 @@ class Engine:
         """Hand each row of the command record written since the last frame to its
         controller (which checks a target against its robot's reach); :meth:`advance` does
         this first."""
-        rows, applied = self.record.array, self._applied
-        for i in np.flatnonzero(rows["serial"] != applied):
-            row, controller = rows[i], self.controllers[i]
-            mode = int(row["mode"])
+        record = self.record
+        if not record.written:
+            return
+        f = record.fields
+        for i in sorted(record.written):
+            controller = self.controllers[i]
+            mode = int(f["mode"][i])
             if mode == CommandMode.POSE:
-                heading = float(row["heading"])
-                controller.set_target((float(row["x"]), float(row["y"])),
+                heading = float(f["heading"][i])
+                controller.set_target((float(f["x"][i]), float(f["y"][i])),
                                       None if math.isnan(heading) else heading)
             elif mode == CommandMode.VELOCITY:
-                controller.hold_velocity(float(row["vx"]), float(row["vy"]),
-                                         float(row["omega"]))
+                controller.hold_velocity(float(f["vx"][i]), float(f["vy"][i]),
+                                         float(f["omega"][i]))
             else:
                 controller.set_target(None)
-            applied[i] = row["serial"]
+        record.written.clear()
 
     def _object_frame(self) -> int:
         """One frame through the objects' methods (before every tracker is ready)."""
@@ -286,25 +286,29 @@ class Engine:
 
     def _robot_list(self) -> None:
         """Each robot's :class:`~keepout.engine.frame.RobotArrays`, built again when its
-        tracker's or controller's bundle is new."""
+        tracker's or controller's bundle, or its tracker's layout, is new."""
         if self._robots is None:
-            self._robots, self._held = List(), []
+            self._robots = List([self._robot(i) for i in range(len(self.controllers))])
+            self._held = [self._sources(i) for i in range(len(self.controllers))]
+        if self._fresh:
             for i, controller in enumerate(self.controllers):
                 self.own_row[i] = controller.tracker.own_row
-                self._robots.append(self._robot(i))
-                self._held.append((controller.tracker.arrays(), controller.frame_arrays()))
-            return
-        for i, controller in enumerate(self.controllers):
-            tracked, arrays = controller.tracker.arrays(), controller.frame_arrays()
-            if tracked is not self._held[i][0] or arrays is not self._held[i][1]:
+            self._fresh = False
+        for i in range(len(self.controllers)):
+            sources = self._sources(i)
+            if any(a is not b for a, b in zip(sources, self._held[i], strict=True)):
                 self._robots[i] = self._robot(i)
-                self._held[i] = (tracked, arrays)
+                self._held[i] = sources
+
+    def _sources(self, i: int) -> tuple:
+        tracker = self.controllers[i].tracker
+        return (tracker.arrays(), self.controllers[i].frame_arrays(),
+                tracker.layout(self.world.robot_names))
 
     def _robot(self, i: int) -> RobotArrays:
-        controller = self.controllers[i]
+        tracked, arrays, layout = self._sources(i)
         predicted, wheels, executed = self._buffers[i]
-        return robot_arrays(controller.tracker.arrays(), controller.frame_arrays(), predicted,
-                            wheels, executed, controller.tracker.layout(self.world.robot_names))
+        return robot_arrays(tracked, arrays, predicted, wheels, executed, layout)
 
     def _fail(self, robot: int, failed: int, result: int) -> None:
         """Raise what the object path raises for the failure :func:`run_frames` reported."""

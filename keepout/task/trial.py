@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import numba
 import numpy as np
 
-from keepout.control.agent import Agent as RobotAgent
+from keepout.control.agent import RobotController
 from keepout.control.tracker import extrapolate_mean_into, predict_mean_into
 from keepout.engine import Engine
 from keepout.learning.grawolf import GraWoLF, act_kernel
@@ -200,7 +200,7 @@ class KeepoutMatch:
         self.coder = make_tile_coder(self.config)
         world = self.world
         self.agents = {
-            side: RobotAgent(side, world.kind(side), world.config, world.field)
+            side: RobotController(side, world.kind(side), world.config, world.field)
             for side in SIDES
         }
         self.frames_per_decision = max(1, round(self.config.decision_period / self.world.frame_dt))
