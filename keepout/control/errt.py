@@ -220,26 +220,70 @@ def grow_tree(
 
 
 @numba.njit(cache=True)
+def _consider(px: float, py: float, x: float, y: float, circles: np.ndarray,
+              bounds: np.ndarray, best: np.ndarray) -> None:
+    """Keep ``(px, py)`` in ``best`` ``[x, y, squared distance]`` when it is free and nearer
+    to ``(x, y)`` than the best so far."""
+    d2 = (px - x) ** 2 + (py - y) ** 2
+    if d2 < best[2] and point_free(px, py, circles, bounds):
+        best[0], best[1], best[2] = px, py, d2
+
+
+@numba.njit(cache=True)
 def free_point(
     x: float, y: float, circles: np.ndarray, bounds: np.ndarray, out: np.ndarray
 ) -> None:
-    """Write to ``out`` the nearest free point to ``(x, y)``: pushed into the bounds and out of
-    each circle in turn (a few rounds, for circles that overlap)."""
-    for _ in range(8):
-        x = min(max(x, bounds[0]), bounds[1])
-        y = min(max(y, bounds[2]), bounds[3])
-        if point_free(x, y, circles, bounds):
-            break
-        for i in range(circles.shape[0]):
-            cx, cy, r = circles[i, 0], circles[i, 1], circles[i, 2]
-            dx, dy = x - cx, y - cy
-            dist = math.sqrt(dx * dx + dy * dy)
-            if dist < r:
-                ax, ay = (dx / dist, dy / dist) if dist > 1e-9 else (1.0, 0.0)
-                reach = r * (1 + 1e-6) + 1e-6
-                x, y = cx + ax * reach, cy + ay * reach
-    out[0] = x
-    out[1] = y
+    """Write to ``out`` the free point nearest to ``(x, y)`` pushed into the bounds.
+
+    The free set is the bounds box less the union of the circles, so its nearest point lies
+    on one piece of its boundary -- the rim of a circle containing the point (straight out
+    from the centre), a side of the box (straight across) -- or at a corner of it: where two
+    rims cross, a rim crosses a side, or two sides meet. Each candidate is tried (rims
+    slightly grown, so a point on one is outside it) and the nearest free one kept. Pushing
+    out of each circle in turn instead can leave one circle into another, or past a wall.
+    When nothing is free the point stays where the bounds put it.
+    """
+    x = min(max(x, bounds[0]), bounds[1])
+    y = min(max(y, bounds[2]), bounds[3])
+    if point_free(x, y, circles, bounds):
+        out[0], out[1] = x, y
+        return
+    best = np.array([x, y, math.inf])
+    n = circles.shape[0]
+    for i in range(n):
+        cx, cy, r = circles[i, 0], circles[i, 1], circles[i, 2]
+        reach = r * (1 + 1e-6) + 1e-6
+        dx, dy = x - cx, y - cy
+        dist = math.sqrt(dx * dx + dy * dy)
+        if dist < r:  # straight out of a circle the point lies in
+            ax, ay = (dx / dist, dy / dist) if dist > 1e-9 else (1.0, 0.0)
+            _consider(cx + ax * reach, cy + ay * reach, x, y, circles, bounds, best)
+        for j in range(i + 1, n):  # where two rims cross
+            ex, ey = circles[j, 0] - cx, circles[j, 1] - cy
+            rj = circles[j, 2] * (1 + 1e-6) + 1e-6
+            d = math.sqrt(ex * ex + ey * ey)
+            if d < 1e-12 or d > reach + rj or d < abs(reach - rj):
+                continue
+            along = (d * d + reach * reach - rj * rj) / (2 * d)
+            half = math.sqrt(max(reach * reach - along * along, 0.0))
+            mx, my = cx + ex * along / d, cy + ey * along / d
+            _consider(mx - ey * half / d, my + ex * half / d, x, y, circles, bounds, best)
+            _consider(mx + ey * half / d, my - ex * half / d, x, y, circles, bounds, best)
+        for k in range(4):  # where a rim crosses a side of the box: x = v for k < 2, else y = v
+            v = bounds[k]
+            off, centre = (v - cx, cy) if k < 2 else (v - cy, cx)
+            if abs(off) > reach:
+                continue
+            half = math.sqrt(reach * reach - off * off)
+            for u in (centre - half, centre + half):
+                px, py = (v, u) if k < 2 else (u, v)
+                _consider(px, py, x, y, circles, bounds, best)
+    for k in range(4):  # straight across to a side, and the box's corners
+        v = bounds[k]
+        px, py = (v, y) if k < 2 else (x, v)
+        _consider(px, py, x, y, circles, bounds, best)
+        _consider(bounds[k // 2], bounds[2 + k % 2], x, y, circles, bounds, best)
+    out[0], out[1] = best[0], best[1]
 
 
 #: slots of a navigator's goal memory (:func:`settle_goal`): 1 + the circle a target was

@@ -11,7 +11,6 @@ from keepout.control.errt import (
     GOAL_MEMORY,
     ERRTConfig,
     Navigator,
-    Plan,
     grow_tree,
     plan_path,
     shortcut,
@@ -275,14 +274,52 @@ def test_a_target_inside_a_jittering_obstacle_keeps_one_goal(offset):
     np.testing.assert_array_equal(nav.plan(start, target, far).goal, target)
 
 
-@pytest.mark.xfail(strict=True, reason="known defect (issue 18 note): free_point gives up after "
-                   "8 rounds of pushing out of overlapping circles and may leave the field")
-def test_a_start_cornered_against_a_wall_escapes_into_the_field():
-    """Found by the independent oracle: a start inside two overlapping obstacles on the
-    x axis near the +x wall is pushed out along +x, past the wall margin (x = 1.36 m where
-    the free field ends at 1.3 m), because the escape never turns aside."""
+def _nearest_free_by_grid(nav: Navigator, point, obstacles, step: float = 5e-4) -> float:
+    """The distance from ``point`` (already inside the field's free box) to the nearest free
+    point, by brute force over a fine grid: free means inside the box worked out from the
+    field and the settings and at least radius + clearance from every obstacle's edge."""
+    obstacles = np.asarray(obstacles, dtype=float).reshape(-1, 3)
+    keep = obstacles[:, 2] + RADIUS + nav.config.clearance
+    half = np.array([FIELD.length, FIELD.width]) / 2 - RADIUS - nav.config.wall_clearance
+    reach = keep.max() * 2 + 0.01
+    xs = np.arange(max(point[0] - reach, -half[0]), min(point[0] + reach, half[0]) + step, step)
+    ys = np.arange(max(point[1] - reach, -half[1]), min(point[1] + reach, half[1]) + step, step)
+    gx, gy = np.meshgrid(np.minimum(xs, half[0]), np.minimum(ys, half[1]))
+    free = np.ones(gx.shape, dtype=bool)
+    for (cx, cy, _), k in zip(obstacles, keep, strict=True):
+        free &= np.hypot(gx - cx, gy - cy) >= k
+    return float(np.hypot(gx - point[0], gy - point[1])[free].min())
+
+
+CORNERED = {
+    # start, obstacles: where pushing out of each circle in turn left the field or a circle
+    "two circles on the x axis at the +x wall": ((1.0, 0.0), [[1.125, 0.0, 0.125],
+                                                              [0.875, 0.0, 0.25]]),
+    "one circle at the +x wall": ((1.25, 0.3), [[1.2, 0.3, 0.1]]),
+    "in a corner": ((1.25, 1.0), [[1.2, 0.95, 0.12]]),
+    "between two touching circles": ((0.0, 0.0), [[-0.1, 0.0, 0.12], [0.1, 0.0, 0.12]]),
+    "three circles round the start": ((0.0, 0.0), [[0.15, 0.0, 0.1], [-0.075, 0.13, 0.1],
+                                                   [-0.075, -0.13, 0.1]]),
+}
+
+
+@pytest.mark.parametrize("name", CORNERED)
+def test_a_cornered_start_escapes_to_the_nearest_free_point_in_the_field(name):
+    """Found by the independent oracle (issue 18): a start inside two overlapping obstacles
+    by the +x wall was pushed out along +x to x = 1.36 m, outside the free field that ends
+    at 1.3 m, because the escape pushed out of each circle in turn and never turned aside.
+    The escape must land in the free field, outside every grown obstacle, and be the
+    nearest such point (a brute-force grid finds none nearer), and the plan go on clean."""
+    start, obstacles = np.array(CORNERED[name][0]), np.array(CORNERED[name][1])
     nav = _navigator()
-    obstacles = np.array([[1.125, 0.0, 0.125], [0.875, 0.0, 0.25]])
-    plan = nav.plan(np.array([1.0, 0.0]), np.array([0.0, 0.0]), obstacles)
+    plan = nav.plan(start, np.array([0.0, -0.8]), obstacles)
     assert plan.escaped
-    _path_ok(nav, Plan(plan.path, plan.reached, plan.goal), obstacles)  # the escape included
+    escape = plan.path[1]
+    keep = obstacles[:, 2] + RADIUS + nav.config.clearance
+    half = np.array([FIELD.length, FIELD.width]) / 2 - RADIUS - nav.config.wall_clearance
+    assert np.all(np.abs(escape) <= half + 1e-12), (escape, half)
+    assert np.all(np.hypot(*(obstacles[:, :2] - escape).T) >= keep), escape
+    inside = np.clip(start, -half, half)
+    nearest = _nearest_free_by_grid(nav, inside, obstacles)
+    assert np.hypot(*(escape - inside)) <= nearest + 1e-4, (escape, nearest)
+    _path_ok(nav, plan, obstacles)
