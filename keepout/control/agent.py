@@ -94,6 +94,8 @@ def leg(path: np.ndarray, m: int, reached: bool, limits: np.ndarray) -> tuple[
         cos_turn = (ix * ox + iy * oy) / (in_len * out_len)
         if cos_turn < 0.95:
             speed *= max(0.0, cos_turn) * 0.5 + 0.1
+        if limits[4] == 0.0:  # a diff robot passes along its way in and turns there
+            return wx, wy, ix / in_len * speed, iy / in_len * speed, False
     return wx, wy, ox / out_len * speed, oy / out_len * speed, False
 
 

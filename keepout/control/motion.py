@@ -74,17 +74,27 @@ class MotionConfig:
     arrival_tolerance: float = 0.005
     aim_distance: float = 0.06
     allow_reverse: bool = True
+    turn_drift: float = 0.01
 
     def __post_init__(self) -> None:
-        for name in ("lookahead", "arrival_tolerance", "aim_distance"):
+        for name in ("lookahead", "arrival_tolerance", "aim_distance", "turn_drift"):
             value = getattr(self, name)
             if not math.isfinite(value) or value <= 0:
                 raise ValueError(f"MotionConfig.{name} must be positive and finite, got {value!r}")
 
     def numbers(self) -> np.ndarray:
-        """``[lookahead, arrival_tolerance, aim_distance, allow_reverse]`` for the kernels."""
+        """``[lookahead, arrival_tolerance, aim_distance, allow_reverse, turn_drift]`` for
+        the kernels."""
         return np.array([self.lookahead, self.arrival_tolerance, self.aim_distance,
-                         float(self.allow_reverse)])
+                         float(self.allow_reverse), self.turn_drift])
+
+
+#: the share of its rated acceleration a diff robot's trapezoids plan with. Re-planned each
+#: frame from the predicted state, a command ramps by one lookahead's worth of acceleration
+#: from where the wheels have got to, and the wheels lag it, so a diff robot brakes at about
+#: 80% of the rating (1.6 of 2 m/s^2): a profile planned at the full rating is late every
+#: frame and overshoots its target by centimetres -- into a wall, when the target is near one.
+DIFF_PLAN_SHARE = 0.75
 
 
 @numba.njit(cache=True)
@@ -124,12 +134,22 @@ def xy_request(
     sx = max(abs(ux), abs(hx), 0.1)
     sy = max(abs(uy), abs(hy), 0.1)
     cx, cy = speed_limit * sx, speed_limit * sy
+    plan_acceleration = acceleration
+    if limits[4] == 0.0:
+        plan_acceleration = DIFF_PLAN_SHARE * acceleration
+        # a passing speed it cannot reach by the waypoint, the time-optimal profile would
+        # reach by first backing off for a run-up: a diff robot cannot do that sideways
+        closing = max(vx * ux + vy * uy, 0.0)
+        reach = math.sqrt(closing * closing + 2.0 * plan_acceleration * dist)
+        wanted = math.hypot(tvx, tvy)
+        if wanted > reach:
+            tvx, tvy = tvx * reach / wanted, tvy * reach / wanted
     request[0], request[1], request[2], request[3] = px, py, vx, vy
     request[4], request[5] = gx, gy
     request[6] = min(max(tvx, -cx), cx)
     request[7] = min(max(tvy, -cy), cy)
     request[8], request[9] = cx, cy
-    request[10], request[11] = acceleration * sx, acceleration * sy
+    request[10], request[11] = plan_acceleration * sx, plan_acceleration * sy
     return True
 
 
@@ -166,10 +186,10 @@ def turn_goal(
     if limits[4] != 0.0:
         aim = theta if math.isnan(heading) else heading
     elif math.hypot(gx - px, gy - py) > settings[2] or not final:
-        if math.hypot(fx, fy) > 1e-3:
-            aim = math.atan2(fy, fx)
-        else:
+        if math.hypot(gx - px, gy - py) > settings[2] or math.hypot(fx, fy) <= 1e-3:
             aim = math.atan2(gy - py, gx - px)
+        else:
+            aim = math.atan2(fy, fx)
         if settings[3] != 0.0 and abs(wrap(aim - theta)) > math.pi / 2:
             aim = wrap(aim + math.pi)
     elif not math.isnan(heading):
@@ -199,8 +219,14 @@ def body_velocity(
         return
     forward = math.cos(theta) * fx + math.sin(theta) * fy
     misalignment = abs(wrap(math.atan2(fy, fx) - theta)) if math.hypot(fx, fy) > 1e-3 else 0.0
-    if min(misalignment, math.pi - misalignment) > math.radians(60):
-        forward *= 0.25
+    off = min(misalignment, math.pi - misalignment)
+    if off > 1e-6:
+        # turning through ``off`` at the rated angular acceleration takes sqrt(2 off / a),
+        # and meanwhile the robot slides across the wanted direction at forward * sin(off)
+        # (on average half that): hold that sideways slide to ``turn_drift``
+        align = math.sqrt(2.0 * off / limits[3])
+        most = 2.0 * settings[4] / (math.sin(off) * align)
+        forward = min(max(forward, -most), most)
     body[0] = forward
     body[1] = 0.0
     body[2] = w
