@@ -75,7 +75,9 @@ def leg(path: np.ndarray, m: int, reached: bool, limits: np.ndarray) -> tuple[
     whether it ends the path (then the velocity is zero).
 
     Passing speed: what still allows stopping at the end of the path, reduced by the turn
-    the path takes at the waypoint.
+    the path takes at the waypoint. An omni robot passes in the direction of the next leg; a
+    diff robot, which cannot change its direction of travel on the spot, along the way in
+    (it turns there), so that its trapezoid is a straight run to the waypoint.
     """
     if m <= 2:
         return path[m - 1, 0], path[m - 1, 1], 0.0, 0.0, reached

@@ -6,9 +6,11 @@ unbounded jerk gives exactly the trapezoid -- and commands the velocity the prof
 one frame later. Re-planning every frame from the tracked state closes the loop.
 
 An ``omni`` robot gets that velocity directly (in its own frame). A ``diff`` robot cannot
-move sideways: the controller turns the desired field velocity into a forward speed (its
-projection on the heading) and a turn rate that brings the heading round to it, and drives
-backwards when that is the shorter turn.
+move sideways: it turns to face its waypoint (backwards when that is the shorter turn) and
+drives at the desired velocity's projection on its heading, slowed while it is far off the
+way so that it turns before it drives. Its trapezoids are planned at the braking it
+achieves, and to passing speeds it can reach by the waypoint (:data:`DIFF_PLAN_SHARE`,
+:func:`xy_request`).
 """
 
 from __future__ import annotations
@@ -68,6 +70,8 @@ class MotionConfig:
         aim_distance: a diff robot farther than this from its target steers toward it;
             nearer, it only creeps along its heading so that noise cannot spin it, m (default).
         allow_reverse: a diff robot may drive backwards when that is the shorter turn.
+        turn_drift: how far a diff robot may slide across the wanted direction while it
+            turns to it; it drives slower the farther off it heads, m (default).
     """
 
     lookahead: float = 1.0 / 30.0
@@ -120,7 +124,9 @@ def xy_request(
     Speed and acceleration limits are shared between the axes in proportion to the
     direction of travel, so the recombined vector respects the robot's limits: each axis
     gets the share its part of the motion needs (exact for a straight run); when the
-    velocity points elsewhere, the axes that must brake keep their authority.
+    velocity points elsewhere, the axes that must brake keep their authority. A diff robot
+    plans at :data:`DIFF_PLAN_SHARE` of its acceleration, and a passing speed it cannot
+    reach by the waypoint is cut to one it can.
     """
     speed_limit, acceleration = limits[0], limits[1]
     dx, dy = gx - px, gy - py
@@ -179,9 +185,12 @@ def turn_goal(
     """The orientation the angular trapezoid aims at, unwrapped next to ``theta`` (rad).
 
     ``heading`` is the one wanted on arrival (NaN: none). An omni robot turns to it or keeps
-    ``theta``. A diff robot farther than ``aim_distance`` from its target, or passing a
-    waypoint, faces along the wanted velocity ``(fx, fy)`` -- backwards when that is the
-    shorter turn and allowed; nearer, it turns to ``heading`` or holds still.
+    ``theta``. A diff robot farther than ``aim_distance`` from its target faces it -- the
+    line of sight, not the wanted velocity ``(fx, fy)``, which is mostly the velocity it
+    already has, so that aiming along it the heading lags the way to go and the robot runs
+    wide; within ``aim_distance`` of a waypoint it passes, it faces along ``(fx, fy)``
+    (which leads on past it); backwards when that is the shorter turn and allowed. Nearer
+    its final target it turns to ``heading`` or holds still.
     """
     if limits[4] != 0.0:
         aim = theta if math.isnan(heading) else heading
@@ -208,7 +217,8 @@ def body_velocity(
 
     Omni: the field velocity rotated at the mid-frame heading (the command acts while the
     robot turns). Diff: only the part along the heading can be produced, and when the wanted
-    direction is far from it the robot waits for the turn rather than sliding off course.
+    direction is far from it the robot slows so that it slides no more than ``turn_drift``
+    across it before the turn is done, rather than sliding off course.
     """
     if limits[4] != 0.0:
         mid = theta + 0.5 * w * settings[0]
