@@ -323,3 +323,31 @@ def test_a_cornered_start_escapes_to_the_nearest_free_point_in_the_field(name):
     nearest = _nearest_free_by_grid(nav, inside, obstacles)
     assert np.hypot(*(escape - inside)) <= nearest + 1e-4, (escape, nearest)
     _path_ok(nav, plan, obstacles)
+
+
+def test_escapes_from_random_clusters_by_the_walls_are_free_and_nearest():
+    """Forty seeded clusters of one to three obstacles, most near a wall or a corner, each
+    round a start inside at least one of them: every escape lands in the free field,
+    outside every grown obstacle, and no point a brute-force grid finds is nearer."""
+    rng = np.random.default_rng(18)
+    nav = _navigator()
+    half = np.array([FIELD.length, FIELD.width]) / 2 - RADIUS - nav.config.wall_clearance
+    done = 0
+    while done < 40:
+        centre = rng.uniform(-1, 1, 2) * (half + 0.05)
+        n = int(rng.integers(1, 4))
+        obstacles = np.column_stack([centre + rng.normal(0.0, 0.1, (n, 2)),
+                                     rng.uniform(0.03, 0.15, n)])
+        start = centre + rng.normal(0.0, 0.05, 2)
+        keep = obstacles[:, 2] + RADIUS + nav.config.clearance
+        inside = np.clip(start, -half, half)
+        if not np.any(np.hypot(*(obstacles[:, :2] - inside).T) < keep):
+            continue
+        plan = nav.plan(start, np.array([0.0, 0.0]), obstacles)
+        escape = plan.path[1]
+        assert plan.escaped
+        assert np.all(np.abs(escape) <= half + 1e-12), (escape, obstacles)
+        assert np.all(np.hypot(*(obstacles[:, :2] - escape).T) >= keep), (escape, obstacles)
+        nearest = _nearest_free_by_grid(nav, inside, obstacles, step=1e-3)
+        assert np.hypot(*(escape - inside)) <= nearest + 1e-4, (escape, nearest, obstacles)
+        done += 1
