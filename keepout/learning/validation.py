@@ -274,6 +274,13 @@ def validate_gridsoccer(train_steps: int = 1_000_000, extra_steps: int = 250_000
     runs = {p: [gridsoccer_run(p, train_steps, extra_steps, every, challenger_steps,
                                eval_steps, s, progress) for s in seeds]
             for p in SOCCER_PLAYERS}
+    return gridsoccer_rows(runs, f"{train_steps}+{extra_steps} steps, challenger "
+                                 f"{challenger_steps}+{eval_steps}, seeds {list(seeds)}")
+
+
+def gridsoccer_rows(runs: dict[str, list[dict[str, float]]], size: str) -> list[Row]:
+    """:func:`validate_gridsoccer`'s rows from its runs (per player, one
+    :func:`gridsoccer_run` result per seed); ``size`` describes them."""
     rows = []
     for kind, name in (("grawolf", "Q challenger"), ("exact", "exact best response")):
         won = {p: np.mean([r[kind] for r in runs[p]]) for p in SOCCER_PLAYERS}
@@ -282,9 +289,7 @@ def validate_gridsoccer(train_steps: int = 1_000_000, extra_steps: int = 250_000
             "% won v. challenger, WoLF / PHC(L) / PHC(W)",
             " / ".join(f"{won[p]:.1f}" for p in SOCCER_PLAYERS),
             "Fig 4.6: WoLF highest (near Minimax-Q's 37.5%), both PHC lower",
-            bool(won["WoLF"] > max(won["PHC(L)"], won["PHC(W)"])),
-            f"{train_steps}+{extra_steps} steps, challenger {challenger_steps}+{eval_steps}, "
-            f"seeds {list(seeds)}"))
+            bool(won["WoLF"] > max(won["PHC(L)"], won["PHC(W)"])), size))
     worst = {p: min((np.mean([r[k] for r in runs[p]]), k) for k in ("grawolf", "exact"))
              for p in SOCCER_PLAYERS}
     rows.append(Row(
