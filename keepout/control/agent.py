@@ -78,7 +78,9 @@ def leg(path: np.ndarray, m: int, reached: bool, limits: np.ndarray) -> tuple[
     whether it ends the path (then the velocity is zero).
 
     Passing speed: what still allows stopping at the end of the path, reduced by the turn
-    the path takes at the waypoint.
+    the path takes at the waypoint. An omni robot passes in the direction of the next leg; a
+    diff robot, which cannot change its direction of travel on the spot, along the way in
+    (it turns there), so that its trapezoid is a straight run to the waypoint.
     """
     if m <= 2:
         return path[m - 1, 0], path[m - 1, 1], 0.0, 0.0, reached
@@ -97,6 +99,8 @@ def leg(path: np.ndarray, m: int, reached: bool, limits: np.ndarray) -> tuple[
         cos_turn = (ix * ox + iy * oy) / (in_len * out_len)
         if cos_turn < 0.95:
             speed *= max(0.0, cos_turn) * 0.5 + 0.1
+        if limits[4] == 0.0:  # a diff robot passes along its way in and turns there
+            return wx, wy, ix / in_len * speed, iy / in_len * speed, False
     return wx, wy, ox / out_len * speed, oy / out_len * speed, False
 
 

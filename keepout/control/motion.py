@@ -6,9 +6,11 @@ unbounded jerk gives exactly the trapezoid -- and commands the velocity the prof
 one frame later. Re-planning every frame from the tracked state closes the loop.
 
 An ``omni`` robot gets that velocity directly (in its own frame). A ``diff`` robot cannot
-move sideways: the controller turns the desired field velocity into a forward speed (its
-projection on the heading) and a turn rate that brings the heading round to it, and drives
-backwards when that is the shorter turn.
+move sideways: it turns to face its waypoint (backwards when that is the shorter turn) and
+drives at the desired velocity's projection on its heading, slowed while it is far off the
+way so that it turns before it drives. Its trapezoids are planned at the braking it
+achieves, and to passing speeds it can reach by the waypoint (:data:`DIFF_PLAN_SHARE`,
+:func:`xy_request`).
 """
 
 from __future__ import annotations
@@ -68,23 +70,35 @@ class MotionConfig:
         aim_distance: a diff robot farther than this from its target steers toward it;
             nearer, it only creeps along its heading so that noise cannot spin it, m (default).
         allow_reverse: a diff robot may drive backwards when that is the shorter turn.
+        turn_drift: how far a diff robot may slide across the wanted direction while it
+            turns to it; it drives slower the farther off it heads, m (default).
     """
 
     lookahead: float = 1.0 / 30.0
     arrival_tolerance: float = 0.005
     aim_distance: float = 0.06
     allow_reverse: bool = True
+    turn_drift: float = 0.01
 
     def __post_init__(self) -> None:
-        for name in ("lookahead", "arrival_tolerance", "aim_distance"):
+        for name in ("lookahead", "arrival_tolerance", "aim_distance", "turn_drift"):
             value = getattr(self, name)
             if not math.isfinite(value) or value <= 0:
                 raise ValueError(f"MotionConfig.{name} must be positive and finite, got {value!r}")
 
     def numbers(self) -> np.ndarray:
-        """``[lookahead, arrival_tolerance, aim_distance, allow_reverse]`` for the kernels."""
+        """``[lookahead, arrival_tolerance, aim_distance, allow_reverse, turn_drift]`` for
+        the kernels."""
         return np.array([self.lookahead, self.arrival_tolerance, self.aim_distance,
-                         float(self.allow_reverse)])
+                         float(self.allow_reverse), self.turn_drift])
+
+
+#: the share of its rated acceleration a diff robot's trapezoids plan with. Re-planned each
+#: frame from the predicted state, a command ramps by one lookahead's worth of acceleration
+#: from where the wheels have got to, and the wheels lag it, so a diff robot brakes at about
+#: 80% of the rating (1.6 of 2 m/s^2): a profile planned at the full rating is late every
+#: frame and overshoots its target by centimetres -- into a wall, when the target is near one.
+DIFF_PLAN_SHARE = 0.75
 
 
 @numba.njit(cache=True)
@@ -110,7 +124,9 @@ def xy_request(
     Speed and acceleration limits are shared between the axes in proportion to the
     direction of travel, so the recombined vector respects the robot's limits: each axis
     gets the share its part of the motion needs (exact for a straight run); when the
-    velocity points elsewhere, the axes that must brake keep their authority.
+    velocity points elsewhere, the axes that must brake keep their authority. A diff robot
+    plans at :data:`DIFF_PLAN_SHARE` of its acceleration, and a passing speed it cannot
+    reach by the waypoint is cut to one it can.
     """
     speed_limit, acceleration = limits[0], limits[1]
     dx, dy = gx - px, gy - py
@@ -124,12 +140,22 @@ def xy_request(
     sx = max(abs(ux), abs(hx), 0.1)
     sy = max(abs(uy), abs(hy), 0.1)
     cx, cy = speed_limit * sx, speed_limit * sy
+    plan_acceleration = acceleration
+    if limits[4] == 0.0:
+        plan_acceleration = DIFF_PLAN_SHARE * acceleration
+        # a passing speed it cannot reach by the waypoint, the time-optimal profile would
+        # reach by first backing off for a run-up: a diff robot cannot do that sideways
+        closing = max(vx * ux + vy * uy, 0.0)
+        reach = math.sqrt(closing * closing + 2.0 * plan_acceleration * dist)
+        wanted = math.hypot(tvx, tvy)
+        if wanted > reach:
+            tvx, tvy = tvx * reach / wanted, tvy * reach / wanted
     request[0], request[1], request[2], request[3] = px, py, vx, vy
     request[4], request[5] = gx, gy
     request[6] = min(max(tvx, -cx), cx)
     request[7] = min(max(tvy, -cy), cy)
     request[8], request[9] = cx, cy
-    request[10], request[11] = acceleration * sx, acceleration * sy
+    request[10], request[11] = plan_acceleration * sx, plan_acceleration * sy
     return True
 
 
@@ -159,17 +185,20 @@ def turn_goal(
     """The orientation the angular trapezoid aims at, unwrapped next to ``theta`` (rad).
 
     ``heading`` is the one wanted on arrival (NaN: none). An omni robot turns to it or keeps
-    ``theta``. A diff robot farther than ``aim_distance`` from its target, or passing a
-    waypoint, faces along the wanted velocity ``(fx, fy)`` -- backwards when that is the
-    shorter turn and allowed; nearer, it turns to ``heading`` or holds still.
+    ``theta``. A diff robot farther than ``aim_distance`` from its target faces it -- the
+    line of sight, not the wanted velocity ``(fx, fy)``, which is mostly the velocity it
+    already has, so that aiming along it the heading lags the way to go and the robot runs
+    wide; within ``aim_distance`` of a waypoint it passes, it faces along ``(fx, fy)``
+    (which leads on past it); backwards when that is the shorter turn and allowed. Nearer
+    its final target it turns to ``heading`` or holds still.
     """
     if limits[4] != 0.0:
         aim = theta if math.isnan(heading) else heading
     elif math.hypot(gx - px, gy - py) > settings[2] or not final:
-        if math.hypot(fx, fy) > 1e-3:
-            aim = math.atan2(fy, fx)
-        else:
+        if math.hypot(gx - px, gy - py) > settings[2] or math.hypot(fx, fy) <= 1e-3:
             aim = math.atan2(gy - py, gx - px)
+        else:
+            aim = math.atan2(fy, fx)
         if settings[3] != 0.0 and abs(wrap(aim - theta)) > math.pi / 2:
             aim = wrap(aim + math.pi)
     elif not math.isnan(heading):
@@ -188,7 +217,8 @@ def body_velocity(
 
     Omni: the field velocity rotated at the mid-frame heading (the command acts while the
     robot turns). Diff: only the part along the heading can be produced, and when the wanted
-    direction is far from it the robot waits for the turn rather than sliding off course.
+    direction is far from it the robot slows so that it slides no more than ``turn_drift``
+    across it before the turn is done, rather than sliding off course.
     """
     if limits[4] != 0.0:
         mid = theta + 0.5 * w * settings[0]
@@ -199,8 +229,14 @@ def body_velocity(
         return
     forward = math.cos(theta) * fx + math.sin(theta) * fy
     misalignment = abs(wrap(math.atan2(fy, fx) - theta)) if math.hypot(fx, fy) > 1e-3 else 0.0
-    if min(misalignment, math.pi - misalignment) > math.radians(60):
-        forward *= 0.25
+    off = min(misalignment, math.pi - misalignment)
+    if off > 1e-6:
+        # turning through ``off`` at the rated angular acceleration takes sqrt(2 off / a),
+        # and meanwhile the robot slides across the wanted direction at forward * sin(off)
+        # (on average half that): hold that sideways slide to ``turn_drift``
+        align = math.sqrt(2.0 * off / limits[3])
+        most = 2.0 * settings[4] / (math.sin(off) * align)
+        forward = min(max(forward, -most), most)
     body[0] = forward
     body[1] = 0.0
     body[2] = w
