@@ -5,6 +5,6 @@
   <compiler angle="radian"/>
   <worldbody>
     <geom name="ball" type="sphere" size="0.0215" mass="0.046" contype="5" conaffinity="5"
-          condim="6" friction="0.5 0.005 0.0002" solref="0.005 0.3" rgba="1 0.5 0 1"/>
+          condim="6" friction="0.5 0.005 0.0011" solref="0.005 0.3" rgba="1 0.5 0 1"/>
   </worldbody>
 </mujoco>

@@ -28,16 +28,18 @@ from keepout.sim.motors import Motors, motors_of, restore_torque, set_speeds, sh
 from keepout.sim.native import MJ_STEP1, MJ_STEP2, call_mj_step
 from keepout.sim.robots import RobotKind, robot_kind
 
-MAX_ROBOTS = 10  # 5 v 5
+MAX_ROBOTS = 12  # 5 v 5 on the 2002 field, 6 v 6 on the Division B field
 BALL_RADIUS = 0.0215  # m
 Pose = Sequence[float]  # [x, y, theta] in m, m, rad
 
 
 def build_model(robots: Sequence[tuple[str, str]], ball: bool,
-                touch_pairs: Sequence[tuple[str, str]] = ()) -> mjcf.RootElement:
-    """Compose the field, the robots (each name-scoped as ``name/...``) and the ball, with a
-    contact sensor per pair (``touch_<i>`` for pair ``i``: contacts found between the two)."""
-    arena = mjcf.from_path(str(FIELD_XML))
+                touch_pairs: Sequence[tuple[str, str]] = (),
+                arena: mjcf.RootElement | None = None) -> mjcf.RootElement:
+    """Compose the field (``arena``, default the bare 2002 field of ``field.xml``), the robots
+    (each name-scoped as ``name/...``) and the ball, with a contact sensor per pair
+    (``touch_<i>`` for pair ``i``: contacts found between the two)."""
+    arena = mjcf.from_path(str(FIELD_XML)) if arena is None else arena
     bodies = {}
     for name, kind in robots:
         robot = mjcf.from_path(str(robot_xml(kind)))
@@ -136,6 +138,7 @@ class World:
         touch_pairs: pairs of robots whose contact a sensor counts at every step
             (``sensordata[touch_sensors[frozenset(pair)]]``), for compiled callers that
             cannot read :meth:`contacts`.
+        arena: the field's MJCF (default ``field.xml``); ``field`` its playable interior.
     """
 
     def __init__(
@@ -148,9 +151,11 @@ class World:
         poses: Mapping[str, Pose] | None = None,
         ball_position: Sequence[float] | None = None,
         touch_pairs: Sequence[tuple[str, str]] = (),
+        arena: mjcf.RootElement | None = None,
+        field: FieldGeometry | None = None,
     ) -> None:
         self.config = config if config is not None else WorldConfig()
-        self.field = FieldGeometry()
+        self.field = field if field is not None else FieldGeometry()
         robots = [tuple(r) for r in robots]
         if not 1 <= len(robots) <= MAX_ROBOTS:
             raise ValueError(f"a world holds 1 to {MAX_ROBOTS} robots, got {len(robots)}")
@@ -172,7 +177,8 @@ class World:
             if len(pair) != 2 or pair[0] == pair[1] or not set(pair) <= set(names):
                 raise ValueError(f"a touch pair is two robots of this world, got {pair!r}")
 
-        self.mjcf_model = build_model(robots, ball, touch_pairs)
+        self.mjcf_model = build_model(robots, ball, touch_pairs, arena)
+        self._extend_model(self.mjcf_model)
         self.physics = mjcf.Physics.from_mjcf_model(self.mjcf_model)
         self.model: mujoco.MjModel = self.physics.model.ptr
         self.data: mujoco.MjData = self.physics.data.ptr
@@ -212,6 +218,9 @@ class World:
         self.reset()
 
     # -- set-up ---------------------------------------------------------------------------
+    def _extend_model(self, model: mjcf.RootElement) -> None:
+        """Add to the composed model before it compiles (a task's sensors); none here."""
+
     def _resolve_ids(self) -> None:
         """Look every named element up once; the per-frame code uses only index arrays."""
         model = self.model
