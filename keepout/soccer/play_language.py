@@ -381,3 +381,12 @@ def load_play(path: str | os.PathLike) -> Play:
     except OSError as error:
         raise ValueError(f"{path}: cannot read the play ({error.strerror})") from None
     return parse_bytes(data, str(path))
+
+
+def parse_tactic(text: str, source: str = "<tactic>") -> TacticCall:
+    """One tactic with its arguments, as a play's role writes it (``shoot Aim``,
+    ``defend_point {-1400 250} 500 1000``): millimetres in, metres out."""
+    lines = _lines(text, source)
+    if len(lines) != 1:
+        raise ParseError(source, 1, f"expected one tactic on one line, got {text!r}")
+    return _tactic(lines[0])

@@ -1,0 +1,559 @@
+"""The tactics: one robot's behaviours (thesis §7.1.2, Tables 7.1 and 7.6), at decision rate.
+
+A tactic reads its robot's :class:`RobotView` -- what that robot's own tracker estimates,
+never the true state, in the team's frame (+x towards the opponents' goal) -- and writes a
+:class:`Order` (go to a pose, stop, hold a velocity, kick, dribble), which the match turns
+into the robot's row of the command record. :meth:`Tactic.step` returns its
+:class:`Status`: ``SUCCEEDED`` once its sub-goal is reached (a shot or pass kicked, a
+position held, the ball under control), ``FAILED`` when it cannot go on.
+
+:func:`make_tactic` builds one from play text (``"shoot Aim"``, ``"defend_point {-1400 250}
+500 1000"``) or a parsed :class:`~keepout.soccer.play.TacticCall`, with the play language's
+checks. Implemented: every tactic the plays of Tables 7.2, 7.4, 7.5 and 7.7 use, plus
+``none``; :data:`MISSING` lists the rest of Table 7.1.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from keepout.soccer.field import FieldPreset
+from keepout.soccer.play import Circle, Coordinate, Rectangle, TacticCall
+from keepout.soccer.play_language import parse_tactic
+from keepout.soccer.tactic_specs import TACTICS
+
+ROBOT_RADIUS = 0.09  # m
+BALL_RADIUS = 0.0215  # m
+TOUCH = ROBOT_RADIUS + BALL_RADIUS  # robot centre to ball centre when touching, m
+AT_POSITION = 0.05  # a position counts as reached within this, m
+KICK_ALIGNMENT = math.radians(8)  # kick only when the heading is this close to the aim
+
+
+class Status(enum.Enum):
+    RUNNING = "running"
+    SUCCEEDED = "succeeded"
+    FAILED = "failed"
+
+
+@dataclass
+class RobotView:
+    """One robot's view at one decision, team frame (m, m/s, rad, s).
+
+    Attributes:
+        pose: own ``[x, y, theta]`` estimate.
+        velocity: own ``[vx, vy]`` estimate.
+        ball: the ball's estimated position; ``ball_velocity`` its velocity.
+        teammates: (k, 2) the other robots of the team, by team index (own row NaN).
+        opponents: (m, 2).
+        index: own team index; ``kicks``: how many times own kicker has fired.
+        field: the preset (goals at x = -+ half_length).
+    """
+
+    pose: np.ndarray
+    velocity: np.ndarray
+    ball: np.ndarray
+    ball_velocity: np.ndarray
+    teammates: np.ndarray
+    opponents: np.ndarray
+    index: int
+    kicks: int
+    field: FieldPreset
+    time: float = 0.0
+
+    @property
+    def position(self) -> np.ndarray:
+        return self.pose[:2]
+
+    @property
+    def their_goal(self) -> np.ndarray:
+        return np.array([self.field.half_length, 0.0])
+
+    @property
+    def our_goal(self) -> np.ndarray:
+        return np.array([-self.field.half_length, 0.0])
+
+    def ball_at_front(self, slack: float = 0.03) -> bool:
+        """Whether the ball, as seen, is at the robot's front (kicker and dribbler)."""
+        rel = self.ball - self.position
+        c, s = math.cos(self.pose[2]), math.sin(self.pose[2])
+        along, across = rel[0] * c + rel[1] * s, -rel[0] * s + rel[1] * c
+        return TOUCH - 0.02 < along < TOUCH + slack and abs(across) < 0.04
+
+
+@dataclass
+class Order:
+    """What a tactic asks of its robot this decision, team frame."""
+
+    mode: str = "stop"  # "stop", "pose" or "velocity"
+    x: float = 0.0
+    y: float = 0.0
+    heading: float | None = None
+    vx: float = 0.0
+    vy: float = 0.0
+    omega: float = 0.0
+    kick_speed: float = 0.0
+    dribble: float = 0.0
+
+    def go_to(self, point: np.ndarray, heading: float | None = None) -> None:
+        self.mode, self.x, self.y, self.heading = "pose", float(point[0]), float(point[1]), \
+            None if heading is None else float(heading)
+
+    def stop(self) -> None:
+        self.mode = "stop"
+
+    def hold_velocity(self, vx: float, vy: float, omega: float) -> None:
+        self.mode, self.vx, self.vy, self.omega = "velocity", vx, vy, omega
+
+
+def _angle(v: np.ndarray) -> float:
+    return math.atan2(float(v[1]), float(v[0]))
+
+
+def _wrap(a: float) -> float:
+    return math.pi - (math.pi - a) % (2 * math.pi)
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    n = float(np.hypot(*v))
+    return np.array([1.0, 0.0]) if n < 1e-9 else np.asarray(v, dtype=float) / n
+
+
+def _inside(view: RobotView, point: np.ndarray, margin: float = ROBOT_RADIUS + 0.03) -> np.ndarray:
+    hl, hw = view.field.half_length - margin, view.field.half_width - margin
+    return np.array([min(max(point[0], -hl), hl), min(max(point[1], -hw), hw)])
+
+
+def _resolve(view: RobotView, value: Coordinate | Rectangle | Circle) -> np.ndarray:
+    """A coordinate or a region's centre, on the field (a region's point to go to)."""
+    y_sign = float(np.sign(view.ball[1]) or 1.0)
+    if isinstance(value, Coordinate):
+        return value.resolve(view.ball, y_sign)
+    if isinstance(value, Rectangle):
+        return (value.start.resolve(view.ball, y_sign) + value.end.resolve(view.ball,
+                                                                            y_sign)) / 2
+    return value.centre.resolve(view.ball, y_sign)
+
+
+def kick_towards(view: RobotView, order: Order, target: np.ndarray, speed: float) -> None:
+    """Get behind the ball on the line to ``target``, then drive through it with the kicker
+    armed: it fires when the ball is at the front (the heading then points at the target)."""
+    ball = view.ball
+    aim = _unit(np.asarray(target) - ball)
+    heading = _angle(aim)
+    behind = ball - aim * (TOUCH + 0.01)
+    rel = view.position - ball
+    along = float(rel @ aim)  # < 0: behind the ball
+    lateral = abs(float(rel[0] * -aim[1] + rel[1] * aim[0]))
+    aligned = abs(_wrap(view.pose[2] - heading)) < KICK_ALIGNMENT
+    if along > -TOUCH + 0.02 or lateral > 0.06:
+        # on the wrong side or off the line: round the ball to a point further behind it
+        order.go_to(_inside(view, ball - aim * (TOUCH + 0.12)), heading)
+        return
+    if aligned and lateral < 0.03:
+        order.go_to(_inside(view, ball + aim * 0.1, ROBOT_RADIUS), heading)
+        order.kick_speed = speed
+        order.dribble = 0.5
+    else:
+        order.go_to(_inside(view, behind), heading)
+
+
+def pass_speed(distance: float, arrive: float = 1.0, limit: float = 5.0) -> float:
+    """A kick speed that reaches ``distance`` (m) at about ``arrive`` m/s: the sliding
+    phase keeps 5/7 of the speed, then it rolls at about 0.36 m/s^2."""
+    rolling = math.sqrt(arrive ** 2 + 2 * 0.36 * distance)
+    return min(limit, rolling * 7 / 5)
+
+
+class Tactic:
+    """One behaviour; ``call`` the parsed tactic with its arguments."""
+
+    name = "none"
+
+    def __init__(self, call: TacticCall | None = None) -> None:
+        self.call = call
+        self._kicks: int | None = None
+
+    def arg(self, name: str) -> object:
+        return None if self.call is None else self.call.arg(name)
+
+    def text(self) -> str:
+        return self.name if self.call is None else self.call.text()
+
+    def step(self, view: RobotView, order: Order) -> Status:
+        """Write ``order`` for this decision; report where the sub-goal stands."""
+        order.stop()
+        return Status.RUNNING
+
+    def kicked(self, view: RobotView) -> bool:
+        """Whether the kicker fired since this tactic first ran."""
+        if self._kicks is None:
+            self._kicks = view.kicks
+        return view.kicks > self._kicks
+
+
+class NoneTactic(Tactic):
+    name = "none"
+
+
+class Stop(Tactic):
+    name = "stop"
+
+
+class Position(Tactic):
+    name = "position"
+
+    def step(self, view: RobotView, order: Order) -> Status:
+        point = _inside(view, _resolve(view, self.arg("coordinate")))
+        theta = float(self.arg("theta"))
+        order.go_to(point, theta)
+        near = np.hypot(*(view.position - point)) < AT_POSITION
+        return Status.SUCCEEDED if near and abs(_wrap(view.pose[2] - theta)) < 0.1 \
+            else Status.RUNNING
+
+
+class Velocity(Tactic):
+    name = "velocity"
+
+    def step(self, view: RobotView, order: Order) -> Status:
+        order.hold_velocity(float(self.arg("vx")), float(self.arg("vy")),
+                            float(self.arg("vtheta")))
+        return Status.RUNNING
+
+
+def best_shot(view: RobotView) -> np.ndarray:
+    """The point of their goal mouth farthest (in angle, from the ball) from every opponent
+    near the shot: the Aim of ``shoot Aim``."""
+    gw = view.field.goal_width / 2 - BALL_RADIUS - 0.03
+    candidates = np.linspace(-gw, gw, 11)
+    best, best_clearance = np.array([view.field.half_length, 0.0]), -1.0
+    for y in candidates:
+        target = np.array([view.field.half_length, y])
+        direction = _angle(target - view.ball)
+        clearance = math.pi
+        for opp in view.opponents:
+            rel = opp - view.ball
+            if float(rel @ _unit(target - view.ball)) <= 0:
+                continue  # behind the ball
+            dist = float(np.hypot(*rel))
+            width = math.asin(min(1.0, (ROBOT_RADIUS + BALL_RADIUS) / max(dist, 1e-6)))
+            clearance = min(clearance, abs(_wrap(_angle(rel) - direction)) - width)
+        if clearance > best_clearance + 1e-9:
+            best, best_clearance = target, clearance
+    return best
+
+
+class Shoot(Tactic):
+    name = "shoot"
+
+    def step(self, view: RobotView, order: Order) -> Status:
+        if self.kicked(view):
+            order.stop()
+            return Status.SUCCEEDED
+        mode = self.arg("mode")
+        if mode == "aim":
+            target = best_shot(view)
+        elif mode == "deflect":
+            mate = view.teammates[int(self.arg("target")) % len(view.teammates)]
+            target = mate if np.isfinite(mate).all() else view.their_goal
+        else:
+            target = view.their_goal
+        kick_towards(view, order, target, 5.0)
+        return Status.RUNNING
+
+
+class Pass(Tactic):
+    name = "pass"
+
+    def step(self, view: RobotView, order: Order) -> Status:
+        if self.kicked(view):
+            order.stop()
+            return Status.SUCCEEDED
+        role = int(self.arg("target"))
+        if not 0 <= role < len(view.teammates) or role == view.index:
+            return Status.FAILED
+        mate = view.teammates[role]
+        kick_towards(view, order, mate, pass_speed(float(np.hypot(*(mate - view.ball)))))
+        return Status.RUNNING
+
+
+class ReceivePass(Tactic):
+    """Stand on the ball's path facing it, dribbler on; succeeds with the ball at the
+    front."""
+
+    name = "receive_pass"
+
+    def step(self, view: RobotView, order: Order) -> Status:
+        order.dribble = 1.0
+        if view.ball_at_front():
+            order.stop()
+            return Status.SUCCEEDED
+        v = view.ball_velocity
+        speed = float(np.hypot(*v))
+        point = view.position
+        if speed > 0.2:
+            direction = v / speed
+            rel = view.position - view.ball
+            along = float(rel @ direction)
+            if along > 0:  # coming our way: meet it on its line
+                point = view.ball + direction * along
+        facing = _angle(view.ball - view.position)
+        order.go_to(_inside(view, point), facing)
+        return Status.RUNNING
+
+
+class Steal(Tactic):
+    """Drive at the ball (from the side of our goal) with the dribbler on."""
+
+    name = "steal"
+
+    def step(self, view: RobotView, order: Order) -> Status:
+        order.dribble = 1.0
+        if view.ball_at_front():
+            order.stop()
+            return Status.SUCCEEDED
+        aim = _unit(view.ball - view.our_goal)
+        rel = view.position - view.ball
+        if float(rel @ aim) > -TOUCH + 0.02:
+            order.go_to(_inside(view, view.ball - aim * (TOUCH + 0.1)), _angle(aim))
+        else:
+            order.go_to(_inside(view, view.ball - aim * (TOUCH - 0.01)), _angle(aim))
+        return Status.RUNNING
+
+
+class Clear(Tactic):
+    """Kick the ball hard away from our goal."""
+
+    name = "clear"
+
+    def step(self, view: RobotView, order: Order) -> Status:
+        if self.kicked(view):
+            order.stop()
+            return Status.SUCCEEDED
+        away = _unit(view.ball - view.our_goal)
+        target = view.ball + away * 2.0
+        kick_towards(view, order, target, 5.0)
+        return Status.RUNNING
+
+
+class DribbleToShoot(Tactic):
+    """Take the ball and carry it into the region, facing their goal; succeeds there."""
+
+    name = "dribble_to_shoot"
+
+    def step(self, view: RobotView, order: Order) -> Status:
+        goal = _inside(view, _resolve(view, self.arg("region")))
+        order.dribble = 1.0
+        if not view.ball_at_front(0.05):
+            steal = Steal()
+            steal.step(view, order)
+            return Status.RUNNING
+        heading = _angle(view.their_goal - view.position)
+        step = goal - view.position
+        if float(np.hypot(*step)) < 0.1:
+            order.go_to(view.position, heading)
+            return Status.SUCCEEDED
+        order.go_to(view.position + _unit(step) * min(0.3, float(np.hypot(*step))), heading)
+        return Status.RUNNING
+
+
+def _on_segment_towards(a: np.ndarray, b: np.ndarray, lo: float, hi: float) -> np.ndarray:
+    """The point ``lo``..``hi`` from ``a`` towards ``b``, as far as ``b`` allows."""
+    d = float(np.hypot(*(b - a)))
+    return a + _unit(b - a) * min(max(d - TOUCH - 0.05, lo), hi)
+
+
+class DefendPoint(Tactic):
+    """Between the point and the ball, ``min_dist``..``max_dist`` from the point."""
+
+    name = "defend_point"
+
+    def step(self, view: RobotView, order: Order) -> Status:
+        anchor = _resolve(view, self.arg("coordinate_1"))
+        point = _on_segment_towards(anchor, view.ball, float(self.arg("min_dist")),
+                                    float(self.arg("max_dist")))
+        order.go_to(_inside(view, point), _angle(view.ball - point))
+        return Status.RUNNING
+
+
+class DefendLine(Tactic):
+    """On the segment, where the ball's line to our goal crosses it (else nearest the ball),
+    kept ``min_dist``..``max_dist`` from the ball."""
+
+    name = "defend_line"
+
+    def step(self, view: RobotView, order: Order) -> Status:
+        a = _resolve(view, self.arg("coordinate_1"))
+        b = _resolve(view, self.arg("coordinate_2"))
+        point = _segment_cross(a, b, view.ball, view.our_goal)
+        gap = float(np.hypot(*(point - view.ball)))
+        lo, hi = float(self.arg("min_dist")), float(self.arg("max_dist"))
+        if gap < lo or gap > hi:
+            point = view.ball + _unit(point - view.ball) * min(max(gap, lo), hi)
+        order.go_to(_inside(view, point), _angle(view.ball - point))
+        return Status.RUNNING
+
+
+def _segment_cross(a: np.ndarray, b: np.ndarray, p: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """Where segment a-b meets line p-q, else the point of a-b nearest p."""
+    d1, d2 = b - a, q - p
+    den = d1[0] * d2[1] - d1[1] * d2[0]
+    if abs(den) > 1e-9:
+        t = ((p[0] - a[0]) * d2[1] - (p[1] - a[1]) * d2[0]) / den
+        if 0.0 <= t <= 1.0:
+            return a + t * d1
+    t = float(np.clip((p - a) @ d1 / max(float(d1 @ d1), 1e-12), 0.0, 1.0))
+    return a + t * d1
+
+
+class DefendLane(Tactic):
+    """On the lane between the two points, level with the ball."""
+
+    name = "defend_lane"
+
+    def step(self, view: RobotView, order: Order) -> Status:
+        a = _resolve(view, self.arg("coordinate_1"))
+        b = _resolve(view, self.arg("coordinate_2"))
+        d = b - a
+        t = float(np.clip((view.ball - a) @ d / max(float(d @ d), 1e-12), 0.0, 1.0))
+        point = a + t * d
+        order.go_to(_inside(view, point), _angle(view.ball - point))
+        return Status.RUNNING
+
+
+class Block(Tactic):
+    """On the ball's line to our goal, ``min_dist``..``max_dist`` from the goal, offset to the
+    preferred side by a robot radius."""
+
+    name = "block"
+
+    def step(self, view: RobotView, order: Order) -> Status:
+        point = _on_segment_towards(view.our_goal, view.ball, float(self.arg("min_dist")),
+                                    float(self.arg("max_dist")))
+        side = int(self.arg("side_pref"))
+        if side:
+            normal = _unit(view.ball - view.our_goal)
+            point = point + side * ROBOT_RADIUS * np.array([-normal[1], normal[0]])
+        order.go_to(_inside(view, point), _angle(view.ball - point))
+        return Status.RUNNING
+
+
+class Mark(Tactic):
+    """Between the opponent and what it is marked from (the ball, a goal, or its shot at
+    our goal), 0.25 m from the opponent."""
+
+    name = "mark"
+
+    def step(self, view: RobotView, order: Order) -> Status:
+        k = int(self.arg("opponent"))
+        if not 0 <= k < len(view.opponents):
+            return Status.FAILED
+        opponent = view.opponents[k]
+        source = self.arg("from")
+        towards = {"from_ball": view.ball, "from_our_goal": view.our_goal,
+                   "from_their_goal": view.their_goal, "from_shot": view.our_goal}[source]
+        gap = 0.25 if source != "from_shot" else 0.3
+        point = opponent + _unit(towards - opponent) * min(
+            gap, max(float(np.hypot(*(towards - opponent))) - TOUCH, 0.0))
+        order.go_to(_inside(view, point), _angle(view.ball - point))
+        return Status.RUNNING
+
+
+class PositionForPass(Tactic):
+    """At the region's point, facing the ball; succeeds there."""
+
+    name = "position_for_pass"
+
+    def step(self, view: RobotView, order: Order) -> Status:
+        point = _inside(view, _resolve(view, self.arg("region")))
+        order.go_to(point, _angle(view.ball - point))
+        return Status.SUCCEEDED if np.hypot(*(view.position - point)) < AT_POSITION \
+            else Status.RUNNING
+
+
+class PositionForRebound(PositionForPass):
+    """In front of their goal on the far side from the ball (or at the region's point)."""
+
+    name = "position_for_rebound"
+
+    def step(self, view: RobotView, order: Order) -> Status:
+        if self.arg("region") is not None:
+            return super().step(view, order)
+        side = -float(np.sign(view.ball[1]) or 1.0)
+        point = _inside(view, np.array([view.field.half_length - 0.5,
+                                        side * view.field.goal_width / 2]))
+        order.go_to(point, _angle(view.ball - point))
+        return Status.RUNNING
+
+
+class ActiveDef(Tactic):
+    """Close the ball down from our goal's side and take it (``steal``) when near."""
+
+    name = "active_def"
+
+    def step(self, view: RobotView, order: Order) -> Status:
+        return Steal().step(view, order)
+
+
+class Goalie(Tactic):
+    """On our goal line where the ball would cross it (its path, or its y when slow),
+    facing it; clears a slow ball in front of the goal."""
+
+    name = "goalie"
+
+    def step(self, view: RobotView, order: Order) -> Status:
+        f = view.field
+        x_line = -f.half_length + ROBOT_RADIUS + 0.03
+        ball, v = view.ball, view.ball_velocity
+        y = float(ball[1]) * 0.5
+        if v[0] < -0.3:  # coming at our goal: where it crosses our line
+            t = (x_line - ball[0]) / v[0]
+            if t > 0:
+                y = float(ball[1] + v[1] * t)
+        reach = f.goal_width / 2
+        y = min(max(y, -reach), reach)
+        point = np.array([x_line, y])
+        order.go_to(point, _angle(ball - point))
+        return Status.RUNNING
+
+
+#: The tactics implemented, by name.
+TACTIC_CLASSES: dict[str, type[Tactic]] = {cls.name: cls for cls in (
+    NoneTactic, Stop, Position, Velocity, Shoot, Pass, ReceivePass, Steal, Clear,
+    DribbleToShoot, DefendPoint, DefendLine, DefendLane, Block, Mark, PositionForPass,
+    PositionForRebound, ActiveDef, Goalie)}
+#: Table 7.1's tactics not implemented yet.
+MISSING: tuple[str, ...] = tuple(sorted(set(TACTICS) - set(TACTIC_CLASSES)))
+
+
+def make_tactic(spec: str | TacticCall) -> Tactic:
+    """The tactic written ``spec`` (play text, millimetres, or parsed); an unknown tactic,
+    one not implemented yet, or wrong parameters is a clear ValueError."""
+    if isinstance(spec, str):
+        text = spec.strip()
+        if text == "none":
+            return NoneTactic()
+        call = parse_tactic(text, source=f"tactic {text!r}")
+    else:
+        call = spec
+    cls = TACTIC_CLASSES.get(call.tactic)
+    if cls is None:
+        raise ValueError(f"tactic {call.tactic!r} is not implemented yet (implemented: "
+                         f"{', '.join(sorted(TACTIC_CLASSES))})")
+    return cls(call)
+
+
+@dataclass
+class Assignment:
+    """A robot's tactic and its last status (what the recording shows)."""
+
+    tactic: Tactic
+    status: Status = Status.RUNNING
+    order: Order = field(default_factory=Order)
+
+
+__all__ = ["MISSING", "TACTIC_CLASSES", "Order", "RobotView", "Status", "Tactic",
+           "best_shot", "kick_towards", "make_tactic"]
