@@ -2,7 +2,8 @@
 
 ``show FILE`` parses a play and prints its structure; ``adapt`` computes the expected
 success rate of playbook adaptation on a success table (Table 7.8 by default, or a measured
-one as CSV) and draws Figure 7.5. The match itself comes later.
+one as CSV) and draws Figure 7.5; ``match`` plays two teams of tactics on the soccer world
+and prints the score (and writes a rerun recording with ``--record``).
 """
 
 from __future__ import annotations
@@ -51,6 +52,25 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     adapt.add_argument("--out", default="soccer-adapt", metavar="DIR")
     adapt.set_defaults(func=_adapt)
 
+    from keepout.realism import add_realism_argument
+
+    match = sub.add_parser(
+        "match", help="a match of two teams of tactics; prints the score",
+        description="Play HOME against AWAY on the soccer world, each robot running one "
+                    "tactic (a fixed assignment: plays come later). A team is a number of "
+                    "robots (a default line-up) or its tactics in play text, separated by "
+                    "commas: 'goalie,shoot Aim'. Prints the score; --record writes a rerun "
+                    "recording.")
+    match.add_argument("--home", default="5", help="robots or tactics (default 5)")
+    match.add_argument("--away", default="5", help="robots or tactics (default 5)")
+    match.add_argument("--seconds", type=numbers.positive, default=60.0)
+    match.add_argument("--field", default="2002", help="field preset: 2002 or division_b")
+    match.add_argument("--kind", default="omni", choices=("omni", "diff"))
+    match.add_argument("--seed", type=numbers.seed, default=0)
+    match.add_argument("--record", metavar="FILE.rrd", help="write a rerun recording")
+    add_realism_argument(match)
+    match.set_defaults(func=_match)
+
 
 def _show(args: argparse.Namespace) -> int:
     from keepout.soccer.play_language import load_play
@@ -92,4 +112,48 @@ def _adapt(args: argparse.Namespace) -> int:
     csv_path = write_csv(study, out / "adaptation.csv")
     png_path = draw_figure(study, out / "adaptation.png")
     print(f"wrote {csv_path} and {png_path}")
+    return 0
+
+
+#: The default line-ups, by team size: a goalie, then the rest of the team.
+LINEUP = ("goalie", "shoot Aim", "block 300 900 0", "mark 0 from_ball",
+          "position_for_pass {R {600 -400} {600 400} 300}", "defend_point {-1400 0} 400 900")
+
+
+def team_tactics(text: str) -> list[str]:
+    """A team given as a number of robots (the default line-up) or as its tactics."""
+    text = text.strip()
+    if text.isdigit():
+        n = int(text)
+        if not 1 <= n <= len(LINEUP):
+            raise ValueError(f"a team has 1 to {len(LINEUP)} robots, got {n}")
+        return ["shoot Aim"] if n == 1 else list(LINEUP[:n])
+    return [part.strip() for part in text.split(",") if part.strip()]
+
+
+def _match(args: argparse.Namespace) -> int:
+    from keepout.realism import load_realism
+    from keepout.soccer.field import field_preset
+    from keepout.soccer.match import Match
+
+    preset = field_preset(args.field)
+    realism = load_realism(args.realism)
+    home, away = team_tactics(args.home), team_tactics(args.away)
+    if args.record:
+        from keepout.task.recording import check_output_path
+
+        check_output_path(args.record)
+    match = Match(home, away, field=preset, config=realism.world, seed=args.seed,
+                  kinds=args.kind, seconds=args.seconds)
+    if args.record:
+        from keepout.soccer.match_recording import record_match
+
+        result = record_match(match, args.record)
+    else:
+        result = match.play()
+    print(f"{preset.name} field, realism {realism.name}: {result}")
+    for time, scorer in result.goals:
+        print(f"  goal by {scorer} at {time:.1f} s")
+    if args.record:
+        print(f"wrote {args.record}")
     return 0

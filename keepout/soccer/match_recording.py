@@ -1,0 +1,80 @@
+"""A rerun recording of a soccer match: the field and goals once; per frame every robot's true
+pose with its tactic as text, the ball's true position, and the ball as each team's first
+robot tracks it; both ball paths as trails."""
+
+from __future__ import annotations
+
+from collections import deque
+from pathlib import Path
+
+import numpy as np
+import rerun as rr
+
+from keepout.soccer.match import Match
+from keepout.task.recording import check_output_path
+
+HOME_COLOR, AWAY_COLOR = (60, 120, 230), (230, 200, 40)
+BALL_COLOR, TRACKED_COLOR = (255, 150, 30), (255, 60, 200)
+TRAIL_FRAMES = 90
+
+
+class MatchLogger:
+    """Logs a :class:`Match` into a recording stream, one call per frame."""
+
+    def __init__(self, recording: rr.RecordingStream, match: Match) -> None:
+        self.recording, self.match = recording, match
+        preset = match.world.preset
+        hl, hw = preset.half_length, preset.half_width
+        recording.log("field/outline", rr.Boxes2D(centers=[[0, 0]], half_sizes=[[hl, hw]],
+                                                  colors=[(200, 200, 200)]), static=True)
+        for name, side in (("west", -1), ("east", 1)):
+            recording.log(f"field/goal_{name}", rr.Boxes2D(
+                centers=[[side * (hl + preset.goal_depth / 2), 0]],
+                half_sizes=[[preset.goal_depth / 2, preset.goal_width / 2]],
+                colors=[HOME_COLOR if side < 0 else AWAY_COLOR]), static=True)
+        self.true_trail: deque = deque(maxlen=TRAIL_FRAMES)
+        self.tracked_trail: deque = deque(maxlen=TRAIL_FRAMES)
+
+    def __call__(self, match: Match) -> None:
+        rec, world = self.recording, match.world
+        rec.set_time("sim_time", duration=world.time)
+        poses = world.true_poses()
+        for i, name in enumerate(world.robot_names):
+            color = HOME_COLOR if i < world.n_home else AWAY_COLOR
+            pose = poses[i]
+            label = f"{name}: {match.tactics[i].text()} [{match.statuses[i].value}]"
+            rec.log(f"robots/{name}", rr.Ellipses2D(
+                centers=[pose[:2]], half_sizes=[[world.radii[i]] * 2], colors=[color],
+                labels=[label]))
+            rec.log(f"robots/{name}/heading", rr.Arrows2D(
+                origins=[pose[:2]], vectors=[[0.12 * np.cos(pose[2]), 0.12 * np.sin(pose[2])]],
+                colors=[color]))
+        ball = world.true_ball()
+        rec.log("ball/true", rr.Points2D([ball], radii=[0.0215], colors=[BALL_COLOR]))
+        self.true_trail.append(ball)
+        rec.log("ball/true_path", rr.LineStrips2D([np.array(self.true_trail)],
+                                                  colors=[BALL_COLOR]))
+        tracked = match.controllers.agents[world.robot_names[0]].tracker.ball(world.time)
+        if tracked is not None:
+            xy = tracked.state[:2]
+            rec.log("ball/tracked", rr.Points2D([xy], radii=[0.015], colors=[TRACKED_COLOR]))
+            self.tracked_trail.append(xy.copy())
+            rec.log("ball/tracked_path", rr.LineStrips2D([np.array(self.tracked_trail)],
+                                                         colors=[TRACKED_COLOR]))
+        rec.log("score", rr.TextDocument(f"{match.result.home} - {match.result.away}"))
+
+
+def record_match(match: Match, path: str | Path):
+    """Play ``match`` to the end, writing the ``.rrd`` file ``path``; its result."""
+    out = check_output_path(path)
+    recording = rr.RecordingStream("keepout-soccer")
+    recording.save(out)
+    logger = MatchLogger(recording, match)
+    try:
+        return match.play(on_frame=logger)
+    finally:
+        recording.flush()
+        recording.disconnect()
+
+
+__all__ = ["MatchLogger", "record_match"]
