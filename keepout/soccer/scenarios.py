@@ -1,0 +1,145 @@
+"""Tactic scenarios with measured rates (issue 20, item 5): seeded trials, Wilson intervals.
+
+Each scenario places robots and the ball (the placement drawn from the trial's own
+Generator), runs the tactics through a :class:`~keepout.soccer.match.Match` and judges the
+trial on the true state. ``python -m keepout.soccer.scenarios [TRIALS]`` prints every rate
+with its 95% interval.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.stats import binomtest
+
+from keepout.soccer.match import Match
+from keepout.soccer.tactics import TOUCH
+
+
+@dataclass(frozen=True)
+class Rate:
+    """``successes`` of ``trials``, with the 95% Wilson interval."""
+
+    name: str
+    successes: int
+    trials: int
+
+    @property
+    def rate(self) -> float:
+        return self.successes / self.trials
+
+    @property
+    def interval(self) -> tuple[float, float]:
+        ci = binomtest(self.successes, self.trials).proportion_ci(0.95, method="wilson")
+        return float(ci.low), float(ci.high)
+
+    def __str__(self) -> str:
+        low, high = self.interval
+        return (f"{self.name}: {self.successes}/{self.trials} = {self.rate:.2f} "
+                f"(95% Wilson [{low:.2f}, {high:.2f}])")
+
+
+def _goal(match: Match) -> bool:
+    return bool(match.result.goals)
+
+
+def shoot_trial(seed: int, defence: tuple[str, ...] = ()) -> bool:
+    """``shoot Aim`` from the penalty spot at the east goal; ``defence`` the away tactics
+    (a ``goalie`` starts on its line). A goal within 6 s is a success."""
+    rng = np.random.default_rng([seed, 11])
+    poses = {"home0": (rng.uniform(0.3, 0.6), rng.uniform(-0.3, 0.3), rng.uniform(-1, 1))}
+    for k, _ in enumerate(defence):
+        poses[f"away{k}"] = (1.28 - 0.3 * k, rng.uniform(-0.1, 0.1), math.pi)
+    match = Match(["shoot Aim"], list(defence), seed=seed, poses=poses, ball=(0.95, 0.0),
+                  seconds=6.0)
+    match.play(stop_when=_goal)
+    return bool(match.result.home)
+
+
+def midfield_shot_stopped(seed: int, defence: tuple[str, ...]) -> bool:
+    """A ``shoot Aim`` from midfield against ``defence``: stopped when no goal in 6 s."""
+    rng = np.random.default_rng([seed, 13])
+    ball = (rng.uniform(-0.1, 0.1), rng.uniform(-0.4, 0.4))
+    poses = {"home0": (ball[0] - 0.3, ball[1], 0.0)}
+    places = [(1.28, 0.0), (0.9, 0.0), (0.9, 0.4)]
+    for k, _ in enumerate(defence):
+        poses[f"away{k}"] = (*places[k], math.pi)
+    match = Match(["shoot Aim"], list(defence), seed=seed, poses=poses, ball=ball,
+                  seconds=6.0)
+    match.play(stop_when=_goal)
+    return match.result.home == 0
+
+
+def pass_trial(seed: int) -> bool:
+    """``pass 1`` then ``receive_pass`` between robots 1.5 m apart: the ball at the
+    receiver's front (true state) within 6 s."""
+    rng = np.random.default_rng([seed, 17])
+    y = rng.uniform(-0.5, 0.5)
+    ball = (-0.6, y)
+    poses = {"home0": (-0.9, y + rng.uniform(-0.1, 0.1), 0.0),
+             "home1": (0.9, y + rng.uniform(-0.2, 0.2), math.pi)}
+    match = Match(["pass 1", "receive_pass"], [], seed=seed, poses=poses, ball=ball,
+                  seconds=6.0)
+
+    def received(m: Match) -> bool:
+        x, yy, theta = m.world.true_pose("home1")
+        rel = m.world.true_ball() - np.array([x, yy])
+        along = rel[0] * math.cos(theta) + rel[1] * math.sin(theta)
+        return bool(m.world.kicks[0]) and abs(along - TOUCH) < 0.03 and \
+            float(np.hypot(*rel)) < TOUCH + 0.04
+
+    match.play(stop_when=received)
+    return received(match)
+
+
+def mark_fraction(seed: int) -> float:
+    """``mark 0 from_ball`` against an opponent driving across the field: the fraction of
+    frames (after the first second) with the marker within 0.12 m of the segment from the
+    opponent to the ball."""
+    rng = np.random.default_rng([seed, 19])
+    ball = (rng.uniform(-0.8, -0.4), rng.uniform(-0.5, 0.5))
+    target = f"position {{{-int(rng.uniform(-900, -300))} {int(rng.uniform(-700, 700))}}} 0"
+    poses = {"home0": (-0.9, 0.0, 0.0), "away0": (-0.2, rng.uniform(-0.6, 0.6), math.pi)}
+    match = Match(["mark 0 from_ball"], [target], seed=seed, poses=poses, ball=ball,
+                  seconds=5.0)
+    hits, frames = 0, 0
+
+    def count(m: Match) -> None:
+        nonlocal hits, frames
+        if m.world.time < 1.0:
+            return
+        a, p = m.world.true_pose("away0")[:2], m.world.true_pose("home0")[:2]
+        b = m.world.true_ball()
+        d = b - a
+        t = float(np.clip((p - a) @ d / max(float(d @ d), 1e-9), 0, 1))
+        frames += 1
+        hits += float(np.hypot(*(a + t * d - p))) < 0.12
+
+    match.play(on_frame=count)
+    return hits / max(frames, 1)
+
+
+def measure(name: str, trial: Callable[[int], bool], trials: int, first_seed: int = 0) -> Rate:
+    return Rate(name, sum(bool(trial(first_seed + k)) for k in range(trials)), trials)
+
+
+def main(trials: int = 50) -> None:
+    print(measure("shoot Aim, penalty spot, empty goal", shoot_trial, trials))
+    print(measure("shoot Aim, penalty spot, against a goalie",
+                  lambda s: shoot_trial(s, ("goalie",)), trials))
+    print(measure("pass -> receive_pass, 1.5 m", pass_trial, trials))
+    print(measure("midfield shot stopped by goalie + block",
+                  lambda s: midfield_shot_stopped(s, ("goalie", "block 300 900 0")), trials))
+    print(measure("midfield shot stopped by nobody",
+                  lambda s: midfield_shot_stopped(s, ()), trials))
+    fractions = [mark_fraction(k) for k in range(trials)]
+    print(f"mark 0 from_ball: between opponent and ball in {np.mean(fractions):.2f} of frames "
+          f"(sd {np.std(fractions, ddof=1):.2f}, n={trials} trials)")
+
+
+if __name__ == "__main__":
+    main(int(sys.argv[1]) if len(sys.argv) > 1 else 50)
