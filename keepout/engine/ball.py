@@ -26,6 +26,7 @@ import numba
 import numpy as np
 
 from keepout.control.tracker import TIME_EPS, kalman_step
+from keepout.sim.ball_handling import handle_ball_in_task
 
 _TIME, _SEEN, _RESTARTS = range(3)
 
@@ -145,6 +146,9 @@ def ball_handling(arrays, step: int) -> None:  # noqa: ANN001 (any engine bundle
     """Between ``mj_step1`` and ``mj_step2`` of physics step ``step`` in a world with a
     ball: the robots' kickers and dribblers act on the ball, reading ``arrays.record``
     (:data:`~keepout.engine.command.COMMAND_DTYPE`: ``kick_speed``, ``dribble``) and writing
-    MuJoCo's ``arrays.qvel`` / ``arrays.xfrc_applied``. A no-op here: the soccer task's
-    kicker and dribbler go in this function."""
-    return
+    MuJoCo's ``arrays.qvel`` / ``arrays.xfrc_applied``: the soccer task's kicker and
+    dribbler (:func:`~keepout.sim.ball_handling.handle_ball_in_task`), which read their
+    settings and the robots' layout from the task's ``arrays.referee_params`` and do nothing
+    for a task whose parameters do not carry them."""
+    handle_ball_in_task(arrays.qpos, arrays.qvel, arrays.xfrc_applied, arrays.qpos_index,
+                        arrays.ball_qpos, arrays.record, arrays.referee_params)

@@ -179,4 +179,62 @@ def handle_ball(qpos: np.ndarray, qvel: np.ndarray, xfrc: np.ndarray, robot_qpos
         xfrc[robot_body[i], 1] -= fy
 
 
-__all__ = ["BallHandling", "check_kicks", "handle_ball", "handling_parameters"]
+# -- the task's parameter array -----------------------------------------------------------
+# The engine hands its frame one float array of the task's (``referee_params``); the soccer
+# task lays the referee's numbers, the ball handling's and the per-robot layout out in it,
+# so the engine's ball hook and the referee read the same array (kick counts and the noise
+# cursor are written back into it). Slots, from the start:
+T_REFEREE = 0  # 7: :mod:`keepout.soccer.referee`'s parameters
+T_REFEREE_STATE = 7  # 3: its state (the stuck ball's anchor)
+T_GOALS = 10  # 2: sensordata addresses of the west and east goal sensors
+T_HANDLING = 12  # N_PARAMETERS: :func:`handling_parameters`
+T_BALL_BODY = T_HANDLING + N_PARAMETERS
+T_BALL_QVEL = T_BALL_BODY + 1
+T_ROBOTS = T_BALL_QVEL + 1  # then the robot count, and per robot (n each): body, radius,
+# kicks, qvel x, qvel y, qvel yaw; then the noise pool, its cursor, and the marker
+HANDLING_MARKER = 2002.0
+
+
+def task_layout(n_robots: int, pool: int) -> dict[str, slice | int]:
+    """Where each part of the task's parameter array lies, for ``n_robots`` robots and a
+    noise pool of ``pool`` draws."""
+    base = T_ROBOTS + 1
+    return {"bodies": slice(base, base + n_robots),
+            "radii": slice(base + n_robots, base + 2 * n_robots),
+            "kicks": slice(base + 2 * n_robots, base + 3 * n_robots),
+            "qvel": slice(base + 3 * n_robots, base + 6 * n_robots),
+            "noise": slice(base + 6 * n_robots, base + 6 * n_robots + pool),
+            "cursor": base + 6 * n_robots + pool, "size": base + 6 * n_robots + pool + 2}
+
+
+@numba.njit(cache=True)
+def handle_ball_in_task(qpos: np.ndarray, qvel: np.ndarray, xfrc: np.ndarray,
+                        qpos_index: np.ndarray, ball_qpos: int, record: np.ndarray,
+                        params: np.ndarray) -> None:
+    """:func:`handle_ball` with everything but MuJoCo's arrays and the command record read
+    from the task's parameter array (:func:`task_layout`); nothing when the array does not
+    end in :data:`HANDLING_MARKER` (a task without ball handling)."""
+    if params.shape[0] < T_ROBOTS + 2 or params[params.shape[0] - 1] != HANDLING_MARKER:
+        return
+    n = int(params[T_ROBOTS])
+    base = T_ROBOTS + 1
+    bodies = params[base:base + n].astype(np.int64)
+    radii = params[base + n:base + 2 * n]
+    kicks = params[base + 2 * n:base + 3 * n]
+    robot_qvel = params[base + 3 * n:base + 6 * n].astype(np.int64).reshape((n, 3))
+    end = params.shape[0] - 2
+    noise = params[base + 6 * n:end]
+    cursor = np.array([int(params[end])])
+    kick_speed, dribble = record["kick_speed"], record["dribble"]
+    before = kicks.copy()
+    counts = np.zeros(n, dtype=np.int64)
+    handle_ball(qpos, qvel, xfrc, qpos_index, robot_qvel, bodies, radii, ball_qpos,
+                int(params[T_BALL_QVEL]), int(params[T_BALL_BODY]), kick_speed, dribble,
+                counts, noise, cursor, params[T_HANDLING:T_HANDLING + N_PARAMETERS])
+    for i in range(n):
+        kicks[i] = before[i] + counts[i]
+    params[end] = cursor[0]
+
+
+__all__ = ["HANDLING_MARKER", "BallHandling", "check_kicks", "handle_ball",
+           "handle_ball_in_task", "handling_parameters", "task_layout"]

@@ -16,6 +16,8 @@ import math
 import numba
 import numpy as np
 
+from keepout.engine.referee import REFEREE_SIGNATURE
+
 
 class Call(enum.IntEnum):
     """What the referee saw this frame."""
@@ -77,6 +79,21 @@ def referee_check(sensordata: np.ndarray, goal_west: int, goal_east: int, ball: 
     return 0
 
 
+# where the soccer task's parameter array (:func:`keepout.sim.ball_handling.task_layout`)
+# keeps the referee's parameters, its state and the goal sensors' addresses
+_PARAMS, _STATE, _GOALS = slice(0, 7), slice(7, 10), 10
+
+
+@numba.cfunc(REFEREE_SIGNATURE, cache=True)
+def soccer_referee(time, poses, n_robots, ball, sensordata, n_sensors, params, n_params):  # noqa: ANN001, ARG001
+    """:func:`referee_check` as the engine's compiled frame calls a referee: everything it
+    needs is in the soccer task's parameter array."""
+    q = numba.carray(params, n_params)
+    return referee_check(numba.carray(sensordata, n_sensors), int(q[_GOALS]),
+                         int(q[_GOALS + 1]), numba.carray(ball, 2), time, q[_STATE],
+                         q[_PARAMS])
+
+
 def restart_spot(ball: np.ndarray, half_length: float, half_width: float,
                  robots: np.ndarray, clearance: float) -> np.ndarray:
     """Where a ball out of play or stuck is put back: 0.1 m inside the boundary for a ball
@@ -94,4 +111,4 @@ def restart_spot(ball: np.ndarray, half_length: float, half_width: float,
     return np.array(spots[-1])
 
 
-__all__ = ["Call", "referee_check", "referee_parameters", "referee_state", "restart_spot"]
+__all__ = ["Call", "referee_check", "soccer_referee", "referee_parameters", "referee_state", "restart_spot"]

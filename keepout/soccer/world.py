@@ -17,7 +17,21 @@ import numpy as np
 from dm_control import mjcf
 
 from keepout.engine.command import CommandRecord
-from keepout.sim.ball_handling import BallHandling, check_kicks, handle_ball, handling_parameters
+from keepout.sim.ball_handling import (
+    HANDLING_MARKER,
+    T_BALL_BODY,
+    T_BALL_QVEL,
+    T_GOALS,
+    T_HANDLING,
+    T_REFEREE,
+    T_REFEREE_STATE,
+    T_ROBOTS,
+    BallHandling,
+    check_kicks,
+    handle_ball_in_task,
+    handling_parameters,
+    task_layout,
+)
 from keepout.sim.config import WorldConfig
 from keepout.sim.latency import DelayLine
 from keepout.sim.motors import Motors, share_torque
@@ -34,13 +48,11 @@ NOISE_POOL = 1024  # kick direction errors drawn ahead
 def advance_with_ball(mj_step1: int, mj_step2: int, model: int, data: int, due: np.ndarray,
                       rows: np.ndarray, state: np.ndarray, step: int, n_steps: int,
                       motors: Motors, qpos: np.ndarray, qvel: np.ndarray, xfrc: np.ndarray,
-                      robot_qpos: np.ndarray, robot_qvel: np.ndarray, robot_body: np.ndarray,
-                      radii: np.ndarray, ball_qpos: int, ball_qvel: int, ball_body: int,
-                      kick_speed: np.ndarray, dribble: np.ndarray, kicks: np.ndarray,
-                      noise: np.ndarray, cursor: np.ndarray, params: np.ndarray) -> int:
+                      qpos_index: np.ndarray, ball_qpos: int, record: np.ndarray,
+                      params: np.ndarray) -> int:
     """:func:`~keepout.sim.world.advance_steps` with the ball handling
-    (:func:`~keepout.sim.ball_handling.handle_ball`) after the motor firmware, between each
-    step's halves."""
+    (:func:`~keepout.sim.ball_handling.handle_ball_in_task`, as the engine's ball hook runs
+    it) after the motor firmware, between each step's halves."""
     end = step + n_steps
     next_due = apply_due_commands(due, rows, state, step, motors)
     while step < end:
@@ -48,9 +60,7 @@ def advance_with_ball(mj_step1: int, mj_step2: int, model: int, data: int, due: 
         while step < stop:
             call_mj_step(mj_step1, model, data)
             share_torque(motors)
-            handle_ball(qpos, qvel, xfrc, robot_qpos, robot_qvel, robot_body, radii,
-                        ball_qpos, ball_qvel, ball_body, kick_speed, dribble, kicks, noise,
-                        cursor, params)
+            handle_ball_in_task(qpos, qvel, xfrc, qpos_index, ball_qpos, record, params)
             call_mj_step(mj_step2, model, data)
             step += 1
         next_due = apply_due_commands(due, rows, state, step, motors)
@@ -94,23 +104,53 @@ class SoccerWorld(World):
                          seed=seed, poses=poses, ball_position=ball_position,
                          arena=arena(self.preset), field=self.preset.geometry)
         model = self.model
+        n = len(names)
+        #: the task's one parameter array (:func:`~keepout.sim.ball_handling.task_layout`):
+        #: the referee's and the ball handling's numbers, the robots' layout, the kick
+        #: counts and the kick noise; the engine's ``referee_params``
+        layout = task_layout(n, NOISE_POOL)
+        self.layout = layout
+        p = self.task_params = np.zeros(layout["size"])
         #: sensordata addresses of the goal sensors (1 while the ball is inside)
         self.goal_west = int(model.sensor("goal_west_sensor").adr[0])
         self.goal_east = int(model.sensor("goal_east_sensor").adr[0])
-        self.robot_bodies = np.array([model.body(f"{n}/chassis").id for n in names])
+        self.robot_bodies = np.array([model.body(f"{name}/chassis").id for name in names])
         self.ball_body = int(model.body("ball/").id)
-        self.radii = np.array([self.kind(n).radius for n in names])
-        self.record = CommandRecord(len(names))
-        self.kicks = np.zeros(len(names), dtype=np.int64)
+        self.radii = np.array([self.kind(name).radius for name in names])
+        p[T_REFEREE:T_REFEREE_STATE] = referee_parameters(
+            self.preset.half_length, self.preset.half_width, self.preset.walls, time_limit)
+        p[T_GOALS], p[T_GOALS + 1] = self.goal_west, self.goal_east
+        p[T_HANDLING:T_BALL_BODY] = handling_parameters(self.handling, BALL_RADIUS, BALL_MASS,
+                                                        self.config.physics_dt)
+        p[T_BALL_BODY], p[T_BALL_QVEL], p[T_ROBOTS] = self.ball_body, self._ball_qvel, n
+        p[layout["bodies"]], p[layout["radii"]] = self.robot_bodies, self.radii
+        p[layout["qvel"]] = np.asarray(self._qvel_idx).ravel()
+        p[-1] = HANDLING_MARKER
+        #: the referee's parameters and state, views of the task's array
+        self.referee_params = p[T_REFEREE:T_REFEREE_STATE]
+        self.referee_state = p[T_REFEREE_STATE:T_GOALS]
+        #: times each robot's kicker has fired (a view of the task's array)
+        self.kicks = p[layout["kicks"]]
+        self.record = CommandRecord(n)
         self._kick_rng = np.random.default_rng([seed, 7])
-        self._noise = self._kick_rng.standard_normal(NOISE_POOL)
-        self._cursor = np.zeros(1, dtype=np.int64)
-        self._params = handling_parameters(self.handling, BALL_RADIUS, BALL_MASS,
-                                           self.config.physics_dt)
-        self.referee_params = referee_parameters(self.preset.half_length,
-                                                 self.preset.half_width, self.preset.walls,
-                                                 time_limit)
-        self.referee_state = referee_state(np.zeros(2), 0.0)
+        self._refill()
+
+    def _refill(self) -> None:
+        """A fresh pool of kick direction errors from the kick Generator."""
+        self.task_params[self.layout["noise"]] = self._kick_rng.standard_normal(NOISE_POOL)
+        self.task_params[self.layout["cursor"]] = 0
+
+    def prepare_ball_handling(self) -> None:
+        """Before stepping: the kicks asked are within the kicker's range (else a clear
+        error), and the kick noise has room for the kicks to come."""
+        check_kicks(self.record.array["kick_speed"], self.robot_names,
+                    self.handling.kick_limit)
+        if self.task_params[self.layout["cursor"]] > NOISE_POOL - 64:
+            self._refill()
+
+    def use_record(self, record: CommandRecord) -> None:
+        """Read kicks and dribbles from ``record`` (the engine's) from now on."""
+        self.record = record
 
     def reset(self, poses: dict | None = None, ball_position: Sequence[float] | None = None,
               seed: int | Sequence[int] | None = None) -> list:
@@ -118,7 +158,8 @@ class SoccerWorld(World):
         state afresh."""
         out = super().reset(poses, ball_position, seed)
         if hasattr(self, "record"):  # (the first reset runs inside World.__init__)
-            self.record = CommandRecord(len(self.robot_names))
+            self.record.array["kick_speed"] = 0.0
+            self.record.array["dribble"] = 0.0
             self.kicks[:] = 0
             self.referee_state[:] = referee_state(self.true_ball(), 0.0)
         return out
@@ -147,20 +188,13 @@ class SoccerWorld(World):
 
     def advance(self, n_steps: int) -> None:
         """The physics ``n_steps`` steps with the ball handling reading :attr:`record`."""
-        check_kicks(self.record.array["kick_speed"], self.robot_names,
-                    self.handling.kick_limit)
-        if self._cursor[0] > NOISE_POOL - 64:  # refill ahead, from the kick Generator
-            self._noise = self._kick_rng.standard_normal(NOISE_POOL)
-            self._cursor[0] = 0
+        self.prepare_ball_handling()
         line: DelayLine = self.commands
-        array = self.record.array
-        kick, dribble = array["kick_speed"], array["dribble"]
         self.step_count = advance_with_ball(
             MJ_STEP1, MJ_STEP2, self.model_address, self.data_address, line.due, line.rows,
             line.state, self.step_count, n_steps, self.motors, self.qpos, self.data.qvel,
-            self.data.xfrc_applied, self.qpos_index, self._qvel_idx, self.robot_bodies,
-            self.radii, self.ball_qpos, self._ball_qvel, self.ball_body, kick, dribble,
-            self.kicks, self._noise, self._cursor, self._params)
+            self.data.xfrc_applied, self.qpos_index, self.ball_qpos, self.record.array,
+            self.task_params)
 
     def referee(self, time: float) -> int:
         """The referee's :class:`~keepout.soccer.referee.Call` at match time ``time``."""
