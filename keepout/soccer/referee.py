@@ -111,4 +111,5 @@ def restart_spot(ball: np.ndarray, half_length: float, half_width: float,
     return np.array(spots[-1])
 
 
-__all__ = ["Call", "referee_check", "soccer_referee", "referee_parameters", "referee_state", "restart_spot"]
+__all__ = ["Call", "referee_check", "referee_parameters", "referee_state", "restart_spot",
+           "soccer_referee"]
