@@ -1,33 +1,28 @@
-"""A soccer match: two teams of tactics on the soccer world, refereed, frame by frame.
+"""A soccer match: two teams of tactics on the engine, refereed, decision by decision.
 
-Each robot runs its own control stack (:class:`~keepout.control.agent.Agent`: its own
-tracker, ERRT, trapezoidal motion) and one tactic, chosen by a fixed assignment (plays come
-in part 2). Each frame: every agent folds in the camera frames that arrived; its tactic
-reads the robot's :class:`~keepout.soccer.tactics.RobotView` (built from that agent's
-tracker only, mirrored into the team's frame for the away team) and writes the robot's row
-of the command record; the agent drives to the record's target (or holds its velocity); the
-world steps one frame, the kicker and dribbler acting inside the physics loop; the referee
-checks the true state. A goal restarts from kick-off, the conceding team kicking.
-
-The control runs on per-robot Agents behind :class:`Controllers` (one ``Agent.step`` per
-robot per frame): the engine's N-robot compiled frame can take its place when it lands.
+Each robot runs its own control stack on the engine (:class:`~keepout.engine.Engine`: every
+robot's tracker, ERRT and trapezoidal motion in one compiled frame) and one tactic, chosen
+by a fixed assignment (plays come in part 2). Each decision: the engine folds in the camera
+frames that arrived; every tactic reads its robot's :class:`~keepout.soccer.tactics.
+RobotView` (built from that robot's own tracker and its own filter of the ball only,
+mirrored into the team's frame for the away team) and writes the robot's row of the
+engine's command record; the engine runs the frames to the next decision, the kicker and
+dribbler acting inside its physics loop (its ball hook) and the soccer referee
+(:func:`~keepout.soccer.referee.soccer_referee`) checking the true state after each frame.
+A goal restarts from kick-off, the conceding team kicking.
 """
 
 from __future__ import annotations
 
-import math
-import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from keepout.control.agent import Agent, UnreachableTargetWarning
-from keepout.control.motion import drive_wheels
-from keepout.engine.command import CommandMode
+from keepout.engine import Engine, controllers_for
 from keepout.sim.config import WorldConfig
 from keepout.soccer.field import FieldPreset, mirror
-from keepout.soccer.referee import Call, restart_spot
+from keepout.soccer.referee import Call, restart_spot, soccer_referee
 from keepout.soccer.tactics import Order, RobotView, Status, Tactic, make_tactic
 from keepout.soccer.world import SoccerWorld
 
@@ -50,55 +45,6 @@ def _team(specs: Sequence[str]) -> list[str]:
     return [s.strip() for s in specs if s.strip()]
 
 
-class Controllers:
-    """Every robot's Agent: the frame's targets in, wheel speeds out."""
-
-    def __init__(self, world: SoccerWorld, seed: int) -> None:
-        self.world = world
-        self.agents = {name: Agent(name, world.kind(name), world.config, world.field,
-                                   np.random.default_rng([seed, 3, i]))
-                       for i, name in enumerate(world.robot_names)}
-
-    def reset(self, seed: int) -> None:
-        for i, agent in enumerate(self.agents.values()):
-            agent.reset(np.random.default_rng([seed, 3, i]))
-
-    def observe(self, observations: Sequence) -> None:
-        for agent in self.agents.values():
-            for observation in observations:
-                agent.tracker.observe(observation)
-
-    def wheels(self, time: float) -> dict[str, np.ndarray]:
-        """Each robot's wheel speeds for its row of the command record."""
-        out = {}
-        array = self.world.record.array
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", UnreachableTargetWarning)
-            for i, (name, agent) in enumerate(self.agents.items()):
-                row = array[i]
-                mode = int(row["mode"])
-                if mode == CommandMode.VELOCITY and agent.tracker.has(name):
-                    theta = float(agent.tracker.predict_own(time).state[2])
-                    c, s = math.cos(theta), math.sin(theta)
-                    vx, vy = float(row["vx"]), float(row["vy"])
-                    body = np.array([c * vx + s * vy, -s * vx + c * vy, float(row["omega"])])
-                    wheels, executed = np.empty(len(agent.kind.wheel_matrix)), np.empty(3)
-                    drive_wheels(body, agent.kind.wheel_matrix, agent.kind.wheel_pinv,
-                                 agent.kind.max_wheel_speed, wheels, executed)
-                    agent.tracker.record_command(time, executed)
-                    out[name] = wheels
-                    continue
-                if mode == CommandMode.POSE:
-                    x, y = self.world.field.half_length, self.world.field.half_width
-                    target = (min(max(float(row["x"]), -x), x), min(max(float(row["y"]), -y), y))
-                    heading = None if math.isnan(row["heading"]) else float(row["heading"])
-                    agent.set_target(target, heading)
-                else:
-                    agent.set_target(None)
-                out[name] = agent.step((), time)
-        return out
-
-
 class Match:
     """Home against away on one soccer world.
 
@@ -106,12 +52,16 @@ class Match:
         home, away: each robot's tactic as play text (``"goalie"``, ``"shoot Aim"``).
         field: a field preset or its name; ``kinds``: the robots' kind (omni or diff).
         config: the sensing (a realism preset's world); ``seed``: all randomness.
+        decision_frames: camera frames between decisions (1: every frame, 30 Hz).
     """
 
     def __init__(self, home: Sequence[str], away: Sequence[str], *,
                  field: str | FieldPreset = "2002", config: WorldConfig | None = None,
                  seed: int = 0, kinds: str = "omni", seconds: float = 60.0,
-                 poses: dict | None = None, ball: Sequence[float] | None = None) -> None:
+                 poses: dict | None = None, ball: Sequence[float] | None = None,
+                 decision_frames: int = 1) -> None:
+        if decision_frames < 1:
+            raise ValueError(f"decision_frames must be at least 1, got {decision_frames}")
         self.home_specs, self.away_specs = _team(home), _team(away)
         if not self.home_specs:
             raise ValueError("the home team needs at least one robot (a tactic each)")
@@ -120,11 +70,16 @@ class Match:
                                  field=field, config=config, seed=seed, time_limit=seconds,
                                  poses=poses, ball_position=ball)
         self.seed = seed
-        self.controllers = Controllers(self.world, seed)
+        self.decision_frames = decision_frames
+        self.controllers = controllers_for(self.world, [seed, 3])
+        self.engine = Engine(self.world, self.controllers, referee=soccer_referee.address,
+                             referee_params=self.world.task_params)
+        if self.engine.referee_params is not self.world.task_params:
+            raise AssertionError("the engine copied the task's parameter array")
+        self.world.use_record(self.engine.record)
         self.statuses = [Status.RUNNING] * len(self.tactics)
         self.orders = [Order() for _ in self.tactics]
         self.result = MatchResult()
-        self._observations: list = []
 
     # -- views and orders --------------------------------------------------------------------
     def view(self, i: int, time: float) -> RobotView | None:
@@ -132,8 +87,8 @@ class Match:
         itself and the ball."""
         world = self.world
         name = world.robot_names[i]
-        tracker = self.controllers.agents[name].tracker
-        ball = tracker.ball(time)
+        tracker = self.controllers[i].tracker
+        ball = self.engine.ball(i, time)
         if not tracker.has(name) or ball is None:
             return None
         away = i >= world.n_home
@@ -144,14 +99,14 @@ class Match:
         def where(n: str) -> np.ndarray:
             if n == name:
                 return own[:2]
-            return tracker.extrapolate(n, time).state[:2] if tracker.has(n) \
+            return tracker.extrapolated_state(n, time)[:2] if tracker.has(n) \
                 else np.full(2, np.nan)
 
         mates = np.array([where(n) for n in team]).reshape(-1, 2)
         opponents = np.array([where(n) for n in others]).reshape(-1, 2)
         opponents = opponents[np.isfinite(opponents).all(axis=1)]
         pose, velocity = own[:3].copy(), own[3:5].copy()
-        ball_xy, ball_v = ball.state[:2].copy(), ball.state[2:4].copy()
+        ball_xy, ball_v = ball[:2].copy(), ball[2:4].copy()
         if away:
             pose, mates, opponents = mirror(pose), mirror(mates), mirror(opponents)
             velocity, ball_xy, ball_v = -velocity, mirror(ball_xy), -ball_v
@@ -159,7 +114,7 @@ class Match:
                          team.index(name), int(world.kicks[i]), world.preset, time)
 
     def _write(self, i: int, order: Order) -> None:
-        record, away = self.world.record, i >= self.world.n_home
+        record, away = self.engine.record, i >= self.world.n_home
         if order.mode == "pose":
             x, y, heading = order.x, order.y, order.heading
             if away:
@@ -187,14 +142,12 @@ class Match:
             self._write(i, order)
 
     def step(self) -> int:
-        """One frame; returns the referee's call."""
-        world = self.world
-        time = world.time
-        self.controllers.observe(self._observations)
-        self.decide(time)
-        wheels = self.controllers.wheels(time)
-        self._observations = world.step_frame(wheels)
-        call = world.referee(world.time)
+        """One decision and the frames to the next; returns the referee's call."""
+        world, engine = self.world, self.engine
+        engine.sense()
+        self.decide(world.time)
+        world.prepare_ball_handling()
+        _, call = engine.advance(self.decision_frames)
         self._act(call, world.time)
         return call
 
@@ -219,8 +172,11 @@ class Match:
         start afresh (the robots were carried there)."""
         world = self.world
         world.place(world.kickoff_poses(kicking_home), ball=(0.0, 0.0), time=time)
-        self.controllers.reset(self.seed + len(self.result.goals))
-        self._observations = []
+        seeds = np.random.SeedSequence([self.seed, 5, len(self.result.goals)]).spawn(
+            len(self.controllers))
+        for controller, seed in zip(self.controllers, seeds, strict=True):
+            controller.reset(np.random.default_rng(seed))
+        self.engine.reset()
         self.tactics = [make_tactic(s) for s in self.home_specs + self.away_specs]
 
     def play(self, on_frame: Callable[[Match], None] | None = None,
@@ -236,4 +192,4 @@ class Match:
         return self.result
 
 
-__all__ = ["Controllers", "Match", "MatchResult"]
+__all__ = ["Match", "MatchResult"]

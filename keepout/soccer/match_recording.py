@@ -54,9 +54,9 @@ class MatchLogger:
         self.true_trail.append(ball)
         rec.log("ball/true_path", rr.LineStrips2D([np.array(self.true_trail)],
                                                   colors=[BALL_COLOR]))
-        tracked = match.controllers.agents[world.robot_names[0]].tracker.ball(world.time)
+        tracked = match.engine.ball(0, world.time)  # the first robot's filter of the ball
         if tracked is not None:
-            xy = tracked.state[:2]
+            xy = tracked[:2]
             rec.log("ball/tracked", rr.Points2D([xy], radii=[0.015], colors=[TRACKED_COLOR]))
             self.tracked_trail.append(xy.copy())
             rec.log("ball/tracked_path", rr.LineStrips2D([np.array(self.tracked_trail)],
