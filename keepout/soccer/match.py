@@ -92,19 +92,19 @@ class Match:
         if not tracker.has(name) or ball is None:
             return None
         away = i >= world.n_home
-        own = tracker.predict_own(time).state
-        team = world.names_away if away else world.names_home
-        others = world.names_home if away else world.names_away
-
-        def where(n: str) -> np.ndarray:
-            if n == name:
-                return own[:2]
-            return tracker.extrapolated_state(n, time)[:2] if tracker.has(n) \
-                else np.full(2, np.nan)
-
-        mates = np.array([where(n) for n in team]).reshape(-1, 2)
-        opponents = np.array([where(n) for n in others]).reshape(-1, 2)
+        own = tracker.predicted_own_state(time)
+        rows = tracker.layout(world.robot_names)
+        if rows is None:  # not every robot seen yet: one at a time
+            xy = np.array([tracker.extrapolated_state(n, time)[:2] if tracker.has(n)
+                           else np.full(2, np.nan) for n in world.robot_names])
+        else:  # every robot's mean at constant velocity, as extrapolated_state does
+            dt = np.maximum(time - tracker.times[rows], 0.0)[:, None]
+            xy = tracker.means[rows, :2] + dt * tracker.means[rows, 3:5]
+        xy[i] = own[:2]
+        home = xy[:world.n_home]
+        mates, opponents = (xy[world.n_home:], home) if away else (home, xy[world.n_home:])
         opponents = opponents[np.isfinite(opponents).all(axis=1)]
+        team = world.names_away if away else world.names_home
         pose, velocity = own[:3].copy(), own[3:5].copy()
         ball_xy, ball_v = ball[:2].copy(), ball[2:4].copy()
         if away:

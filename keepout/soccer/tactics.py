@@ -118,8 +118,9 @@ def _wrap(a: float) -> float:
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
-    n = float(np.hypot(*v))
-    return np.array([1.0, 0.0]) if n < 1e-9 else np.asarray(v, dtype=float) / n
+    x, y = float(v[0]), float(v[1])
+    n = math.hypot(x, y)
+    return np.array([1.0, 0.0]) if n < 1e-9 else np.array([x / n, y / n])
 
 
 def _inside(view: RobotView, point: np.ndarray, margin: float = ROBOT_RADIUS + 0.03) -> np.ndarray:
@@ -226,24 +227,21 @@ class Velocity(Tactic):
 
 def best_shot(view: RobotView) -> np.ndarray:
     """The point of their goal mouth farthest (in angle, from the ball) from every opponent
-    near the shot: the Aim of ``shoot Aim``."""
+    ahead of the ball: the Aim of ``shoot Aim``."""
     gw = view.field.goal_width / 2 - BALL_RADIUS - 0.03
-    candidates = np.linspace(-gw, gw, 11)
-    best, best_clearance = np.array([view.field.half_length, 0.0]), -1.0
-    for y in candidates:
-        target = np.array([view.field.half_length, y])
-        direction = _angle(target - view.ball)
-        clearance = math.pi
-        for opp in view.opponents:
-            rel = opp - view.ball
-            if float(rel @ _unit(target - view.ball)) <= 0:
-                continue  # behind the ball
-            dist = float(np.hypot(*rel))
-            width = math.asin(min(1.0, (ROBOT_RADIUS + BALL_RADIUS) / max(dist, 1e-6)))
-            clearance = min(clearance, abs(_wrap(_angle(rel) - direction)) - width)
-        if clearance > best_clearance + 1e-9:
-            best, best_clearance = target, clearance
-    return best
+    ys = np.linspace(-gw, gw, 11)
+    hl = view.field.half_length
+    directions = np.arctan2(ys - view.ball[1], hl - view.ball[0])  # (11,)
+    rel = view.opponents - view.ball  # (m, 2)
+    if not len(rel):
+        return np.array([hl, ys[len(ys) // 2]])
+    distance = np.maximum(np.hypot(rel[:, 0], rel[:, 1]), 1e-6)
+    ahead = rel[:, 0] * np.cos(directions)[:, None] + rel[:, 1] * np.sin(directions)[:, None]
+    width = np.arcsin(np.minimum(1.0, (ROBOT_RADIUS + BALL_RADIUS) / distance))
+    gap = np.abs(np.angle(np.exp(1j * (np.arctan2(rel[:, 1], rel[:, 0])[None, :]
+                                       - directions[:, None])))) - width[None, :]
+    clearance = np.where(ahead > 0, gap, math.pi).min(axis=1)  # (11,)
+    return np.array([hl, ys[int(np.argmax(clearance))]])
 
 
 class Shoot(Tactic):
