@@ -59,7 +59,8 @@ def main() -> None:
     simulated = done / world.config.camera_rate
     print(f"5 v 5, ball, {len(match.tactics)} tactics, decisions every "
           f"{args.decision_frames} frame(s), {simulated:.1f} simulated s")
-    print(f"match on the engine: {match_time:.2f} s wall ({simulated / match_time:.1f}x real time)")
+    print(f"match on the engine: {match_time:.2f} s wall "
+          f"({simulated / match_time:.1f}x real time)")
     print(f"raw MuJoCo replay:   {raw_time:.2f} s wall ({simulated / raw_time:.1f}x real time)")
     print(f"ratio (raw / match): {raw_time / match_time:.2f}; score {match.result.home}-{match.result.away}; "
           f"contacts now {world.data.ncon}, kicks {int(np.sum(world.kicks))}")

@@ -155,7 +155,7 @@ def kick_towards(view: RobotView, order: Order, target: np.ndarray, speed: float
         order.go_to(_inside(view, ball - aim * (TOUCH + 0.12)), heading)
         return
     if aligned and lateral < 0.03:
-        order.go_to(_inside(view, ball + aim * 0.1, ROBOT_RADIUS), heading)
+        order.go_to(_inside(view, ball + aim * 0.1, ROBOT_RADIUS + 0.011), heading)
         order.kick_speed = speed
         order.dribble = 0.5
     else:
