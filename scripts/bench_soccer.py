@@ -62,7 +62,8 @@ def main() -> None:
     print(f"match on the engine: {match_time:.2f} s wall "
           f"({simulated / match_time:.1f}x real time)")
     print(f"raw MuJoCo replay:   {raw_time:.2f} s wall ({simulated / raw_time:.1f}x real time)")
-    print(f"ratio (raw / match): {raw_time / match_time:.2f}; score {match.result.home}-{match.result.away}; "
+    score = f"{match.result.home}-{match.result.away}"
+    print(f"ratio (raw / match): {raw_time / match_time:.2f}; score {score}; "
           f"contacts now {world.data.ncon}, kicks {int(np.sum(world.kicks))}")
 
 
