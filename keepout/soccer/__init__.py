@@ -14,7 +14,19 @@
 * :mod:`keepout.soccer.adaptation_report`: the study ``keepout soccer adapt`` runs, its
   summary, CSV and figure.
 
-The plays of Tables 7.2, 7.4 and 7.5 ship in ``keepout/soccer/plays/``. The multi-robot
-match, the tactics' behaviour and the play executor (§7.2.3) come later; the view here is
-the interface they will fill.
+The match (issue 20, part 1):
+
+* :mod:`keepout.soccer.field`: the 2002 field (walls) and the Division B field (no walls,
+  six a side) as MJCF, with goals, goal sites and kick-off positions;
+* :mod:`keepout.soccer.world`: :class:`~keepout.soccer.world.SoccerWorld`, the world with
+  the kicker and dribbler (:mod:`keepout.sim.ball_handling`) and the goals' sensors;
+* :mod:`keepout.soccer.referee`: the compiled referee (goals, out of play, stuck ball,
+  time limit), also as the engine's ``cfunc`` referee;
+* :mod:`keepout.soccer.tactics`: the tactics' behaviour (what is missing: ``MISSING``);
+* :mod:`keepout.soccer.match`: a match of tactics on the engine; ``match_recording`` its
+  rerun file; :mod:`keepout.soccer.scenarios` the tactic rates; :mod:`keepout.soccer.env`
+  the PettingZoo environment.
+
+The plays of Tables 7.2, 7.4 and 7.5 ship in ``keepout/soccer/plays/``. The play executor
+(§7.2.3) comes in part 2.
 """
