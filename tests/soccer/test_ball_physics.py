@@ -171,3 +171,17 @@ def test_a_gentle_stop_keeps_the_ball():
         drive(world, 1, 0.6 * (29 - k) / 30, 0.0)
     drive(world, 10, 0.0, 0.0)
     assert ball_at_front(world)
+
+
+def test_a_diff_robot_kicks_along_its_heading_too():
+    theta = 0.5
+    ball = (FRONT * math.cos(theta), FRONT * math.sin(theta))
+    world = SoccerWorld(["diff"], poses={"home0": (0.0, 0.0, theta)}, ball_position=ball)
+    world.record.kick(0, 3.0)
+    for _ in range(20):
+        world.advance(1)
+        if world.kicks[0]:
+            break
+    assert world.kicks[0] == 1 and abs(ball_speed(world) - 3.0) <= 0.15
+    direction = math.atan2(*world.true_ball_velocity()[::-1])
+    assert abs(direction - theta) < math.radians(10)
