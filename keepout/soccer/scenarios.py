@@ -134,6 +134,8 @@ def main(trials: int = 50) -> None:
     print(measure("pass -> receive_pass, 1.5 m", pass_trial, trials))
     print(measure("midfield shot stopped by goalie + block",
                   lambda s: midfield_shot_stopped(s, ("goalie", "block 300 900 0")), trials))
+    print(measure("midfield shot stopped by a goalie alone",
+                  lambda s: midfield_shot_stopped(s, ("goalie",)), trials))
     print(measure("midfield shot stopped by nobody",
                   lambda s: midfield_shot_stopped(s, ()), trials))
     fractions = [mark_fraction(k) for k in range(trials)]
