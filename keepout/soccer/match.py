@@ -19,12 +19,18 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from keepout.engine import Engine, controllers_for
+from keepout.engine import BallFilterConfig, Engine, controllers_for
 from keepout.sim.config import WorldConfig
 from keepout.soccer.field import FieldPreset, mirror
 from keepout.soccer.referee import Call, restart_spot, soccer_referee
 from keepout.soccer.tactics import Order, RobotView, Status, Tactic, make_tactic
 from keepout.soccer.world import SoccerWorld
+
+
+#: The ball's rolling deceleration on the soccer floor (``ball.xml``), m/s^2: measured, a
+#: ball rolled at 0.5 and 2 m/s slows by 0.36 m/s in a second (tests/soccer/
+#: test_ball_physics.py); the views' ball filters predict with it.
+ROLLING_DECELERATION = 0.36
 
 
 @dataclass
@@ -73,7 +79,9 @@ class Match:
         self.decision_frames = decision_frames
         self.controllers = controllers_for(self.world, [seed, 3])
         self.engine = Engine(self.world, self.controllers, referee=soccer_referee.address,
-                             referee_params=self.world.task_params)
+                             referee_params=self.world.task_params,
+                             ball_filter=BallFilterConfig(
+                                 rolling_deceleration=ROLLING_DECELERATION))
         if self.engine.referee_params is not self.world.task_params:
             raise AssertionError("the engine copied the task's parameter array")
         self.world.use_record(self.engine.record)
