@@ -26,7 +26,6 @@ from keepout.soccer.referee import Call, restart_spot, soccer_referee
 from keepout.soccer.tactics import Order, RobotView, Status, Tactic, make_tactic
 from keepout.soccer.world import SoccerWorld
 
-
 #: The ball's rolling deceleration on the soccer floor (``ball.xml``), m/s^2: measured, a
 #: ball rolled at 0.5 and 2 m/s slows by 0.36 m/s in a second (tests/soccer/
 #: test_ball_physics.py); the views' ball filters predict with it.
