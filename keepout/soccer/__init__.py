@@ -20,8 +20,19 @@
 * :mod:`keepout.soccer.evaluation`: the play evaluation of §7.3.2 (``keepout soccer
   plays``), its table beside Table 7.8 and the thesis's claims checked on a table.
 
+The match (issue 20, part 1):
+
+* :mod:`keepout.soccer.field`: the 2002 field (walls) and the Division B field (no walls,
+  six a side) as MJCF, with goals, goal sites and kick-off positions;
+* :mod:`keepout.soccer.world`: :class:`~keepout.soccer.world.SoccerWorld`, the world with
+  the kicker and dribbler (:mod:`keepout.sim.ball_handling`) and the goals' sensors;
+* :mod:`keepout.soccer.referee`: the compiled referee (goals, out of play, stuck ball,
+  time limit), also as the engine's ``cfunc`` referee;
+* :mod:`keepout.soccer.tactics`: the tactics' behaviour (what is missing: ``MISSING``);
+* :mod:`keepout.soccer.match`: a match of tactics on the engine; ``match_recording`` its
+  rerun file; :mod:`keepout.soccer.scenarios` the tactic rates; :mod:`keepout.soccer.env`
+  the PettingZoo environment.
+
 The plays of Tables 7.2, 7.4 and 7.5 ship in ``keepout/soccer/plays/``, those of Table 7.7
-in ``plays/table_7_7/`` and the three defences in ``plays/defences/``. The multi-robot match
-and the tactics' behaviour come later; the view and the tactic protocol here are the
-interfaces they will fill.
+in ``plays/table_7_7/`` and the three defences in ``plays/defences/``.
 """

@@ -1,0 +1,202 @@
+"""A soccer match: two teams of tactics on the engine, refereed, decision by decision.
+
+Each robot runs its own control stack on the engine (:class:`~keepout.engine.Engine`: every
+robot's tracker, ERRT and trapezoidal motion in one compiled frame) and one tactic, chosen
+by a fixed assignment (plays come in part 2). Each decision: the engine folds in the camera
+frames that arrived; every tactic reads its robot's :class:`~keepout.soccer.tactics.
+RobotView` (built from that robot's own tracker and its own filter of the ball only,
+mirrored into the team's frame for the away team) and writes the robot's row of the
+engine's command record; the engine runs the frames to the next decision, the kicker and
+dribbler acting inside its physics loop (its ball hook) and the soccer referee
+(:func:`~keepout.soccer.referee.soccer_referee`) checking the true state after each frame.
+A goal restarts from kick-off, the conceding team kicking.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from keepout.engine import BallFilterConfig, Engine, controllers_for
+from keepout.sim.config import WorldConfig
+from keepout.soccer.field import FieldPreset, mirror
+from keepout.soccer.referee import Call, restart_spot, soccer_referee
+from keepout.soccer.tactics import Order, RobotView, Status, Tactic, make_tactic
+from keepout.soccer.world import SoccerWorld
+
+#: The ball's rolling deceleration on the soccer floor (``ball.xml``), m/s^2: measured, a
+#: ball rolled at 0.5 and 2 m/s slows by 0.36 m/s in a second (tests/soccer/
+#: test_ball_physics.py); the views' ball filters predict with it.
+ROLLING_DECELERATION = 0.36
+
+
+@dataclass
+class MatchResult:
+    """The score (home, away), the goals' times (s) and the referee's other calls."""
+
+    home: int = 0
+    away: int = 0
+    goals: list[tuple[float, str]] = field(default_factory=list)
+    calls: list[tuple[float, str]] = field(default_factory=list)
+    duration: float = 0.0
+
+    def __str__(self) -> str:
+        return f"home {self.home} - {self.away} away after {self.duration:.1f} s"
+
+
+def _team(specs: Sequence[str]) -> list[str]:
+    return [s.strip() for s in specs if s.strip()]
+
+
+class Match:
+    """Home against away on one soccer world.
+
+    Args:
+        home, away: each robot's tactic as play text (``"goalie"``, ``"shoot Aim"``).
+        field: a field preset or its name; ``kinds``: the robots' kind (omni or diff).
+        config: the sensing (a realism preset's world); ``seed``: all randomness.
+        decision_frames: camera frames between decisions (1: every frame, 30 Hz).
+    """
+
+    def __init__(self, home: Sequence[str], away: Sequence[str], *,
+                 field: str | FieldPreset = "2002", config: WorldConfig | None = None,
+                 seed: int = 0, kinds: str = "omni", seconds: float = 60.0,
+                 poses: dict | None = None, ball: Sequence[float] | None = None,
+                 decision_frames: int = 1) -> None:
+        if decision_frames < 1:
+            raise ValueError(f"decision_frames must be at least 1, got {decision_frames}")
+        self.home_specs, self.away_specs = _team(home), _team(away)
+        if not self.home_specs:
+            raise ValueError("the home team needs at least one robot (a tactic each)")
+        self.tactics: list[Tactic] = [make_tactic(s) for s in self.home_specs + self.away_specs]
+        self.world = SoccerWorld([kinds] * len(self.home_specs), [kinds] * len(self.away_specs),
+                                 field=field, config=config, seed=seed, time_limit=seconds,
+                                 poses=poses, ball_position=ball)
+        self.seed = seed
+        self.decision_frames = decision_frames
+        self.controllers = controllers_for(self.world, [seed, 3])
+        self.engine = Engine(self.world, self.controllers, referee=soccer_referee.address,
+                             referee_params=self.world.task_params,
+                             ball_filter=BallFilterConfig(
+                                 rolling_deceleration=ROLLING_DECELERATION))
+        if self.engine.referee_params is not self.world.task_params:
+            raise AssertionError("the engine copied the task's parameter array")
+        self.world.use_record(self.engine.record)
+        self.statuses = [Status.RUNNING] * len(self.tactics)
+        self.orders = [Order() for _ in self.tactics]
+        self.result = MatchResult()
+
+    # -- views and orders --------------------------------------------------------------------
+    def view(self, i: int, time: float) -> RobotView | None:
+        """Robot ``i``'s view from its own tracker (team frame), None before it sees
+        itself and the ball."""
+        world = self.world
+        name = world.robot_names[i]
+        tracker = self.controllers[i].tracker
+        ball = self.engine.ball(i, time)
+        if not tracker.has(name) or ball is None:
+            return None
+        away = i >= world.n_home
+        own = tracker.predicted_own_state(time)
+        rows = tracker.layout(world.robot_names)
+        if rows is None:  # not every robot seen yet: one at a time
+            xy = np.array([tracker.extrapolated_state(n, time)[:2] if tracker.has(n)
+                           else np.full(2, np.nan) for n in world.robot_names])
+        else:  # every robot's mean at constant velocity, as extrapolated_state does
+            dt = np.maximum(time - tracker.times[rows], 0.0)[:, None]
+            xy = tracker.means[rows, :2] + dt * tracker.means[rows, 3:5]
+        xy[i] = own[:2]
+        home = xy[:world.n_home]
+        mates, opponents = (xy[world.n_home:], home) if away else (home, xy[world.n_home:])
+        opponents = opponents[np.isfinite(opponents).all(axis=1)]
+        team = world.names_away if away else world.names_home
+        pose, velocity = own[:3].copy(), own[3:5].copy()
+        ball_xy, ball_v = ball[:2].copy(), ball[2:4].copy()
+        if away:
+            pose, mates, opponents = mirror(pose), mirror(mates), mirror(opponents)
+            velocity, ball_xy, ball_v = -velocity, mirror(ball_xy), -ball_v
+        return RobotView(pose, velocity, ball_xy, ball_v, mates, opponents,
+                         team.index(name), int(world.kicks[i]), world.preset, time)
+
+    def _write(self, i: int, order: Order) -> None:
+        record, away = self.engine.record, i >= self.world.n_home
+        if order.mode == "pose":
+            x, y, heading = order.x, order.y, order.heading
+            if away:
+                x, y = -x, -y
+                heading = None if heading is None else float(mirror([0, 0, heading])[2])
+            record.go_to(i, x, y, heading)
+        elif order.mode == "velocity":
+            sign = -1.0 if away else 1.0
+            record.hold_velocity(i, sign * order.vx, sign * order.vy, order.omega)
+        else:
+            record.stop(i)
+        limit = self.world.handling.kick_limit
+        record.kick(i, min(order.kick_speed, limit))
+        record.dribble(i, order.dribble)
+
+    # -- the frame ---------------------------------------------------------------------------
+    def decide(self, time: float) -> None:
+        """Every robot's tactic, at decision rate (here every frame)."""
+        for i, tactic in enumerate(self.tactics):
+            view = self.view(i, time)
+            order = Order()
+            if view is not None:
+                self.statuses[i] = tactic.step(view, order)
+            self.orders[i] = order
+            self._write(i, order)
+
+    def step(self) -> int:
+        """One decision and the frames to the next; returns the referee's call."""
+        world, engine = self.world, self.engine
+        engine.sense()
+        self.decide(world.time)
+        world.prepare_ball_handling()
+        _, call = engine.advance(self.decision_frames)
+        self._act(call, world.time)
+        return call
+
+    def _act(self, call: int, time: float) -> None:
+        world, result = self.world, self.result
+        if call in (Call.GOAL_WEST, Call.GOAL_EAST):
+            scorer = "away" if call == Call.GOAL_WEST else "home"
+            if scorer == "home":
+                result.home += 1
+            else:
+                result.away += 1
+            result.goals.append((time, scorer))
+            self.kickoff(kicking_home=scorer == "away", time=time)
+        elif call in (Call.OUT, Call.STUCK):
+            spot = restart_spot(world.true_ball(), world.preset.half_length,
+                                world.preset.half_width, world.true_poses(), 0.15)
+            result.calls.append((time, Call(call).name.lower()))
+            world.place(ball=spot, time=time)
+
+    def kickoff(self, kicking_home: bool, time: float) -> None:
+        """Everyone to kick-off positions, the ball to the centre; trackers and tactics
+        start afresh (the robots were carried there)."""
+        world = self.world
+        world.place(world.kickoff_poses(kicking_home), ball=(0.0, 0.0), time=time)
+        seeds = np.random.SeedSequence([self.seed, 5, len(self.result.goals)]).spawn(
+            len(self.controllers))
+        for controller, seed in zip(self.controllers, seeds, strict=True):
+            controller.reset(np.random.default_rng(seed))
+        self.engine.reset()
+        self.tactics = [make_tactic(s) for s in self.home_specs + self.away_specs]
+
+    def play(self, on_frame: Callable[[Match], None] | None = None,
+             stop_when: Callable[[Match], bool] | None = None) -> MatchResult:
+        """Frames until time is up (or ``stop_when``); the result."""
+        while True:
+            call = self.step()
+            if on_frame is not None:
+                on_frame(self)
+            if call == Call.TIME_UP or (stop_when is not None and stop_when(self)):
+                break
+        self.result.duration = self.world.time
+        return self.result
+
+
+__all__ = ["Match", "MatchResult"]
