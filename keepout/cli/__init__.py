@@ -10,9 +10,11 @@ a read-only folder) ends the command with one line naming the problem, not a tra
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
 import pkgutil
 import sys
+import warnings
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -36,13 +38,31 @@ def main(argv: list[str] | None = None) -> int:
         parser.print_help()
         return 2
     try:
-        return int(args.func(args) or 0)
+        with notes_as_lines(args.command):
+            return int(args.func(args) or 0)
     except ValueError as error:
         print(f"keepout {args.command}: error: {error}", file=sys.stderr)
         return 2
     except OSError as error:  # disk full, no permission, a missing file, a file for a folder
         print(f"keepout {args.command}: error: {os_error_message(error)}", file=sys.stderr)
         return 1
+
+
+@contextlib.contextmanager
+def notes_as_lines(command: str):
+    """keepout's notes (``PolicyNote``: a saved policy's task unchecked or allowed to differ)
+    print as one line, ``keepout CMD: note: ...``, not as a warning with its source line."""
+    with warnings.catch_warnings():
+        original = warnings.showwarning
+
+        def show(message, category, filename, lineno, file=None, line=None):
+            if category.__name__ == "PolicyNote":
+                print(f"keepout {command}: note: {message}", file=sys.stderr)
+            else:
+                original(message, category, filename, lineno, file, line)
+
+        warnings.showwarning = show
+        yield
 
 
 def os_error_message(error: OSError) -> str:

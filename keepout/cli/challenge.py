@@ -5,7 +5,8 @@ from __future__ import annotations
 import argparse
 
 from keepout.cli import numbers
-from keepout.cli.train import add_task_options, keepout_config
+from keepout.cli.report import add_json_option
+from keepout.cli.task_options import add_task_options, task_settings
 
 SIDES = ("attacker", "defender")
 GAMES = ("keepout", "goofspiel", "gridsoccer")
@@ -43,6 +44,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--resume", action="store_true",
                         help="continue the challenger in the folder from its checkpoint")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_json_option(parser)
     add_task_options(parser)
     parser.set_defaults(func=run_challenge)
 
@@ -110,7 +112,8 @@ def _keepout(args: argparse.Namespace) -> int:
     from keepout.task.training import Run, TrainConfig
 
     policy = Path(args.policy)
-    config = keepout_config(args)
+    task = task_settings(args, [args.policy])
+    config = task.keepout
     load_policy(policy, args.side, config)  # fail early on a wrong side or tile coding
     other = SIDES[1 - SIDES.index(args.side)]
     folder = Path(args.out) if args.out else policy.with_name(f"{policy.stem}-challenger")
@@ -118,17 +121,26 @@ def _keepout(args: argparse.Namespace) -> int:
     train = TrainConfig(attacker=players["attacker"], defender=players["defender"],
                         trials=args.trials, seed=args.seed,
                         checkpoint_every=args.checkpoint_every, keepout=config,
-                        latency=args.latency)
+                        latency=task.latency, position_noise=task.position_noise)
     with Run(train, folder, resume=args.resume) as run:
         result, challenger = train_and_evaluate(run, args, policy, other)
+    from keepout.cli.report import emit, estimate, success, success_line
+    from keepout.task.rules import Outcome
+
     better = "lower" if args.side == "defender" else "higher"
-    print(f"{policy} ({args.side}, frozen) v its challenger ({other}, {args.trials} trials "
-          f"at the fixed rate delta_l), {args.eval_trials} evaluation trials:")
-    print(f"worst-case value (attacker's expected discounted reward; {better} is better for "
-          f"the {args.side}): {result.value}")
-    print(f"attacker success rate: {result.success}")
-    print(f"challenger: {challenger}")
-    print("worst case found by: grawolf (the only challenger kind keepout offers yet)")
+    scored = sum(r.outcome is Outcome.SCORED for r in result.results)
+    emit(args, [
+        f"{policy} ({args.side}, frozen) v its challenger ({other}, {args.trials} trials "
+        f"at the fixed rate delta_l), {args.eval_trials} evaluation trials:",
+        f"worst-case value (attacker's expected discounted reward; {better} is better for "
+        f"the {args.side}): {result.value}",
+        success_line(scored, args.eval_trials),
+        f"challenger: {challenger}",
+        "worst case found by: grawolf (the only challenger kind keepout offers yet)",
+    ], {"command": "challenge", "policy": policy, "side": args.side,
+        "trials": args.trials, "eval_trials": args.eval_trials, "seed": args.seed,
+        "worst_case_value": estimate(result.value), "success": success(scored, args.eval_trials),
+        "challenger": challenger, "settings": task.to_dict()})
     return 0
 
 
@@ -142,7 +154,7 @@ def train_and_evaluate(run, args: argparse.Namespace, policy, other: str):
 
     config = run.config.keepout
     total = args.trials + args.eval_trials
-    with tqdm(total=total, initial=run.done, unit="trial", disable=args.quiet,
+    with tqdm(total=total, initial=run.done, unit="trial", disable=args.quiet or args.json,
               desc="challenge") as bar:
         summary = run.train(lambda _k, _record: bar.update(1))
         challenger = summary.policies[other]

@@ -5,6 +5,9 @@ from __future__ import annotations
 import argparse
 
 from keepout.cli import numbers
+from keepout.cli.task_options import add_task_options, task_settings
+
+RECORDING = "recording.rrd"
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -15,7 +18,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
             "Play N keepout trials between two players and write them to a rerun .rrd file: "
             "true poses, each agent's own view (its robot predicted, the opponent latent), "
             "ERRT trees and paths, action points, chosen actions, action probabilities and "
-            "each trial's outcome. Open it with `rerun FILE.rrd`."
+            "each trial's outcome. Open it with `rerun OUT/recording.rrd`. Takes train's task "
+            "options; a saved policy plays under its own task unless told otherwise."
         ),
     )
     parser.add_argument("--attacker", default="random", metavar="POLICY",
@@ -24,31 +28,48 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--defender", default="random", metavar="POLICY",
                         help="as --attacker (scripted: midpoint)")
     parser.add_argument("--trials", type=numbers.count, default=3, help="trials to record")
-    parser.add_argument("--seed", type=numbers.seed, default=0,
-                        help="trial k is seeded by [SEED, k]")
-    parser.add_argument("--out", default="keepout.rrd", metavar="FILE.rrd",
-                        help="recording to write (its folder must exist)")
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument("--out", default="runs/recording", metavar="FOLDER",
+                       help=f"folder to write {RECORDING} into (made if missing)")
+    where.add_argument("--file", metavar="FILE.rrd", default=None,
+                       help="write the recording to this file instead (its folder must exist)")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_task_options(parser)
     parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    from keepout.task.config import KeepoutConfig
+    from pathlib import Path
+
+    from tqdm import tqdm
+
     from keepout.task.players import make_player
     from keepout.task.recording import check_output_path, record
     from keepout.task.rules import Outcome
     from keepout.task.trial import SIDES, KeepoutMatch
 
-    if args.trials < 1:
-        raise ValueError(f"--trials must be at least 1, got {args.trials}")
-    out = check_output_path(args.out)
-    config = KeepoutConfig()
     specs = {"attacker": args.attacker, "defender": args.defender}
-    players = {side: make_player(specs[side], side, config) for side in SIDES}
-    match = KeepoutMatch(config)
-    results = record(match, players, args.trials, args.seed, out)
-    for k, result in enumerate(results):
-        print(f"trial {k}: {result.outcome.value} after {result.duration:.2f} s "
-              f"(attacker discounted reward {result.attacker_return:.3f})")
+    task = task_settings(args, list(specs.values()))
+    players = {side: make_player(specs[side], side, task.keepout) for side in SIDES}
+    if args.file is not None:
+        out = check_output_path(args.file)
+    else:
+        folder = Path(args.out)
+        if folder.exists() and not folder.is_dir():
+            raise ValueError(f"{folder} is a file, not a folder")
+        out = folder / RECORDING
+    match = KeepoutMatch(task.keepout, task.world_config())
+    out.parent.mkdir(parents=True, exist_ok=True)
+    lines = []
+    with tqdm(total=args.trials, unit="trial", disable=args.quiet, desc="record") as bar:
+        def on_trial(k, result):
+            lines.append(f"trial {k}: {result.outcome.value} after {result.duration:.2f} s "
+                         f"(attacker discounted reward {result.attacker_return:.3f})")
+            bar.update(1)
+
+        results = record(match, players, args.trials, args.seed, out, on_trial)
+    print("\n".join(lines))
     scored = sum(r.outcome is Outcome.SCORED for r in results)
-    print(f"attacker scored {scored} of {len(results)}; recording written to {out}")
+    print(f"attacker scored {scored} of {len(results)}; recording written to {out} "
+          f"(view with `rerun {out}`)")
     return 0

@@ -5,35 +5,11 @@ from __future__ import annotations
 import argparse
 
 from keepout.cli import numbers
+from keepout.cli.report import add_json_option
+from keepout.cli.task_options import add_task_options, task_settings
 
 PLAYER_HELP = ("wolf, fast, slow, challenger, random, straight, midpoint, zigzag, faker, "
                "or a saved policy (.npz, frozen)")
-
-
-def add_task_options(parser: argparse.ArgumentParser) -> None:
-    """Options shared by every command that plays keepout."""
-    parser.add_argument("--radius", type=numbers.positive, default=None,
-                        help="keepout circle radius, m (default: the measured default)")
-    parser.add_argument("--attacker-kind", default="omni", help="omni or diff")
-    parser.add_argument("--defender-kind", default="omni", help="omni or diff")
-    parser.add_argument("--no-collision-rule", action="store_true",
-                        help="let collisions happen without ending the trial")
-    parser.add_argument("--critic-start", choices=("lowest", "zero"), default="lowest",
-                        help="learners' critics start at their side's lowest reward (default) "
-                             "or at zero, as in the thesis (optimistic for the defender)")
-    parser.add_argument("--latency", type=numbers.non_negative, default=0.1,
-                        help="total latency, s")
-    parser.add_argument("--seed", type=numbers.seed, default=0)
-
-
-def keepout_config(args: argparse.Namespace):
-    from keepout.task.config import KeepoutConfig
-
-    spec = {"attacker_kind": args.attacker_kind, "defender_kind": args.defender_kind,
-            "collision_rule": not args.no_collision_rule, "critic_start": args.critic_start}
-    if args.radius is not None:
-        spec["circle_radius"] = args.radius
-    return KeepoutConfig(**spec)
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -55,6 +31,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                        help="trials of the final players to record to <out>/final.rrd "
                             "(0: none)")
     train.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_json_option(train)
     add_task_options(train)
     train.set_defaults(func=run_train)
 
@@ -66,6 +43,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     evaluate.add_argument("--defender", default="random", help=PLAYER_HELP)
     evaluate.add_argument("--trials", type=numbers.count, default=200)
     evaluate.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_json_option(evaluate)
     add_task_options(evaluate)
     evaluate.set_defaults(func=run_eval)
 
@@ -73,9 +51,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def run_train(args: argparse.Namespace) -> int:
     from keepout.task.training import Run, TrainConfig
 
+    task = task_settings(args, [args.attacker, args.defender])
     config = TrainConfig(attacker=args.attacker, defender=args.defender, trials=args.trials,
                          seed=args.seed, checkpoint_every=args.checkpoint_every,
-                         keepout=keepout_config(args), latency=args.latency)
+                         keepout=task.keepout, latency=task.latency,
+                         position_noise=task.position_noise)
     if args.out is None and args.resume:
         raise ValueError("--resume needs --out, the folder of the run to continue")
     with Run(config, args.out or next_free_folder("runs/keepout"), resume=args.resume) as run:
@@ -87,29 +67,39 @@ def train_and_report(run, args: argparse.Namespace) -> None:
     """Train the (locked) run with a progress bar, print where everything is, record."""
     from tqdm import tqdm
 
+    from keepout.cli.report import emit, success, success_line
     from keepout.task.training import RunningRate
 
     config = run.config
     rate = RunningRate(100)
-    bar = tqdm(total=config.trials, initial=run.done, unit="trial", disable=args.quiet,
-               desc="keepout")
+    bar = tqdm(total=config.trials, initial=run.done, unit="trial",
+               disable=args.quiet or args.json, desc="keepout")
 
     def on_trial(k: int, record: dict) -> None:
-        success = rate.add(record["outcome"] == "scored")
-        bar.set_postfix_str(f"attacker success {success:.0%} (last 100)", refresh=False)
+        rate_now = rate.add(record["outcome"] == "scored")
+        bar.set_postfix_str(f"attacker success {rate_now:.0%} (last 100)", refresh=False)
         bar.update(1)
 
     summary = run.train(on_trial)
     bar.close()
-    print(f"trained {summary.trials} trials of {config.attacker} (attacker) v "
-          f"{config.defender} (defender), seed {config.seed}")
-    print(f"attacker success: {summary.success_rate:.1%} overall, "
-          f"{summary.recent_success_rate:.1%} over the last {min(500, summary.trials)} trials; "
-          f"mean discounted reward {summary.mean_return:.4f}")
-    print(f"log:        {run.log_path}")
-    print(f"checkpoint: {run.checkpoint_dir}")
-    for side, path in summary.policies.items():
-        print(f"{side} policy: {path}")
+    scored = round(summary.success_rate * summary.trials)
+    recent = min(500, summary.trials)
+    lines = [f"trained {summary.trials} trials of {config.attacker} (attacker) v "
+             f"{config.defender} (defender), seed {config.seed}",
+             success_line(scored, summary.trials),
+             f"attacker success over the last {recent} trials: "
+             f"{summary.recent_success_rate:.1%}; mean discounted reward "
+             f"{summary.mean_return:.4f}",
+             f"log:        {run.log_path}",
+             f"checkpoint: {run.checkpoint_dir}"]
+    lines += [f"{side} policy: {path}" for side, path in summary.policies.items()]
+    data = {"command": "train", "trials": summary.trials, "seed": config.seed,
+            "attacker": config.attacker, "defender": config.defender,
+            "success": success(scored, summary.trials),
+            "recent_success_rate": summary.recent_success_rate,
+            "mean_return": summary.mean_return, "log": run.log_path,
+            "checkpoint": run.checkpoint_dir, "policies": summary.policies,
+            "settings": config.task.to_dict()}
     if args.record > 0:
         from keepout.task.players import make_player
         from keepout.task.recording import record
@@ -119,8 +109,10 @@ def train_and_report(run, args: argparse.Namespace) -> None:
         path = run.folder / "final.rrd"
         results = record(run.match, players, args.record, seed=config.seed + 1, path=path)
         scored = sum(r.outcome.value == "scored" for r in results)
-        print(f"recording:  {path} ({args.record} trials of the final players, attacker "
-              f"scored {scored}; view with `rerun {path}`)")
+        lines.append(f"recording:  {path} ({args.record} trials of the final players, "
+                     f"attacker scored {scored}; view with `rerun {path}`)")
+        data["recording"] = path
+    emit(args, lines, data)
 
 
 def next_free_folder(base: str) -> str:
@@ -137,24 +129,30 @@ def next_free_folder(base: str) -> str:
 def run_eval(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
+    from keepout.cli.report import emit, estimate, success, success_line
     from keepout.task.evaluate import evaluate
     from keepout.task.players import make_player
     from keepout.task.rules import Outcome
     from keepout.task.trial import KeepoutMatch
 
-    config = keepout_config(args)
+    task = task_settings(args, [args.attacker, args.defender])
+    config = task.keepout
     players = {side: make_player(getattr(args, side), side, config)
                for side in ("attacker", "defender")}
-    from keepout.sim import WorldConfig
-
-    world_config = WorldConfig(observation_latency=args.latency * 2 / 3,
-                               command_latency=args.latency / 3)
-    match = KeepoutMatch(config, world_config)
-    with tqdm(total=args.trials, unit="trial", disable=args.quiet, desc="eval") as bar:
+    match = KeepoutMatch(config, task.world_config())
+    with tqdm(total=args.trials, unit="trial", disable=args.quiet or args.json,
+              desc="eval") as bar:
         result = evaluate(match, players, args.trials, args.seed, lambda _: bar.update(1))
-    print(f"{args.attacker} (attacker) v {args.defender} (defender), {args.trials} trials, "
-          f"circle radius {config.circle_radius} m")
-    print(f"attacker expected discounted reward: {result.value}")
-    print(f"attacker success rate: {result.success}")
-    print("outcomes: " + ", ".join(f"{o.value} {result.fraction(o):.1%}" for o in Outcome))
+    scored = sum(r.outcome is Outcome.SCORED for r in result.results)
+    emit(args, [
+        f"{args.attacker} (attacker) v {args.defender} (defender), {args.trials} trials, "
+        f"circle radius {config.circle_radius} m",
+        f"attacker expected discounted reward: {result.value}",
+        success_line(scored, args.trials),
+        "outcomes: " + ", ".join(f"{o.value} {result.fraction(o):.1%}" for o in Outcome),
+    ], {"command": "eval", "attacker": args.attacker, "defender": args.defender,
+        "trials": args.trials, "seed": args.seed, "value": estimate(result.value),
+        "success": success(scored, args.trials),
+        "outcomes": {o.value: result.fraction(o) for o in Outcome},
+        "settings": task.to_dict()})
     return 0

@@ -113,6 +113,18 @@ class KeepoutParallelEnv(ParallelEnv):
         self.trial: Trial | None = None
         self.np_random = np.random.default_rng()
 
+    @classmethod
+    def for_policies(cls, *paths: str, config: KeepoutConfig | None = None,
+                     world_config: WorldConfig | None = None, allow_mismatch: bool = False,
+                     side_indicator: bool = False) -> KeepoutParallelEnv:
+        """The environment of the task the saved policies at ``paths`` were trained in
+        (a given config that differs from theirs is refused; ``allow_mismatch``: a
+        warning)."""
+        from keepout.task.saved_policy import configs_for
+
+        config, world_config = configs_for(list(paths), config, world_config, allow_mismatch)
+        return cls(config, world_config, side_indicator=side_indicator)
+
     def observation_space(self, agent: str) -> spaces.Box:
         return self._observation_spaces[agent]
 

@@ -25,6 +25,7 @@ from keepout.sim import WorldConfig
 from keepout.task.config import KeepoutConfig
 from keepout.task.env import KeepoutParallelEnv
 from keepout.task.players import make_player
+from keepout.task.saved_policy import configs_for
 from keepout.task.trial import ATTACKER, DEFENDER, SIDES
 
 
@@ -36,7 +37,9 @@ class KeepoutGymEnv(gymnasium.Env):
     the seeds of later resets without one. Rewards are the side's (attacker +1, defender -1
     on a score); a score or a collision terminates, the time limit truncates.
     ``side_indicator`` appends the side to the observation (0 attacker, 1 defender), so one
-    policy can be trained on both environments.
+    policy can be trained on both environments. A saved policy as opponent plays under the
+    task it was trained in: ``config`` and ``world_config`` default to its own, and a given
+    one that differs is refused (``allow_mismatch``: a warning).
     """
 
     metadata = {"render_modes": []}
@@ -44,11 +47,14 @@ class KeepoutGymEnv(gymnasium.Env):
     def __init__(self, side: str = ATTACKER, opponent: str = "random",
                  config: KeepoutConfig | None = None,
                  world_config: WorldConfig | None = None, *, side_indicator: bool = False,
-                 render_mode: str | None = None) -> None:
+                 render_mode: str | None = None, allow_mismatch: bool = False) -> None:
         if side not in SIDES:
             raise ValueError(f"side must be attacker or defender, got {side!r}")
         if render_mode is not None:
             raise ValueError(f"no render modes yet, got render_mode={render_mode!r}")
+        if opponent.endswith(".npz"):  # its own task, unless told otherwise
+            config, world_config = configs_for([opponent], config, world_config,
+                                               allow_mismatch)
         self.parallel = KeepoutParallelEnv(config, world_config, side_indicator=side_indicator)
         self.config = self.parallel.config
         self.side = side

@@ -14,6 +14,7 @@ from keepout.learning.policy import Agent as Player
 from keepout.task.config import KeepoutConfig
 from keepout.task.geometry import make_tile_coder
 from keepout.task.rules import PAYOFFS
+from keepout.task.saved_policy import POLICY_FORMAT, TaskSettings
 from keepout.task.scripted import Faker, FixedAction, ZigZag
 
 LEARNERS = {"wolf": Variant.WOLF, "fast": Variant.FAST, "slow": Variant.SLOW}
@@ -58,9 +59,12 @@ def make_learner(name: str, config: KeepoutConfig, side: str) -> GraWoLF:
     return GraWoLF(keepout_config(config.table_size, LEARNERS[name], initial))
 
 
-def policy_header(side: str, config: KeepoutConfig) -> dict:
-    """What a saved keepout policy records about how its features were made."""
-    return {"task": "keepout", "side": side, "tile_coder": make_tile_coder(config).to_dict()}
+def policy_header(side: str, settings: TaskSettings) -> dict:
+    """What a saved keepout policy records: its side, how its features were made and the
+    task it was trained in (:mod:`keepout.task.saved_policy`, format 2)."""
+    return {"task": "keepout", "format": POLICY_FORMAT, "side": side,
+            "tile_coder": make_tile_coder(settings.keepout).to_dict(),
+            "settings": settings.to_dict()}
 
 
 def load_policy(path: str | Path, side: str, config: KeepoutConfig) -> GraWoLF:

@@ -17,6 +17,7 @@ overlap on it; ``trial`` (a sequence) numbers them. Entity paths are the module'
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -286,9 +287,11 @@ def record(
     trials: int,
     seed: int,
     path: str | Path,
+    on_trial: Callable[[int, TrialResult], None] | None = None,
 ) -> list[TrialResult]:
     """Play ``trials`` trials (trial ``k`` seeded by ``[seed, k]``, as in ``evaluate``) and
-    write them to the ``.rrd`` file ``path``; returns their results."""
+    write them to the ``.rrd`` file ``path``; returns their results. ``on_trial(k, result)``
+    follows each trial (progress)."""
     if trials < 1:
         raise ValueError(f"trials must be at least 1, got {trials}")
     if set(players) != set(SIDES):
@@ -303,6 +306,8 @@ def record(
             logger.start([seed, k])
             results.append(match.run_trial(players, [seed, k], on_frame=logger))
             logger.end(results[-1])
+            if on_trial is not None:
+                on_trial(k, results[-1])
     finally:
         recording.flush()
         recording.disconnect()

@@ -33,6 +33,7 @@ from keepout.sim import WorldConfig
 from keepout.task.config import KeepoutConfig
 from keepout.task.players import is_learner, load_policy, make_player, policy_header
 from keepout.task.rules import Outcome
+from keepout.task.saved_policy import TaskSettings
 from keepout.task.trial import SIDES, KeepoutMatch, TrialResult
 from keepout.task.trial_hash import trial_hash
 
@@ -69,10 +70,13 @@ class TrainConfig:
         require(self, "seed", self.seed >= 0, "a non-negative integer")
         require_all(self, ("latency", "position_noise"), lambda x: x >= 0, "non-negative")
 
+    @property
+    def task(self) -> TaskSettings:
+        """The task and world settings, as a saved policy records them."""
+        return TaskSettings(self.keepout, self.latency, self.position_noise)
+
     def world_config(self) -> WorldConfig:
-        return WorldConfig(position_noise=self.position_noise,
-                           observation_latency=self.latency * 2 / 3,
-                           command_latency=self.latency / 3)
+        return self.task.world_config()
 
     def to_dict(self) -> dict:
         spec = dataclasses.asdict(self)
@@ -254,7 +258,7 @@ class Run:
         for side, learner in self._learners().items():
             name = checkpoint_name(side, self.done)
             learner.save(self.checkpoint_dir / name,
-                         {**policy_header(side, self.config.keepout), "trials": self.done})
+                         {**policy_header(side, self.config.task), "trials": self.done})
             files[side] = name
         write_json_atomic(self.checkpoint_dir / "state.json", {
             "format": STATE_FORMAT, "version": STATE_VERSION,
@@ -358,7 +362,7 @@ class Run:
         policies = {}
         for side, learner in self._learners().items():
             path = self.folder / f"{side}.npz"
-            learner.save(path, policy_header(side, config.keepout))
+            learner.save(path, policy_header(side, config.task))
             policies[side] = path
         return self.summary(policies)
 

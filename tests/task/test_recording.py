@@ -236,16 +236,23 @@ def test_bad_paths_are_value_errors(tmp_path):
 
 
 def test_record_command(tmp_path, capsys):
-    out = tmp_path / "cli.rrd"
-    code = main(["record", "--attacker", "random", "--defender", "random", "--trials", "1",
-                 "--seed", "0", "--out", str(out)])
+    """``--out`` is a folder (made if missing) holding recording.rrd; ``--file`` names the
+    file itself; a progress bar counts the trials (not with --quiet)."""
+    out = tmp_path / "new" / "recording.rrd"
+    code = main(["record", "--attacker", "random", "--defender", "random", "--trials", "2",
+                 "--seed", "0", "--out", str(out.parent)])
     assert code == 0 and out.is_file()
-    assert "recording written to" in capsys.readouterr().out
+    captured = capsys.readouterr()
+    assert "recording written to" in captured.out
+    assert "2/2" in captured.err  # the progress bar
+    other = tmp_path / "cli.rrd"
+    assert main(["record", "--trials", "1", "--file", str(other), "--quiet"]) == 0
+    assert other.is_file() and "2/2" not in capsys.readouterr().err
     texts = [t[0] for t in read_entities(out)[OUTCOME].column("TextLog:text").to_pylist()]
-    assert texts[-1].startswith("trial 0: ")
+    assert any(t.startswith("trial 0: ") for t in texts) and texts[-1].startswith("trial 1: ")
 
 
 def test_record_command_rejects_unknown_policy(tmp_path, capsys):
-    code = main(["record", "--attacker", "nobody", "--out", str(tmp_path / "x.rrd")])
+    code = main(["record", "--attacker", "nobody", "--file", str(tmp_path / "x.rrd")])
     assert code == 2
     assert "unknown player" in capsys.readouterr().err
