@@ -104,3 +104,47 @@ def configure() -> Path:
         sys.modules["numba"].config.CACHE_DIR = str(folder)
     prune(base, folder)
     return folder
+
+
+#: Seconds a cold compilation is announced at before one has been timed on this machine.
+DEFAULT_COMPILE_S = 40.0
+_TIMING_FILE = "compile_seconds"
+
+
+def current_folder() -> Path | None:
+    """The keyed folder :func:`configure` pointed numba at (None if it did not)."""
+    folder = os.environ.get("KEEPOUT_KERNEL_DIR")
+    return Path(folder) if folder else None
+
+
+def is_cold(folder: Path | None = None) -> bool:
+    """True when no compiled kernel is cached in the folder yet (numba writes one ``.nbi``
+    index per cached function): the next kernel call compiles, for tens of seconds."""
+    folder = folder or current_folder()
+    if folder is None:
+        return True
+    try:
+        return not any(folder.rglob("*.nbi"))
+    except OSError:
+        return True
+
+
+def compile_estimate(folder: Path | None = None) -> float:
+    """Seconds the last timed cold compilation took on this machine (any key), else
+    :data:`DEFAULT_COMPILE_S`."""
+    folder = folder or current_folder()
+    try:
+        return float((folder.parent / _TIMING_FILE).read_text())
+    except (AttributeError, OSError, ValueError):
+        return DEFAULT_COMPILE_S
+
+
+def record_compile_time(seconds: float, folder: Path | None = None) -> None:
+    """Keep a cold compilation's duration for the next announcement (best effort)."""
+    folder = folder or current_folder()
+    if folder is None:
+        return
+    try:
+        (folder.parent / _TIMING_FILE).write_text(f"{seconds:.1f}\n")
+    except OSError:
+        pass

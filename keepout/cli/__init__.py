@@ -28,7 +28,37 @@ def build_parser() -> argparse.ArgumentParser:
         register = getattr(module, "register", None)
         if register is not None:
             register(subparsers)
+    for sub in all_parsers(parser):
+        sub.formatter_class = DefaultsHelpFormatter
+        for action in sub._actions:  # argparse prints no help line at all for help=None
+            if action.help is None and action.option_strings and not _no_default(action):
+                action.help = "(default: %(default)s)"
     return parser
+
+
+def all_parsers(parser: argparse.ArgumentParser):
+    """``parser`` and every subcommand's parser below it."""
+    yield parser
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for sub in dict.fromkeys(action.choices.values()):
+                yield from all_parsers(sub)
+
+
+class DefaultsHelpFormatter(argparse.HelpFormatter):
+    """``--help`` shows each option's default, unless its help already says it or there is
+    none to show (a flag, an option that is off unless given)."""
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = action.help or ""
+        if "default" in text or not action.option_strings or _no_default(action):
+            return text
+        return f"{text} (default: %(default)s)"
+
+
+def _no_default(action: argparse.Action) -> bool:
+    return action.default is None or action.default is False or action.default in (
+        argparse.SUPPRESS, [])
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -148,11 +148,13 @@ def train_and_evaluate(run, args: argparse.Namespace, policy, other: str):
     """Train the (locked) challenger run, then evaluate it against the frozen policy."""
     from tqdm import tqdm
 
+    from keepout.cli.warmup import warm_up_keepout
     from keepout.task.evaluate import evaluate
     from keepout.task.players import make_player
     from keepout.task.trial import KeepoutMatch
 
     config = run.config.keepout
+    warm_up_keepout(run.config.task, args.quiet)
     total = args.trials + args.eval_trials
     with tqdm(total=total, initial=run.done, unit="trial", disable=args.quiet or args.json,
               desc="challenge") as bar:

@@ -36,12 +36,16 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--drop", type=numbers.probability, default=0.0,
                         help="frame-drop probability")
     parser.add_argument("--seed", type=numbers.seed, default=0)
+    parser.add_argument("--quiet", action="store_true",
+                        help="no progress bar, no compile message")
     parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     import numpy as np
+    from tqdm import tqdm
 
+    from keepout.cli.warmup import warm_up
     from keepout.control.drive import drive_around
     from keepout.sim import WorldConfig
 
@@ -60,14 +64,18 @@ def run(args: argparse.Namespace) -> int:
         f"{'kind':<6}{'arrival error':>15}{'arrival time':>14}{'min clearance':>15}"
         f"{'touched':>9}{'sim s / wall s':>16}"
     )
-    drive_around("omni", duration=0.2, config=config)  # load the compiled kernels first
+    warm_up(lambda: drive_around("omni", duration=0.2, config=config), args.quiet)
     ok = True
-    for kind in args.kind or ["omni", "diff"]:
+    kinds = args.kind or ["omni", "diff"]
+    bar = tqdm(total=len(kinds), unit="drive", desc="drive", disable=args.quiet, leave=False)
+    for kind in kinds:
         r = drive_around(kind, seed=args.seed, duration=args.seconds, config=config)
-        print(
+        bar.update(1)
+        tqdm.write(
             f"{kind:<6}{r.arrival_error * 1000:>12.1f} mm{r.arrival_time:>12.2f} s"
             f"{r.min_clearance * 1000:>12.1f} mm{'yes' if r.touched else 'no':>9}"
             f"{r.speed_ratio:>16.1f}"
         )
         ok = ok and r.arrival_error < 0.03 and not r.touched
+    bar.close()
     return 0 if ok else 1

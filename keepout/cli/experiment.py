@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 
 from keepout.cli import numbers
 
@@ -19,6 +20,14 @@ SMOKE = {
                   "challenger_games": 200, "eval_games": 100, "curve_size": 4,
                   "curve_every": 50, "curve_eval_games": 50},
 }
+
+
+#: One core's seconds per unit of work (a keepout trial, a goofspiel game), for the estimate
+#: printed before a sweep starts (README, Benchmarks: 4,000 keepout training trials took
+#: 259 s under load; goofspiel self-play runs 2,033 games/s at n = 13, its largest size).
+PRIOR_SECONDS = {"keepout": 0.065, "goofspiel": 0.0005}
+#: A sweep estimated longer than this on this machine runs only with --yes, s.
+ASK_ABOVE_S = 3600.0
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -47,7 +56,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--num-cpus", type=numbers.count, help="CPUs of the local Ray instance")
     parser.add_argument("--max-retries", type=numbers.count0, default=3,
                         help="times a task whose worker died is run again")
-    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.add_argument("--yes", action="store_true",
+                        help="run even when the estimate exceeds an hour on this machine")
+    parser.add_argument("--quiet", action="store_true",
+                        help="no progress bar, no estimate, no Ray start-up lines")
     parser.set_defaults(func=run_experiment_command)
 
 
@@ -99,11 +111,38 @@ def run_experiment_command(args: argparse.Namespace) -> int:
         experiments = goofspiel_experiments.experiments(
             goofspiel_experiments.GoofspielExperimentConfig.from_dict(spec))
     out = Path(args.out or f"runs/experiments/{args.game}")
+    experiment = experiments[args.experiment]
+    units, core_s = cost_estimate(experiment, out)
+    cores = args.num_cpus or os.cpu_count() or 1
+    hours = core_s / cores / 3600
+    if not args.quiet:
+        print(f"estimate: {units:,} {experiment.unit}s to run, about {core_s / 3600:.2f} "
+              f"core-hours: {hours:.2f} h on {cores} core(s) of this machine", flush=True)
+    if core_s / cores > ASK_ABOVE_S and not args.yes:
+        raise ValueError(f"this sweep would take about {hours:.1f} h on this machine (over "
+                         f"an hour): add --yes to run it, or use --preset smoke, fewer --runs "
+                         f"or a cluster (--address)")
+    if args.game == "keepout":
+        from keepout.cli.warmup import warm_up_keepout
+        from keepout.task.saved_policy import TaskSettings
+
+        config = keepout_experiments.KeepoutExperimentConfig.from_dict(spec)
+        warm_up_keepout(TaskSettings(config.keepout, config.latency, config.position_noise),
+                        args.quiet)
     options = RayOptions(address=args.address, num_cpus=args.num_cpus,
-                         max_retries=args.max_retries)
-    report = run_experiment(experiments[args.experiment], out, options,
+                         max_retries=args.max_retries, quiet=args.quiet)
+    report = run_experiment(experiment, out, options,
                             show_progress=not args.quiet)
     print(f"report:  {report}")
     print(f"results: {report.parent / 'results.csv'}")
     print(report.read_text().split("## Figures")[0].split("## Claims")[-1].strip())
     return 0
+
+
+def cost_estimate(experiment, out) -> tuple[int, float]:
+    """(units of work left, one core's seconds for them) of a sweep in ``out``: the tasks
+    not complete there, at :data:`PRIOR_SECONDS`."""
+    from keepout.experiments.runner import completed
+
+    units = sum(task.cost for task in experiment.tasks if completed(out, task) is None)
+    return units, units * PRIOR_SECONDS[experiment.game]

@@ -16,10 +16,20 @@ from keepout.cli import numbers
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    games = subparsers.add_parser("games", help="learners on the thesis's small games")
+    games = subparsers.add_parser(
+        "games", help="learners on the thesis's small games",
+        description="The thesis's small games (chapters 2, 4 and 5), each with its learners: "
+                    "matrix games, goofspiel, grid soccer, grid navigation, restricted "
+                    "players, and a validation table beside the thesis's figures. Learner "
+                    "names: wolf, fast, slow (GraWoLF's rates); wolf-phc, phc, q, phc-l, "
+                    "phc-w (the PHC family).")
     sub = games.add_subparsers(dest="game", metavar="GAME", required=True)
 
-    matrix = sub.add_parser("matrix", help="repeated matrix game in self-play (Table 2.1)")
+    matrix = sub.add_parser(
+        "matrix", help="repeated matrix game in self-play (Table 2.1)",
+        description="Two learners play a Table 2.1 matrix game against each other for STEPS "
+                    "steps; prints each player's final policy and its distance from the "
+                    "game's equilibrium over the last 20% of play.")
     matrix.add_argument("--game", default="rps",
                         choices=["matching-pennies", "rps", "coordination", "bach-stravinsky",
                                  "blotto", "three-pennies"])
@@ -27,20 +37,36 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     matrix.add_argument("--steps", type=numbers.count, default=1_000_000)
     matrix.add_argument("--ratio", type=numbers.positive, default=2.0, help="delta_l / delta_w")
     matrix.add_argument("--seed", type=numbers.seed, default=0)
+    add_quiet(matrix)
     matrix.set_defaults(func=_matrix)
 
-    goof = sub.add_parser("goofspiel", help="GraWoLF self-play, then v. random and challenger")
+    goof = sub.add_parser(
+        "goofspiel", help="GraWoLF self-play, then v. random and challenger",
+        description="A GraWoLF learner plays goofspiel with N cards against itself, then is "
+                    "frozen and evaluated against the random player, a GraWoLF challenger "
+                    "and (up to 5 cards) the exact best response (§4.4.4, Figure 4.8).")
     goof.add_argument("--cards", type=numbers.at_least(2), default=4)
-    goof.add_argument("--variant", default="wolf", choices=["wolf", "fast", "slow"])
+    goof.add_argument("--learner", "--variant", dest="learner", default="wolf",
+                      choices=["wolf", "fast", "slow"],
+                      help="GraWoLF's rates (--variant: the old name)")
     goof.add_argument("--games", type=numbers.count, default=40_000)
     goof.add_argument("--challenger-games", type=numbers.count, default=None,
                       help="challenger's training games (default: the converged size)")
     goof.add_argument("--eval-games", type=numbers.count, default=1_000)
     goof.add_argument("--seed", type=numbers.seed, default=0)
+    add_quiet(goof)
     goof.set_defaults(func=_goofspiel)
 
-    soccer = sub.add_parser("gridsoccer", help="self-play then Q-learning challengers")
-    soccer.add_argument("--learner", default="WoLF", choices=["WoLF", "PHC(L)", "PHC(W)"])
+    soccer = sub.add_parser(
+        "gridsoccer", help="self-play then Q-learning challengers",
+        description="A PHC-family learner plays Littman's grid soccer against itself; "
+                    "snapshots are frozen and challenged by Q-learning and by the exact best "
+                    "response; prints the % of games the learner wins against each (§4.4.3, "
+                    "Figure 4.6).")
+    soccer.add_argument("--learner", default="wolf-phc", action=SoccerLearner,
+                        metavar="{" + ",".join(SOCCER_LEARNERS) + "}",
+                        help="WoLF-PHC, or PHC at delta_l or delta_w (old names WoLF, PHC(L), "
+                             "PHC(W) still accepted)")
     soccer.add_argument("--steps", type=numbers.count, default=1_000_000)
     soccer.add_argument("--extra-steps", type=numbers.count, default=250_000)
     soccer.add_argument("--every", type=numbers.count, default=50_000)
@@ -48,12 +74,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help="Q challenger's training steps (default: the converged size)")
     soccer.add_argument("--eval-steps", type=numbers.count, default=100_000)
     soccer.add_argument("--seed", type=numbers.seed, default=0)
+    add_quiet(soccer)
     soccer.set_defaults(func=_gridsoccer)
 
-    nav = sub.add_parser("gridnav", help="Hu's grid navigation in self-play (§4.4.2)")
+    nav = sub.add_parser(
+        "gridnav", help="Hu's grid navigation in self-play (§4.4.2)",
+        description="Two learners cross Hu and Wellman's grid in self-play; prints their "
+                    "first moves, how often greedy play is collision-free and complete, and "
+                    "whether the pair is at a Nash equilibrium.")
     nav.add_argument("--learner", default="wolf-phc", choices=["wolf-phc", "phc", "q"])
     nav.add_argument("--steps", type=numbers.count, default=100_000)
     nav.add_argument("--seed", type=numbers.seed, default=0)
+    add_quiet(nav)
     nav.set_defaults(func=_gridnav)
 
     restricted = sub.add_parser(
@@ -80,15 +112,41 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                             help="distance from the equilibrium set that counts as converged")
     restricted.add_argument("--figure", default=None, metavar="PNG",
                             help="write the strategy trajectories (PNG) here")
+    add_quiet(restricted)
     restricted.set_defaults(func=_restricted)
 
-    validate = sub.add_parser("validate", help="table of our results beside the thesis's")
+    validate = sub.add_parser(
+        "validate", help="table of our results beside the thesis's",
+        description="Run each small-game experiment (reduced sizes unless --full) and print "
+                    "a table of our results beside the thesis's figures, naming any that do "
+                    "not match the thesis's direction.")
     validate.add_argument("--full", action="store_true", help="thesis-sized runs (long)")
     validate.add_argument("--seeds", type=numbers.count, default=1, help="runs per experiment")
     validate.add_argument("--only", choices=["matrix", "gridnav", "goofspiel", "gridsoccer",
                                              "restricted"],
                           action="append", help="restrict to these families")
+    add_quiet(validate)
     validate.set_defaults(func=_validate)
+
+
+#: Grid soccer's learners: one name each, none needing shell quoting -> the thesis's label.
+SOCCER_LEARNERS = {"wolf-phc": "WoLF", "phc-l": "PHC(L)", "phc-w": "PHC(W)"}
+SOCCER_ALIASES = {label: name for name, label in SOCCER_LEARNERS.items()}
+
+
+class SoccerLearner(argparse.Action):
+    """A grid soccer learner's name, or its old label (``WoLF``, ``PHC(L)``, ``PHC(W)``)."""
+
+    def __call__(self, parser, namespace, value, option_string=None):
+        name = SOCCER_ALIASES.get(value, value)
+        if name not in SOCCER_LEARNERS:
+            parser.error(f"argument {option_string}: invalid choice: {value!r} (choose from "
+                         f"{', '.join(SOCCER_LEARNERS)})")
+        setattr(namespace, self.dest, name)
+
+
+def add_quiet(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
 def _matrix(args: argparse.Namespace) -> int:
@@ -106,7 +164,7 @@ def _matrix(args: argparse.Namespace) -> int:
     variant = PHCVariant(args.learner)
     learners = [matrix_learner(game, i, variant, ratio=args.ratio) for i in range(game.n_players)]
     record = play_repeated(game, learners, args.steps, np.random.default_rng(args.seed),
-                           record_every=max(args.steps // 1000, 1), progress=True)
+                           record_every=max(args.steps // 1000, 1), progress=not args.quiet)
     for i, learner in enumerate(learners):
         print(f"player {i + 1} policy: {np.round(learner.pi[0], 3).tolist()}")
     if game.equilibrium is not None:
@@ -120,9 +178,9 @@ def _goofspiel(args: argparse.Namespace) -> int:
     from keepout.learning.grawolf import Variant
     from keepout.learning.validation import goofspiel_run
 
-    r = goofspiel_run(args.cards, Variant(args.variant), args.games,
+    r = goofspiel_run(args.cards, Variant(args.learner), args.games,
                       args.challenger_games or CHALLENGER_GAMES, args.eval_games, args.seed,
-                      progress=True)
+                      progress=not args.quiet)
     found = ("exact" if r.vs_exact is not None and r.vs_exact < r.vs_challenger
              else "grawolf")
     exact = "" if r.vs_exact is None else f"; v. exact best response: {r.vs_exact:+.3f}"
@@ -136,9 +194,9 @@ def _gridsoccer(args: argparse.Namespace) -> int:
     from keepout.learning.games.gridsoccer import CHALLENGER_STEPS
     from keepout.learning.validation import gridsoccer_run
 
-    won = gridsoccer_run(args.learner, args.steps, args.extra_steps, args.every,
+    won = gridsoccer_run(SOCCER_LEARNERS[args.learner], args.steps, args.extra_steps, args.every,
                          args.challenger_steps or CHALLENGER_STEPS, args.eval_steps,
-                         args.seed, progress=True)
+                         args.seed, progress=not args.quiet)
     found = min(won, key=won.get)
     print(f"{args.learner}: {won['grawolf']:.1f}% of games won against the Q challenger, "
           f"{won['exact']:.1f}% against the exact best response; worst case found by: "
@@ -237,7 +295,7 @@ def _restricted(args: argparse.Namespace) -> int:
     if steps == 0:
         return 0
     run = learning_run(game, limitation.restrictions, CHAPTER_5_RATES[args.game], steps,
-                       args.seed, record_every=max(steps // 1000, 1), progress=True)
+                       args.seed, record_every=max(steps // 1000, 1), progress=not args.quiet)
     for i in range(2):
         print(f"WoLF-PHC player {i + 1} after {steps} steps: "
               f"{[round(float(p), 3) for p in run.record[-1, i, : game.n_actions(i)]]}")
@@ -264,23 +322,24 @@ def _validate(args: argparse.Namespace) -> int:
     rows = []
     if "matrix" in families:
         steps = (1_000_000, 1_000_000) if args.full else (50_000, 120_000)
-        rows += v.validate_matrix(steps[0], steps[1], seeds, progress=True)
+        rows += v.validate_matrix(steps[0], steps[1], seeds, progress=not args.quiet)
     if "gridnav" in families:
         rows += v.validate_gridnav(100_000 if args.full else 40_000, seeds)
     if "goofspiel" in families:
         if args.full:
             rows += v.validate_goofspiel((4, 8, 13), 40_000, CHALLENGER_GAMES, 1_000, seeds,
-                                         True)
+                                         not args.quiet)
         else:
-            rows += v.validate_goofspiel((4,), 4_000, 4_000, 1_000, seeds, True)
+            rows += v.validate_goofspiel((4,), 4_000, 4_000, 1_000, seeds, not args.quiet)
     if "gridsoccer" in families:
         if args.full:
-            rows += v.validate_gridsoccer(seeds=seeds, progress=True)
+            rows += v.validate_gridsoccer(seeds=seeds, progress=not args.quiet)
         else:
-            rows += v.validate_gridsoccer(100_000, 50_000, 25_000, 100_000, 30_000, seeds, True)
+            rows += v.validate_gridsoccer(100_000, 50_000, 25_000, 100_000, 30_000, seeds,
+                                          not args.quiet)
     if "restricted" in families:
         sizes = (100_000, 1_000_000) if args.full else (20_000, 100_000)
-        rows += v.validate_restricted(sizes[0], sizes[1], seeds, progress=True)
+        rows += v.validate_restricted(sizes[0], sizes[1], seeds, progress=not args.quiet)
     print(v.format_table(rows))
     differs = [r for r in rows if not r.agrees]
     if differs:

@@ -43,6 +43,7 @@ def run(args: argparse.Namespace) -> int:
 
     from tqdm import tqdm
 
+    from keepout.cli.warmup import warm_up_keepout
     from keepout.task.players import make_player
     from keepout.task.recording import check_output_path, record
     from keepout.task.rules import Outcome
@@ -59,6 +60,7 @@ def run(args: argparse.Namespace) -> int:
             raise ValueError(f"{folder} is a file, not a folder")
         out = folder / RECORDING
     match = KeepoutMatch(task.keepout, task.world_config())
+    warm_up_keepout(task, args.quiet)
     out.parent.mkdir(parents=True, exist_ok=True)
     lines = []
     with tqdm(total=args.trials, unit="trial", disable=args.quiet, desc="record") as bar:

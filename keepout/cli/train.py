@@ -68,9 +68,11 @@ def train_and_report(run, args: argparse.Namespace) -> None:
     from tqdm import tqdm
 
     from keepout.cli.report import emit, success, success_line
+    from keepout.cli.warmup import warm_up_keepout
     from keepout.task.training import RunningRate
 
     config = run.config
+    warm_up_keepout(config.task, args.quiet)
     rate = RunningRate(100)
     bar = tqdm(total=config.trials, initial=run.done, unit="trial",
                disable=args.quiet or args.json, desc="keepout")
@@ -130,6 +132,7 @@ def run_eval(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from keepout.cli.report import emit, estimate, success, success_line
+    from keepout.cli.warmup import warm_up_keepout
     from keepout.task.evaluate import evaluate
     from keepout.task.players import make_player
     from keepout.task.rules import Outcome
@@ -140,6 +143,7 @@ def run_eval(args: argparse.Namespace) -> int:
     players = {side: make_player(getattr(args, side), side, config)
                for side in ("attacker", "defender")}
     match = KeepoutMatch(config, task.world_config())
+    warm_up_keepout(task, args.quiet)
     with tqdm(total=args.trials, unit="trial", disable=args.quiet or args.json,
               desc="eval") as bar:
         result = evaluate(match, players, args.trials, args.seed, lambda _: bar.update(1))

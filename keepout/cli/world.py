@@ -35,6 +35,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--drop", type=numbers.probability, default=0.0,
                         help="frame-drop probability")
     parser.add_argument("--seed", type=numbers.seed, default=0)
+    parser.add_argument("--quiet", action="store_true", help="no compile message")
     parser.set_defaults(func=run)
 
 
@@ -43,6 +44,7 @@ def run(args: argparse.Namespace) -> int:
 
     import numpy as np
 
+    from keepout.cli.warmup import announce
     from keepout.sim import World, WorldConfig
     from keepout.sim.scenarios import parse_robot, teams
 
@@ -57,6 +59,7 @@ def run(args: argparse.Namespace) -> int:
         drop_probability=args.drop,
     )
     world = World(robots, config=config, ball=not args.no_ball, seed=args.seed)
+    announce(args.quiet)
     held = {}
     for text in args.wheels:
         name, sep, values = text.partition("=")

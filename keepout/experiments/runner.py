@@ -20,6 +20,7 @@ cluster and still resume and report.
 from __future__ import annotations
 
 import json
+import logging
 import os
 import time
 from collections.abc import Callable, Sequence
@@ -58,11 +59,13 @@ class RayOptions:
     address: an existing cluster (``auto``, ``ray://host:10001``); None starts Ray locally.
     num_cpus: CPUs of the local instance (None: all); ignored with ``address``.
     max_retries: times a task whose worker died is run again.
+    quiet: no Ray start-up lines and no worker output on the console (errors still show).
     """
 
     address: str | None = None
     num_cpus: int | None = None
     max_retries: int = 3
+    quiet: bool = False
 
     def __post_init__(self) -> None:
         check_fields(self)
@@ -78,10 +81,11 @@ def connect(options: RayOptions) -> None:
 
     if ray.is_initialized():
         return
+    hush = {"logging_level": logging.ERROR, "log_to_driver": False} if options.quiet else {}
     if options.address:
-        ray.init(address=options.address)
+        ray.init(address=options.address, **hush)
     else:
-        ray.init(num_cpus=options.num_cpus, include_dashboard=False)
+        ray.init(num_cpus=options.num_cpus, include_dashboard=False, **hush)
         from keepout.experiments.reaper import watch
 
         watch()  # Ray's agents and workers would outlive a killed driver
@@ -213,6 +217,8 @@ def run_sweep(tasks: Sequence[Task], root: Path, options: RayOptions | None = No
         else:
             results[task.key] = stored
     cost = {task.key: task.cost for task in tasks}
+    if pending:
+        connect(options)  # before the clock: Ray's start-up is not the sweep's time
     bar = tqdm(total=sum(cost.values()), unit=unit, desc=description,
                disable=not show_progress, smoothing=0.05)
     bar.update(sum(cost[key] for key in results))
