@@ -88,6 +88,13 @@ class KeepoutParallelEnv(ParallelEnv):
     of later resets without one, and the spaces' samplers. Observations are ``float32``
     (the module docstring's table); actions are action-point indices. ``side_indicator``
     appends the observing side (0 attacker, 1 defender), so one policy can play both.
+
+    Pickling and ``copy.deepcopy`` (SuperSuit's vector wrappers, multiprocessing, RLlib)
+    rebuild the environment from its construction arguments and replay what it was told
+    since its last reset -- the trial's seed and each step's actions -- so the copy's next
+    steps give exactly the original's observations; :attr:`np_random` and the spaces'
+    samplers are carried over in their current state. (The world, trackers and compiled
+    frame it holds cannot be pickled, and need not be.)
     """
 
     metadata = {"name": "keepout_v0", "render_modes": [], "is_parallelizable": True}
@@ -95,6 +102,9 @@ class KeepoutParallelEnv(ParallelEnv):
     def __init__(self, config: KeepoutConfig | None = None,
                  world_config: WorldConfig | None = None, *,
                  side_indicator: bool = False) -> None:
+        self._arguments = (config, world_config, bool(side_indicator))
+        self._history: tuple[int, list[dict[str, int]]] | None = None
+        self._played_by: set[str] = set()
         self.match = KeepoutMatch(config, world_config)
         self.config = self.match.config
         self.side_indicator = bool(side_indicator)
@@ -143,6 +153,7 @@ class KeepoutParallelEnv(ParallelEnv):
                 self._observation_spaces[side].seed(int(spawned[2 * i + 1]))
         else:
             trial_seed = int(self.np_random.integers(_SEED_BOUND))
+        self._history, self._played_by = (int(trial_seed), []), set()
         self.trial = trial = self.match.begin(trial_seed)
         self.agents = list(SIDES)
         trial.sense()
@@ -178,6 +189,8 @@ class KeepoutParallelEnv(ParallelEnv):
             if not self.action_space(side).contains(actions[side]):
                 raise ValueError(f"{side}'s action must be an integer in "
                                  f"0..{self.config.n_actions - 1}, got {actions[side]!r}")
+        self._history[1].append({side: int(actions[side]) for side in acting})
+        self._played_by |= set(players)
         for side in acting:
             trial.choose(side, int(actions[side]))
             trial.decision_taken(side)
@@ -201,6 +214,33 @@ class KeepoutParallelEnv(ParallelEnv):
         if outcome is not None:
             self.agents = []
         return observations, rewards, terminated, truncated, infos
+
+    def __getstate__(self) -> dict:
+        """What rebuilds this environment: its arguments, the trial's seed and the actions
+        since, the generators' states and the agents still playing."""
+        if self._played_by and self.agents:
+            raise TypeError(f"a trial in which keepout players played "
+                            f"{', '.join(sorted(self._played_by))} (step_with) cannot be "
+                            f"pickled before it ends: the players are not part of the env")
+        return {"arguments": self._arguments, "history": self._history,
+                "np_random": self.np_random.bit_generator.state,
+                "action_spaces": self._action_spaces,
+                "observation_spaces": self._observation_spaces, "agents": list(self.agents)}
+
+    def __setstate__(self, state: dict) -> None:
+        config, world_config, side_indicator = state["arguments"]
+        self.__init__(config, world_config, side_indicator=side_indicator)
+        history = state["history"]
+        if history is not None and state["agents"]:
+            seed, steps = history
+            self.reset(seed=seed)
+            for actions in steps:
+                self.step(actions)
+        self._history = None if history is None else (history[0], list(history[1]))
+        self.np_random.bit_generator.state = state["np_random"]
+        self._action_spaces = state["action_spaces"]
+        self._observation_spaces = state["observation_spaces"]
+        self.agents = list(state["agents"])
 
     def render(self) -> None:
         """No live rendering: write a rerun file with :mod:`keepout.task.recording`."""
