@@ -53,6 +53,7 @@ from keepout.task.geometry import state_features
 from keepout.task.rules import PAYOFFS, Outcome
 from keepout.task.trial import SIDES, KeepoutMatch, Trial
 
+RENDER_MODES = ("rgb_array", "human")
 _SEED_BOUND = 2**63  # trial seeds drawn after the first reset lie below this
 #: Bound of the velocity features, m/s: about twice the fastest robot's top speed (omni,
 #: 2.7 m/s at its wheels' limit), room for the tracker's overshoot.
@@ -97,12 +98,17 @@ class KeepoutParallelEnv(ParallelEnv):
     frame it holds cannot be pickled, and need not be.)
     """
 
-    metadata = {"name": "keepout_v0", "render_modes": [], "is_parallelizable": True}
+    metadata = {"name": "keepout_v0", "render_modes": list(RENDER_MODES),
+                "render_fps": round(1 / KeepoutConfig().decision_period),
+                "is_parallelizable": True}
 
     def __init__(self, config: KeepoutConfig | None = None,
                  world_config: WorldConfig | None = None, *,
-                 side_indicator: bool = False) -> None:
-        self._arguments = (config, world_config, bool(side_indicator))
+                 side_indicator: bool = False, render_mode: str | None = None) -> None:
+        if render_mode is not None and render_mode not in RENDER_MODES:
+            raise ValueError(f"render_mode must be one of {', '.join(RENDER_MODES)} or None, "
+                             f"got {render_mode!r}")
+        self._arguments = (config, world_config, bool(side_indicator), render_mode)
         self._history: tuple[int, list[dict[str, int]]] | None = None
         self._played_by: set[str] = set()
         self.match = KeepoutMatch(config, world_config)
@@ -110,8 +116,11 @@ class KeepoutParallelEnv(ParallelEnv):
         self.side_indicator = bool(side_indicator)
         self.possible_agents = list(SIDES)
         self.agents: list[str] = []
-        self.render_mode = None
+        self.render_mode = render_mode
+        self._renderer = None
         self.decision_dt = self.match.frames_per_decision * self.match.world.frame_dt
+        # one rendered frame per step: a step lasts decision_dt
+        self.metadata = {**self.metadata, "render_fps": round(1 / self.decision_dt)}
         field = self.match.world.field
         low, high = observation_bounds(field, self.side_indicator)
         self._low, self._high = low, high
@@ -228,8 +237,9 @@ class KeepoutParallelEnv(ParallelEnv):
                 "observation_spaces": self._observation_spaces, "agents": list(self.agents)}
 
     def __setstate__(self, state: dict) -> None:
-        config, world_config, side_indicator = state["arguments"]
-        self.__init__(config, world_config, side_indicator=side_indicator)
+        config, world_config, side_indicator, render_mode = state["arguments"]
+        self.__init__(config, world_config, side_indicator=side_indicator,
+                      render_mode=render_mode)
         history = state["history"]
         if history is not None and state["agents"]:
             seed, steps = history
@@ -242,11 +252,26 @@ class KeepoutParallelEnv(ParallelEnv):
         self._observation_spaces = state["observation_spaces"]
         self.agents = list(state["agents"])
 
-    def render(self) -> None:
-        """No live rendering: write a rerun file with :mod:`keepout.task.recording`."""
+    def render(self) -> np.ndarray | None:
+        """The field through the overhead camera: an RGB array (``uint8``, 480 x 640 x 3)
+        with ``render_mode="rgb_array"``, a MuJoCo viewer window with ``"human"``, nothing
+        with None (a rerun recording, :mod:`keepout.task.recording`, shows much more).
+        Rendering never changes the simulation."""
+        if self.render_mode is None:
+            return None
+        if self.trial is None:
+            raise RuntimeError("render() needs a trial: call reset() first")
+        if self._renderer is None:
+            from keepout.sim.render import OverheadRenderer
+
+            self._renderer = OverheadRenderer(self.trial.world.model, self.render_mode)
+        return self._renderer.render(self.trial.world.data)
 
     def close(self) -> None:
-        """Nothing to release: the world lives in memory."""
+        """Release the renderer, if one was made (the world lives in memory)."""
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
 
     def state(self) -> np.ndarray:
         """The seven features from the true state (no tracker, no latency), clipped to

@@ -42,7 +42,7 @@ class KeepoutGymEnv(gymnasium.Env):
     one that differs is refused (``allow_mismatch``: a warning).
     """
 
-    metadata = {"render_modes": []}
+    metadata = KeepoutParallelEnv.metadata
 
     def __init__(self, side: str = ATTACKER, opponent: str = "random",
                  config: KeepoutConfig | None = None,
@@ -50,19 +50,19 @@ class KeepoutGymEnv(gymnasium.Env):
                  render_mode: str | None = None, allow_mismatch: bool = False) -> None:
         if side not in SIDES:
             raise ValueError(f"side must be attacker or defender, got {side!r}")
-        if render_mode is not None:
-            raise ValueError(f"no render modes yet, got render_mode={render_mode!r}")
         if opponent.endswith(".npz"):  # its own task, unless told otherwise
             config, world_config = configs_for([opponent], config, world_config,
                                                allow_mismatch)
-        self.parallel = KeepoutParallelEnv(config, world_config, side_indicator=side_indicator)
+        self.parallel = KeepoutParallelEnv(config, world_config, side_indicator=side_indicator,
+                                           render_mode=render_mode)
+        self.metadata = self.parallel.metadata
         self.config = self.parallel.config
         self.side = side
         self.opponent_side = DEFENDER if side == ATTACKER else ATTACKER
         self.opponent = make_player(opponent, self.opponent_side, self.config)
         self.observation_space = self.parallel.observation_space(side)
         self.action_space = self.parallel.action_space(side)
-        self.render_mode = None
+        self.render_mode = render_mode
 
     def reset(self, *, seed: int | None = None,
               options: dict | None = None) -> tuple[np.ndarray, dict]:
@@ -77,6 +77,10 @@ class KeepoutGymEnv(gymnasium.Env):
         side = self.side
         return (observations[side], float(rewards[side]), bool(terminated[side]),
                 bool(truncated[side]), infos[side])
+
+    def render(self) -> np.ndarray | None:
+        """As :meth:`KeepoutParallelEnv.render`."""
+        return self.parallel.render()
 
     def close(self) -> None:
         self.parallel.close()
