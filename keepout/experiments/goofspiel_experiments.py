@@ -388,7 +388,7 @@ def challenge_figures(cfg: GoofspielExperimentConfig, rows: list[dict], folder: 
             random = _group(rows, n=n, games=0, pairing=pairing)
             panels.append(Curves(f"n = {n}, {pairing}", _over_training(cfg, rows, n, pairing),
                                  "training games", "worst-case value (fraction of points)",
-                                 ("random", random.mean)))
+                                 ("random", random.mean), POINTS_RANGE))
     return [curve_figure(folder / "challengers.png", panels,
                          "Goofspiel: results against challengers (cf. Figure 6.3)")]
 
@@ -444,9 +444,9 @@ def versus_figures(cfg: GoofspielExperimentConfig, rows: list[dict], folder: Pat
                      for n in cfg.sizes]
         values[LABEL[alg]] = [(s.mean, s.half_width) for s in summaries]
     bars = Bars(f"after {final:,} games", [f"n = {n}" for n in cfg.sizes], values,
-                "LL v. R (fraction of points)")
+                "LL v. R (fraction of points)", POINTS_RANGE)
     curves = [Curves(f"n = {n}", _over_training(cfg, rows, n, "LL v. R"), "training games",
-                     "LL v. R (fraction of points)") for n in cfg.sizes]
+                     "LL v. R (fraction of points)", bounds=POINTS_RANGE) for n in cfg.sizes]
     return [bar_figure(folder / "improvement.png", [bars],
                        "Goofspiel: learned policies versus the random policy (cf. Figure 6.4)"),
             curve_figure(folder / "improvement_over_training.png", curves,
@@ -499,19 +499,28 @@ def curve_figures(cfg: GoofspielExperimentConfig, rows: list[dict], folder: Path
                                    [s.half_width for s in summaries])
     return [curve_figure(folder / "learning_curve.png", [Curves(
         f"n = {cfg.curve_size}, both policies frozen every {cfg.curve_every} games", lines,
-        "training games", "expected value (fraction of points)", ("zero", 0.0))],
+        "training games", "expected value (fraction of points)", ("zero", 0.0),
+        POINTS_RANGE)],
         "Goofspiel: expected value while learning (cf. Figure 6.6)")]
+
+
+#: A player's winnings as a fraction of the points lie in [-1, 1]: intervals are clipped.
+POINTS_RANGE = (-1.0, 1.0)
 
 
 def curve_claims(cfg: GoofspielExperimentConfig, rows: list[dict]) -> list[Claim]:
     """Lower-amplitude oscillations: WoLF's |value| below Fast's and Slow's. Successive
-    points of one run are correlated, so per-point tests overstate confidence."""
+    points of one run are correlated, so each run gives one value (its curve's mean absolute
+    value) and the test is over runs, not over points."""
     if "wolf" not in cfg.algorithms:
         return []
 
     def amplitude(alg: str):
-        return sample([abs(float(r["value"])) for r in rows if r["algorithm"] == alg],
-                      "points")
+        by_run: dict[int, list[float]] = defaultdict(list)
+        for r in rows:
+            if r["algorithm"] == alg:
+                by_run[int(r["run"])].append(abs(float(r["value"])))
+        return sample([float(np.mean(values)) for values in by_run.values()], "runs")
 
     return [claim("6.4.1 Fig. 6.6", f"WoLF's value oscillates with lower amplitude than "
                   f"{LABEL[other]}'s (mean absolute value over the curve)", "holds",

@@ -33,7 +33,7 @@ from keepout.experiments.experiment import Experiment
 from keepout.experiments.files import write_json_atomic
 from keepout.experiments.plots import LABEL, Bars, Curves, bar_figure, curve_figure
 from keepout.experiments.runner import Report, Task, input_folder, path_in_result, stored_path
-from keepout.experiments.stats import Claim, claim, group, sample
+from keepout.experiments.stats import Claim, claim, group, paired_claim, sample
 from keepout.settings import check_fields, from_spec, require, require_all
 from keepout.task.config import KeepoutConfig
 
@@ -314,7 +314,7 @@ def challenger_figures(cfg: KeepoutExperimentConfig, rows: list[dict], folder: P
             s = group(_per_run(rows, side=side, algorithm=alg))
             values[LABEL[alg]] = [(s.mean, s.half_width)]
         panels.append(Bars(f"{side} policies ({note})", ["v. challenger"], values,
-                           "attacker's expected discounted reward"))
+                           "attacker's expected discounted reward", VALUE_RANGE))
     return [bar_figure(folder / "challengers.png", panels,
                        "Keepout: results against challengers (cf. Figure 6.8)")]
 
@@ -382,7 +382,7 @@ def improvement_figures(cfg: KeepoutExperimentConfig, rows: list[dict], folder: 
                         (_pairing(rows, alg, pairing) for alg in cfg.algorithms)]
               for pairing in PAIRINGS}
     panel = Bars("learned (LL) v. random (R)", [LABEL[a] for a in cfg.algorithms],
-                 values, "attacker's expected discounted reward")
+                 values, "attacker's expected discounted reward", VALUE_RANGE)
     return [bar_figure(folder / "improvement.png", [panel],
                        "Keepout: learned policies versus the random policy (cf. Figure 6.9)")]
 
@@ -431,9 +431,16 @@ def curve_figures(cfg: KeepoutExperimentConfig, rows: list[dict], folder: Path
         lines[LABEL[alg]] = ([k + cfg.block for k in x], [s.mean for s in summaries],
                                    [s.half_width for s in summaries])
     panel = Curves(f"self-play, {cfg.block}-trial blocks, {cfg.runs} runs", lines,
-                   "training trials", "attacker's discounted reward")
+                   "training trials", "attacker's discounted reward", bounds=VALUE_RANGE)
     return [curve_figure(folder / "learning_curve.png", [panel],
                          "Keepout: expected value while learning (cf. Figure 6.10)")]
+
+
+#: The attacker's expected discounted reward lies in [0, 1]: intervals are clipped to it.
+VALUE_RANGE = (0.0, 1.0)
+#: Equivalence margin of the learning-curve claim: a change in the attacker's expected
+#: discounted reward under 0.05 (a twentieth of its range) counts as no change.
+CURVE_MARGIN = 0.05
 
 
 def curve_claims(cfg: KeepoutExperimentConfig, rows: list[dict]) -> list[Claim]:
@@ -445,12 +452,16 @@ def curve_claims(cfg: KeepoutExperimentConfig, rows: list[dict]) -> list[Claim]:
         if not mine:
             continue
         first, last = min(int(r["block"]) for r in mine), max(int(r["block"]) for r in mine)
-        values = {b: sample([float(r["value"]) for r in mine if int(r["block"]) == b])
+        runs = sorted({int(r["run"]) for r in mine})
+        values = {b: [next(float(r["value"]) for r in mine
+                           if int(r["block"]) == b and int(r["run"]) == run) for run in runs]
                   for b in (first, last)}
-        claims.append(claim("6.4.2 Fig. 6.10", f"{LABEL[alg]}: the value in the last block "
-                            "equals the first", "no conclusion drawn (shown for completeness)",
-                            "last",
-                            values[last], "~", "first", values[first]))
+        # the two blocks come from the same runs: a paired test on each run's change
+        claims.append(paired_claim(
+            "6.4.2 Fig. 6.10", f"{LABEL[alg]}: the value in the last block equals the first "
+            f"(equivalence margin ±{CURVE_MARGIN})",
+            "no conclusion drawn (shown for completeness)", "last", values[last], "~",
+            "first", values[first], margin=CURVE_MARGIN))
     return claims
 
 

@@ -1,7 +1,9 @@
 """Figures in the thesis's style: grouped bars with 95% intervals, curves with 95% bands.
 
 Plain functions of already-summarised numbers (mean, half-width); NaN half-widths (a
-single run) draw no interval. Files are rendered in memory and written atomically.
+single run) draw no interval. An interval is clipped to the quantity's feasible range
+(``bounds``: an expected discounted reward lies in [0, 1]), and every figure says under it
+what its bars or bands are. Files are rendered in memory and written atomically.
 """
 
 from __future__ import annotations
@@ -31,6 +33,7 @@ class Bars:
     groups: Sequence[str]
     values: dict[str, Sequence[tuple[float, float]]]
     ylabel: str
+    bounds: tuple[float, float] | None = None
 
 
 @dataclass(frozen=True)
@@ -43,6 +46,7 @@ class Curves:
     xlabel: str
     ylabel: str
     baseline: tuple[str, float] | None = None
+    bounds: tuple[float, float] | None = None
 
 
 def _save(figure, path: Path) -> Path:
@@ -53,11 +57,31 @@ def _save(figure, path: Path) -> Path:
     return path
 
 
+BAR_CAPTION = ("Bars: means over runs (one run: over its trials). Whiskers: 95% t-intervals "
+               "of the mean, clipped to the quantity's range.")
+CURVE_CAPTION = ("Lines: means over runs at each point. Bands: 95% t-intervals across runs, "
+                 "clipped to the quantity's range.")
+
+
+def clipped(mean: np.ndarray, half: np.ndarray, bounds: tuple[float, float] | None
+            ) -> tuple[np.ndarray, np.ndarray]:
+    """(low, high) of ``mean ± half`` within ``bounds``."""
+    low, high = mean - half, mean + half
+    if bounds is not None:
+        low, high = np.clip(low, *bounds), np.clip(high, *bounds)
+    return low, high
+
+
+def _caption(figure, text: str) -> None:
+    figure.text(0.5, -0.02, text, ha="center", va="top", fontsize="small", wrap=True)
+
+
 def _colour(label: str, index: int) -> str:
     return COLOURS.get(label.split()[0].lower(), f"C{index}")
 
 
-def bar_figure(path: Path, panels: Sequence[Bars], suptitle: str = "") -> Path:
+def bar_figure(path: Path, panels: Sequence[Bars], suptitle: str = "",
+               caption: str = BAR_CAPTION) -> Path:
     figure, axes = plt.subplots(1, len(panels), figsize=(4.5 * len(panels), 3.8),
                                 squeeze=False)
     for ax, panel in zip(axes[0], panels, strict=True):
@@ -67,7 +91,9 @@ def bar_figure(path: Path, panels: Sequence[Bars], suptitle: str = "") -> Path:
         for i, (label, values) in enumerate(panel.values.items()):
             means = np.array([m for m, _ in values], dtype=float)
             halves = np.nan_to_num(np.array([h for _, h in values], dtype=float))
-            ax.bar(x + (i - (n_series - 1) / 2) * width, means, width, yerr=halves,
+            low, high = clipped(means, halves, panel.bounds)
+            ax.bar(x + (i - (n_series - 1) / 2) * width, means, width,
+                   yerr=np.vstack([means - low, high - means]),
                    capsize=3, label=label, color=_colour(label, i), edgecolor="black",
                    linewidth=0.5)
         ax.set_xticks(x, panel.groups)
@@ -77,10 +103,12 @@ def bar_figure(path: Path, panels: Sequence[Bars], suptitle: str = "") -> Path:
         ax.legend(fontsize="small")
     if suptitle:
         figure.suptitle(suptitle)
+    _caption(figure, caption)
     return _save(figure, path)
 
 
-def curve_figure(path: Path, panels: Sequence[Curves], suptitle: str = "") -> Path:
+def curve_figure(path: Path, panels: Sequence[Curves], suptitle: str = "",
+                 caption: str = CURVE_CAPTION) -> Path:
     figure, axes = plt.subplots(1, len(panels), figsize=(5 * len(panels), 3.8),
                                 squeeze=False)
     for ax, panel in zip(axes[0], panels, strict=True):
@@ -90,8 +118,8 @@ def curve_figure(path: Path, panels: Sequence[Curves], suptitle: str = "") -> Pa
             colour = _colour(label, i)
             ax.plot(x, mean, label=label, color=colour, marker="o" if x.size < 12 else None,
                     markersize=3)
-            ax.fill_between(x, mean - half, mean + half, color=colour, alpha=0.2,
-                            linewidth=0)
+            low, high = clipped(mean, half, panel.bounds)
+            ax.fill_between(x, low, high, color=colour, alpha=0.2, linewidth=0)
         if panel.baseline is not None:
             ax.axhline(panel.baseline[1], color="black", linestyle="--", linewidth=1,
                        label=panel.baseline[0])
@@ -101,4 +129,5 @@ def curve_figure(path: Path, panels: Sequence[Curves], suptitle: str = "") -> Pa
         ax.legend(fontsize="small")
     if suptitle:
         figure.suptitle(suptitle)
+    _caption(figure, caption)
     return _save(figure, path)

@@ -64,9 +64,12 @@ def timing_section(timing: Timing) -> list[str]:
 def claims_section(claims: Sequence[Claim]) -> list[str]:
     lines = ["## Claims", "",
              f"One-sided Welch t-tests at the {1 - LEVEL:.0%} level (two-sided where the "
-             "thesis claims no difference). Means ± 95% intervals; `n` counts runs, or a "
-             "single run's trials when there is one run (which ignores run-to-run "
-             "variance).", "",
+             "thesis claims no difference); a paired t-test on each run's difference where "
+             "both values come from the same runs (a learning curve's points). Means ± 95% "
+             "intervals; `n` counts runs, or a single run's trials when there is one run "
+             "(which ignores run-to-run variance). A claim of equality is *inconclusive* "
+             "unless an equivalence test (TOST) within a stated margin supports it: not "
+             "finding a difference does not show there is none.", "",
              "| § | claim | thesis found | measured | p | verdict |",
              "|---|---|---|---|---:|---|"]
     for c in claims:

@@ -192,7 +192,12 @@ def _progress_actor():
         def snapshot(self) -> dict[str, int]:
             return dict(self.done)
 
-    return Progress.remote()
+    # On the driver's own node: a worker node lost mid-sweep must not take it along (its
+    # tasks are retried elsewhere; the sweep's progress display stays).
+    from ray.util.scheduling_strategies import NodeAffinitySchedulingStrategy
+
+    here = NodeAffinitySchedulingStrategy(ray.get_runtime_context().get_node_id(), soft=False)
+    return Progress.options(scheduling_strategy=here).remote()
 
 
 def run_sweep(tasks: Sequence[Task], root: Path, options: RayOptions | None = None,
@@ -250,7 +255,10 @@ def _submit_and_wait(pending: Sequence[Task], root: Path, options: RayOptions,
             key = key_of[ref]
             results[key] = ray.get(ref)
             finished += cost[key]
-        running = ray.get(progress.snapshot.remote())
+        try:
+            running = ray.get(progress.snapshot.remote())
+        except ray.exceptions.RayError:  # progress only: the results come from the tasks
+            running = {}
         bar.n = finished + sum(done for key, done in running.items() if key not in results)
         bar.refresh()
     ray.kill(progress)

@@ -4,6 +4,12 @@ A group of independent runs is summarised over its runs (each run's evaluation i
 value), as the thesis averages over ten or thirty runs. A group of a single run can only be
 judged on its own trials, which ignores run-to-run variance: the report says which level a
 test used.
+
+A claim that two values are equal is not supported by a test that fails to find a
+difference: it is "inconclusive" unless an equivalence test (two one-sided tests, TOST,
+within a stated margin) supports it. Two values measured on the same runs (a learning
+curve's first and last blocks) are paired: the test is on each run's difference
+(:func:`paired_claim`), not on two samples taken as independent.
 """
 
 from __future__ import annotations
@@ -67,7 +73,9 @@ class Claim:
     """A claim of the thesis, what was measured, and whether it holds at 95% confidence.
 
     ``relation`` is ``>`` or ``<`` (one-sided Welch test of left against right) or ``~``
-    (the thesis found no difference: holds when a two-sided test finds none).
+    (equal: holds only when an equivalence test within ``margin`` supports it; a two-sided
+    test that finds no difference leaves it inconclusive). ``test`` names the test behind
+    ``p_value``; ``equivalence_p`` is the TOST p-value (nan without a margin).
     """
 
     section: str
@@ -79,19 +87,31 @@ class Claim:
     right_label: str
     right: Sample
     p_value: float
+    margin: float | None = None
+    equivalence_p: float = math.nan
+    opposite_p: float = math.nan
+    test: str = "Welch"
 
     @property
     def verdict(self) -> str:
         if math.isnan(self.p_value):
             return "untestable (too few samples)"
         if self.relation == "~":
-            return "holds (no significant difference)" if self.p_value >= LEVEL \
-                else "does not hold (significant difference)"
+            if self.p_value < LEVEL:
+                return "does not hold (significant difference)"
+            if self.margin is None:
+                return "inconclusive (no significant difference; no equivalence test)"
+            if self.equivalence_p < LEVEL:
+                return f"holds (equivalent within ±{self.margin:g}, TOST)"
+            return (f"inconclusive (no significant difference, nor equivalence within "
+                    f"±{self.margin:g})")
         if self.p_value < LEVEL:
             return "holds"
-        opposite = welch(self.left, self.right, "<" if self.relation == ">" else ">")
-        return "reversed (significant the other way)" if opposite < LEVEL \
-            else "not significant"
+        if self.opposite_p < LEVEL:
+            return "reversed (significant the other way)"
+        wrong = (self.left.mean < self.right.mean if self.relation == ">"
+                 else self.left.mean > self.right.mean)
+        return "not significant, in the wrong direction" if wrong else "not significant"
 
 
 def welch(left: Sample, right: Sample, relation: str) -> float:
@@ -107,10 +127,46 @@ def welch(left: Sample, right: Sample, relation: str) -> float:
     return float(result.pvalue)
 
 
+def tost(left: Sample, right: Sample, margin: float) -> float:
+    """p-value of Welch's two one-sided tests that ``|left - right| < margin``."""
+    if left.n < 2 or right.n < 2:
+        return math.nan
+    lower = welch(Sample(left.mean + margin, left.sd, left.n), right, ">")
+    upper = welch(Sample(left.mean - margin, left.sd, left.n), right, "<")
+    return max(lower, upper)
+
+
+def _opposite(relation: str) -> str:
+    return {">": "<", "<": ">"}.get(relation, relation)
+
+
 def claim(section: str, statement: str, thesis: str, left_label: str, left: Sample,
-          relation: str, right_label: str, right: Sample) -> Claim:
+          relation: str, right_label: str, right: Sample, margin: float | None = None
+          ) -> Claim:
+    """A claim judged by Welch's test of two independent samples (TOST within ``margin``
+    for ``~``)."""
+    equivalence = tost(left, right, margin) if relation == "~" and margin else math.nan
+    opposite = welch(left, right, _opposite(relation)) if relation != "~" else math.nan
     return Claim(section, statement, thesis, left_label, left, relation, right_label, right,
-                 welch(left, right, relation))
+                 welch(left, right, relation), margin, equivalence, opposite)
+
+
+def paired_claim(section: str, statement: str, thesis: str, left_label: str,
+                 left: Sequence[float], relation: str, right_label: str,
+                 right: Sequence[float], margin: float | None = None) -> Claim:
+    """A claim about two values measured on the same runs (``left[i]``, ``right[i]``: run
+    ``i``): a one-sample t-test of the per-run differences (TOST for ``~``), so points of
+    one run are not counted as independent."""
+    left, right = np.asarray(left, dtype=float), np.asarray(right, dtype=float)
+    if left.shape != right.shape:
+        raise ValueError("a paired claim needs one value of each side per run")
+    differences = sample(left - right)
+    zero = constant(0.0)
+    equivalence = tost(differences, zero, margin) if relation == "~" and margin else math.nan
+    opposite = welch(differences, zero, _opposite(relation)) if relation != "~" else math.nan
+    return Claim(section, statement, thesis, left_label, sample(left), relation, right_label,
+                 sample(right), welch(differences, zero, relation), margin, equivalence,
+                 opposite, "paired t")
 
 
 def constant(value: float) -> Sample:
