@@ -98,9 +98,10 @@ def test_a_sweep_survives_losing_a_worker_node(tmp_path):
             sweep.kill()
         kill_node(worker_dir)
         kill_node(head_dir)
-    assert not node_processes(head_dir) and not node_processes(worker_dir)  # stopped
-    shutil.rmtree(head_dir, ignore_errors=True)
-    shutil.rmtree(worker_dir, ignore_errors=True)
+        stopped = not node_processes(head_dir) and not node_processes(worker_dir)
+        shutil.rmtree(head_dir, ignore_errors=True)
+        shutil.rmtree(worker_dir, ignore_errors=True)
+    assert stopped  # the cluster is gone
     tasks = sorted(p.name for p in out.glob("runs/*"))
     assert all((out / "runs" / key / "result.json").is_file() for key in tasks)
     with (out / "improvement" / "results.csv").open() as handle:
