@@ -100,8 +100,16 @@ def _small_game(args: argparse.Namespace) -> int:
                                         args.trials or CHALLENGER_STEPS,
                                         args.eval_trials or 100_000, args.seed)
         unit = "% of goals"
-    print(f"{args.policy} ({args.game}, frozen, player one) against each challenger:")
-    print(format_results(results, unit))
+    import dataclasses
+
+    from keepout.cli.report import emit
+    from keepout.learning.challengers import worst_case
+
+    emit(args, [f"{args.policy} ({args.game}, frozen, player one) against each challenger:",
+                format_results(results, unit)],
+         {"command": "challenge", "game": args.game, "policy": args.policy, "unit": unit,
+          "challengers": [dataclasses.asdict(r) for r in results],
+          "worst_case_found_by": worst_case(results).kind})
     return 0
 
 

@@ -3,6 +3,8 @@ named; kinds a game cannot offer refused with one line before any work."""
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 
 from keepout.cli import main
@@ -25,6 +27,11 @@ def test_goofspiel_policy_against_each_kind(tmp_path, capsys):
     assert main(argv) == 0
     out = capsys.readouterr().out
     assert "grawolf" in out and "exact" in out and "worst case found by: " in out
+    assert main([*argv, "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    kinds = {r["kind"]: r["value"] for r in result["challengers"]}
+    assert set(kinds) == {"grawolf", "exact"}
+    assert result["worst_case_found_by"] == min(kinds, key=kinds.get)
     assert main([*argv, "--challenger", "deep"]) == 2
     assert "not available yet" in capsys.readouterr().err
     assert main([*argv[:5], "9", "--challenger", "exact"]) == 2
