@@ -53,6 +53,7 @@ from keepout.task.geometry import state_features
 from keepout.task.rules import PAYOFFS, Outcome
 from keepout.task.trial import SIDES, KeepoutMatch, Trial
 
+RENDER_MODES = ("rgb_array", "human")
 _SEED_BOUND = 2**63  # trial seeds drawn after the first reset lie below this
 #: Bound of the velocity features, m/s: about twice the fastest robot's top speed (omni,
 #: 2.7 m/s at its wheels' limit), room for the tracker's overshoot.
@@ -88,20 +89,38 @@ class KeepoutParallelEnv(ParallelEnv):
     of later resets without one, and the spaces' samplers. Observations are ``float32``
     (the module docstring's table); actions are action-point indices. ``side_indicator``
     appends the observing side (0 attacker, 1 defender), so one policy can play both.
+
+    Pickling and ``copy.deepcopy`` (SuperSuit's vector wrappers, multiprocessing, RLlib)
+    rebuild the environment from its construction arguments and replay what it was told
+    since its last reset -- the trial's seed and each step's actions -- so the copy's next
+    steps give exactly the original's observations; :attr:`np_random` and the spaces'
+    samplers are carried over in their current state. (The world, trackers and compiled
+    frame it holds cannot be pickled, and need not be.)
     """
 
-    metadata = {"name": "keepout_v0", "render_modes": [], "is_parallelizable": True}
+    metadata = {"name": "keepout_v0", "render_modes": list(RENDER_MODES),
+                "render_fps": round(1 / KeepoutConfig().decision_period),
+                "is_parallelizable": True}
 
     def __init__(self, config: KeepoutConfig | None = None,
                  world_config: WorldConfig | None = None, *,
-                 side_indicator: bool = False) -> None:
+                 side_indicator: bool = False, render_mode: str | None = None) -> None:
+        if render_mode is not None and render_mode not in RENDER_MODES:
+            raise ValueError(f"render_mode must be one of {', '.join(RENDER_MODES)} or None, "
+                             f"got {render_mode!r}")
+        self._arguments = (config, world_config, bool(side_indicator), render_mode)
+        self._history: tuple[int, list[dict[str, int]]] | None = None
+        self._played_by: set[str] = set()
         self.match = KeepoutMatch(config, world_config)
         self.config = self.match.config
         self.side_indicator = bool(side_indicator)
         self.possible_agents = list(SIDES)
         self.agents: list[str] = []
-        self.render_mode = None
+        self.render_mode = render_mode
+        self._renderer = None
         self.decision_dt = self.match.frames_per_decision * self.match.world.frame_dt
+        # one rendered frame per step: a step lasts decision_dt
+        self.metadata = {**self.metadata, "render_fps": round(1 / self.decision_dt)}
         field = self.match.world.field
         low, high = observation_bounds(field, self.side_indicator)
         self._low, self._high = low, high
@@ -112,6 +131,18 @@ class KeepoutParallelEnv(ParallelEnv):
         self.state_space = spaces.Box(low, high, dtype=np.float32)
         self.trial: Trial | None = None
         self.np_random = np.random.default_rng()
+
+    @classmethod
+    def for_policies(cls, *paths: str, config: KeepoutConfig | None = None,
+                     world_config: WorldConfig | None = None, allow_mismatch: bool = False,
+                     side_indicator: bool = False) -> KeepoutParallelEnv:
+        """The environment of the task the saved policies at ``paths`` were trained in
+        (a given config that differs from theirs is refused; ``allow_mismatch``: a
+        warning)."""
+        from keepout.task.saved_policy import configs_for
+
+        config, world_config = configs_for(list(paths), config, world_config, allow_mismatch)
+        return cls(config, world_config, side_indicator=side_indicator)
 
     def observation_space(self, agent: str) -> spaces.Box:
         return self._observation_spaces[agent]
@@ -131,6 +162,7 @@ class KeepoutParallelEnv(ParallelEnv):
                 self._observation_spaces[side].seed(int(spawned[2 * i + 1]))
         else:
             trial_seed = int(self.np_random.integers(_SEED_BOUND))
+        self._history, self._played_by = (int(trial_seed), []), set()
         self.trial = trial = self.match.begin(trial_seed)
         self.agents = list(SIDES)
         trial.sense()
@@ -166,6 +198,8 @@ class KeepoutParallelEnv(ParallelEnv):
             if not self.action_space(side).contains(actions[side]):
                 raise ValueError(f"{side}'s action must be an integer in "
                                  f"0..{self.config.n_actions - 1}, got {actions[side]!r}")
+        self._history[1].append({side: int(actions[side]) for side in acting})
+        self._played_by |= set(players)
         for side in acting:
             trial.choose(side, int(actions[side]))
             trial.decision_taken(side)
@@ -190,11 +224,54 @@ class KeepoutParallelEnv(ParallelEnv):
             self.agents = []
         return observations, rewards, terminated, truncated, infos
 
-    def render(self) -> None:
-        """No live rendering: write a rerun file with :mod:`keepout.task.recording`."""
+    def __getstate__(self) -> dict:
+        """What rebuilds this environment: its arguments, the trial's seed and the actions
+        since, the generators' states and the agents still playing."""
+        if self._played_by and self.agents:
+            raise TypeError(f"a trial in which keepout players played "
+                            f"{', '.join(sorted(self._played_by))} (step_with) cannot be "
+                            f"pickled before it ends: the players are not part of the env")
+        return {"arguments": self._arguments, "history": self._history,
+                "np_random": self.np_random.bit_generator.state,
+                "action_spaces": self._action_spaces,
+                "observation_spaces": self._observation_spaces, "agents": list(self.agents)}
+
+    def __setstate__(self, state: dict) -> None:
+        config, world_config, side_indicator, render_mode = state["arguments"]
+        self.__init__(config, world_config, side_indicator=side_indicator,
+                      render_mode=render_mode)
+        history = state["history"]
+        if history is not None and state["agents"]:
+            seed, steps = history
+            self.reset(seed=seed)
+            for actions in steps:
+                self.step(actions)
+        self._history = None if history is None else (history[0], list(history[1]))
+        self.np_random.bit_generator.state = state["np_random"]
+        self._action_spaces = state["action_spaces"]
+        self._observation_spaces = state["observation_spaces"]
+        self.agents = list(state["agents"])
+
+    def render(self) -> np.ndarray | None:
+        """The field through the overhead camera: an RGB array (``uint8``, 480 x 640 x 3)
+        with ``render_mode="rgb_array"``, a MuJoCo viewer window with ``"human"``, nothing
+        with None (a rerun recording, :mod:`keepout.task.recording`, shows much more).
+        Rendering never changes the simulation."""
+        if self.render_mode is None:
+            return None
+        if self.trial is None:
+            raise RuntimeError("render() needs a trial: call reset() first")
+        if self._renderer is None:
+            from keepout.sim.render import OverheadRenderer
+
+            self._renderer = OverheadRenderer(self.trial.world.model, self.render_mode)
+        return self._renderer.render(self.trial.world.data)
 
     def close(self) -> None:
-        """Nothing to release: the world lives in memory."""
+        """Release the renderer, if one was made (the world lives in memory)."""
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
 
     def state(self) -> np.ndarray:
         """The seven features from the true state (no tracker, no latency), clipped to

@@ -25,6 +25,7 @@ from keepout.sim import WorldConfig
 from keepout.task.config import KeepoutConfig
 from keepout.task.env import KeepoutParallelEnv
 from keepout.task.players import make_player
+from keepout.task.saved_policy import configs_for
 from keepout.task.trial import ATTACKER, DEFENDER, SIDES
 
 
@@ -36,27 +37,32 @@ class KeepoutGymEnv(gymnasium.Env):
     the seeds of later resets without one. Rewards are the side's (attacker +1, defender -1
     on a score); a score or a collision terminates, the time limit truncates.
     ``side_indicator`` appends the side to the observation (0 attacker, 1 defender), so one
-    policy can be trained on both environments.
+    policy can be trained on both environments. A saved policy as opponent plays under the
+    task it was trained in: ``config`` and ``world_config`` default to its own, and a given
+    one that differs is refused (``allow_mismatch``: a warning).
     """
 
-    metadata = {"render_modes": []}
+    metadata = KeepoutParallelEnv.metadata
 
     def __init__(self, side: str = ATTACKER, opponent: str = "random",
                  config: KeepoutConfig | None = None,
                  world_config: WorldConfig | None = None, *, side_indicator: bool = False,
-                 render_mode: str | None = None) -> None:
+                 render_mode: str | None = None, allow_mismatch: bool = False) -> None:
         if side not in SIDES:
             raise ValueError(f"side must be attacker or defender, got {side!r}")
-        if render_mode is not None:
-            raise ValueError(f"no render modes yet, got render_mode={render_mode!r}")
-        self.parallel = KeepoutParallelEnv(config, world_config, side_indicator=side_indicator)
+        if opponent.endswith(".npz"):  # its own task, unless told otherwise
+            config, world_config = configs_for([opponent], config, world_config,
+                                               allow_mismatch)
+        self.parallel = KeepoutParallelEnv(config, world_config, side_indicator=side_indicator,
+                                           render_mode=render_mode)
+        self.metadata = self.parallel.metadata
         self.config = self.parallel.config
         self.side = side
         self.opponent_side = DEFENDER if side == ATTACKER else ATTACKER
         self.opponent = make_player(opponent, self.opponent_side, self.config)
         self.observation_space = self.parallel.observation_space(side)
         self.action_space = self.parallel.action_space(side)
-        self.render_mode = None
+        self.render_mode = render_mode
 
     def reset(self, *, seed: int | None = None,
               options: dict | None = None) -> tuple[np.ndarray, dict]:
@@ -71,6 +77,10 @@ class KeepoutGymEnv(gymnasium.Env):
         side = self.side
         return (observations[side], float(rewards[side]), bool(terminated[side]),
                 bool(truncated[side]), infos[side])
+
+    def render(self) -> np.ndarray | None:
+        """As :meth:`KeepoutParallelEnv.render`."""
+        return self.parallel.render()
 
     def close(self) -> None:
         self.parallel.close()
