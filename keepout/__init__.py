@@ -5,7 +5,10 @@ Layers, each a subpackage, pointing one way: ``sim`` (MuJoCo world, camera, late
 alone and knows nothing of MuJoCo.
 
 Importing keepout registers the Gymnasium environments ``keepout/Attacker-v0`` and
-``keepout/Defender-v0`` (:mod:`keepout.task.gym_env`), so ``gymnasium.make`` finds them.
+``keepout/Defender-v0`` (:mod:`keepout.task.gym_env`), ``keepout/Goofspiel-v0`` and
+``keepout/GridSoccer-v0`` (a challenger's seat against a frozen policy,
+:mod:`keepout.learning.games.goofspiel_env`, ``gridsoccer_env``), so ``gymnasium.make``
+finds them.
 """
 
 __version__ = "0.1.0"
@@ -24,6 +27,11 @@ def _register_gymnasium_envs() -> None:
         if env_id not in registry:
             register(id=env_id, entry_point="keepout.task.gym_env:KeepoutGymEnv",
                      kwargs={"side": side})
+    games = {"keepout/Goofspiel-v0": "keepout.learning.games.goofspiel_env:GoofspielEnv",
+             "keepout/GridSoccer-v0": "keepout.learning.games.gridsoccer_env:GridSoccerEnv"}
+    for env_id, entry_point in games.items():
+        if env_id not in registry:
+            register(id=env_id, entry_point=entry_point)
 
 
 _register_gymnasium_envs()

@@ -14,10 +14,12 @@ GAMES = ("keepout", "goofspiel", "gridsoccer")
 def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
         "challenge", help="train a challenger against a saved policy",
-        description="Freeze a saved keepout policy, train a GraWoLF challenger against it at "
-                    "the fixed rate delta_l, evaluate the pair and print the frozen policy's "
-                    "worst-case value (the attacker's expected discounted reward) with a 95% "
-                    "confidence interval. The challenger is saved beside the policy, in "
+        description="Freeze a saved policy, train each challenger kind asked for against it "
+                    "(keepout: a GraWoLF challenger at the fixed rate delta_l, and/or a PPO "
+                    "one with --challenger deep), evaluate each pair and print the frozen "
+                    "policy's value against each kind (keepout: the attacker's expected "
+                    "discounted reward with a 95% confidence interval) and which kind found "
+                    "the worst case. The GraWoLF challenger is saved beside the policy, in "
                     "<policy>-challenger/ (resumable with --resume).")
     parser.add_argument("policy", metavar="POLICY", help="a saved policy (.npz)")
     parser.add_argument("--game", choices=GAMES, default="keepout",
@@ -27,8 +29,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help="challenger kind(s), repeatable: grawolf, the thesis's learned "
                              "challenger (GraWoLF at delta_l; Q-learning in grid soccer); "
                              "exact, the exact best response (goofspiel up to 5 cards, grid "
-                             "soccer); deep (not available yet). Default: every kind the "
-                             "game offers")
+                             "soccer); deep, a PPO challenger through the game's Gymnasium "
+                             "environment (needs the deep extra: torch). Default: every kind "
+                             "the game offers except deep (keepout: grawolf)")
+    parser.add_argument("--deep-steps", type=numbers.count, default=None,
+                        help="deep challenger's training steps (defaults: goofspiel 100000, "
+                             "grid soccer 600000, keepout 100000 decisions; README)")
     parser.add_argument("--cards", type=numbers.at_least(2), default=4, help="goofspiel's n")
     parser.add_argument("--side", choices=SIDES,
                         help="keepout: the side POLICY plays; the challenger plays the other")
@@ -52,9 +58,13 @@ def run_challenge(args: argparse.Namespace) -> int:
         return _small_game(args)
     from keepout.learning.challengers import check_kinds
 
-    check_kinds(args.challenger or ["grawolf"], False, "keepout")
+    args.challenger = args.challenger or ["grawolf"]
+    check_kinds(args.challenger, False, "keepout")
     if args.side is None:
         raise ValueError("--side is required for a keepout policy")
+    for name in ("trials", "eval_trials", "deep_steps"):
+        if getattr(args, name) is not None and getattr(args, name) < 1:
+            raise ValueError(f"--{name.replace('_', '-')} must be at least 1")
     args.trials = 4000 if args.trials is None else args.trials
     args.eval_trials = 1000 if args.eval_trials is None else args.eval_trials
     return _keepout(args)
@@ -63,12 +73,13 @@ def run_challenge(args: argparse.Namespace) -> int:
 def _small_game(args: argparse.Namespace) -> int:
     """Goofspiel and grid soccer: every requested kind, then which found the worst case."""
     from keepout.learning.challengers import (
+        check_kinds,
         format_results,
         goofspiel_challenges,
         gridsoccer_challenges,
     )
 
-    for name in ("trials", "eval_trials"):
+    for name in ("trials", "eval_trials", "deep_steps"):
         if getattr(args, name) is not None and getattr(args, name) < 1:
             raise ValueError(f"--{name.replace('_', '-')} must be at least 1")
     if args.game == "goofspiel":
@@ -80,23 +91,26 @@ def _small_game(args: argparse.Namespace) -> int:
             raise ValueError("--cards must be at least 2")
         kinds = args.challenger or (["grawolf", "exact"] if args.cards <= MAX_CARDS
                                     else ["grawolf"])
+        check_kinds(kinds, args.cards <= MAX_CARDS, f"goofspiel with {args.cards} cards")
         learner = GraWoLF.load(args.policy)
         coder = goofspiel_coder(args.cards, learner.config.table_size)
         results = goofspiel_challenges(args.cards, learner.frozen(), coder, kinds,
                                        args.trials or CHALLENGER_GAMES,
-                                       args.eval_trials or 1000, args.seed)
+                                       args.eval_trials or 1000, args.seed, args.deep_steps)
         unit = "of the points"
     else:
         from keepout.learning.games.gridsoccer import CHALLENGER_STEPS, N_ACTIONS, N_STATES
         from keepout.learning.phc import PolicyHillClimber
 
+        check_kinds(args.challenger or [], True, "grid soccer")
         learner = PolicyHillClimber.load(args.policy)
         if (learner.config.n_states, learner.config.n_actions) != (N_STATES, N_ACTIONS):
             raise ValueError(f"{args.policy}: not a grid soccer policy ({N_STATES} states, "
                              f"{N_ACTIONS} actions)")
         results = gridsoccer_challenges(learner, args.challenger or ["grawolf", "exact"],
                                         args.trials or CHALLENGER_STEPS,
-                                        args.eval_trials or 100_000, args.seed)
+                                        args.eval_trials or 100_000, args.seed,
+                                        args.deep_steps)
         unit = "% of goals"
     print(f"{args.policy} ({args.game}, frozen, player one) against each challenger:")
     print(format_results(results, unit))
@@ -106,30 +120,58 @@ def _small_game(args: argparse.Namespace) -> int:
 def _keepout(args: argparse.Namespace) -> int:
     from pathlib import Path
 
+    from keepout.learning.challengers import DEEP_STEPS, ChallengeResult, format_results
     from keepout.task.players import load_policy
-    from keepout.task.training import Run, TrainConfig
+    from keepout.task.training import TrainConfig
 
     policy = Path(args.policy)
     config = keepout_config(args)
     load_policy(policy, args.side, config)  # fail early on a wrong side or tile coding
     other = SIDES[1 - SIDES.index(args.side)]
-    folder = Path(args.out) if args.out else policy.with_name(f"{policy.stem}-challenger")
     players = {args.side: str(policy.resolve()), other: "challenger"}
     train = TrainConfig(attacker=players["attacker"], defender=players["defender"],
                         trials=args.trials, seed=args.seed,
                         checkpoint_every=args.checkpoint_every, keepout=config,
                         latency=args.latency)
+    better = "lower" if args.side == "defender" else "higher"
+    results = []
+    for kind in dict.fromkeys(args.challenger):
+        if kind == "grawolf":
+            value, success = _grawolf_keepout(args, train, policy, other)
+            how = f"GraWoLF at delta_l, {args.trials} trials"
+        else:
+            from keepout.learning.deep import keepout_challenger
+            from keepout.task.evaluate import Estimate
+
+            steps = args.deep_steps or DEEP_STEPS["keepout"]
+            verdict = keepout_challenger(str(policy.resolve()), args.side, steps,
+                                         args.eval_trials, args.seed, config,
+                                         train.world_config())
+            value, success = Estimate.of(verdict.returns), Estimate.of(verdict.scored)
+            how = f"PPO, {steps} decisions"
+        print(f"{policy} ({args.side}, frozen) v its {kind} challenger ({other}), "
+              f"{args.eval_trials} evaluation trials:")
+        print(f"worst-case value (attacker's expected discounted reward; {better} is better "
+              f"for the {args.side}): {value}")
+        print(f"attacker success rate: {success}")
+        results.append(ChallengeResult(kind, value.mean, value.half_width,
+                                       f"{how}; success {success.mean:.3f}"))
+    print(f"{policy} ({args.side}) against each challenger:")
+    print(format_results(results, "attacker's reward", args.side == "defender"))
+    return 0
+
+
+def _grawolf_keepout(args: argparse.Namespace, train, policy, other: str):
+    """The thesis's challenger, trained in a locked, resumable run beside the policy."""
+    from pathlib import Path
+
+    from keepout.task.training import Run
+
+    folder = Path(args.out) if args.out else policy.with_name(f"{policy.stem}-challenger")
     with Run(train, folder, resume=args.resume) as run:
         result, challenger = train_and_evaluate(run, args, policy, other)
-    better = "lower" if args.side == "defender" else "higher"
-    print(f"{policy} ({args.side}, frozen) v its challenger ({other}, {args.trials} trials "
-          f"at the fixed rate delta_l), {args.eval_trials} evaluation trials:")
-    print(f"worst-case value (attacker's expected discounted reward; {better} is better for "
-          f"the {args.side}): {result.value}")
-    print(f"attacker success rate: {result.success}")
     print(f"challenger: {challenger}")
-    print("worst case found by: grawolf (the only challenger kind keepout offers yet)")
-    return 0
+    return result.value, result.success
 
 
 def train_and_evaluate(run, args: argparse.Namespace, policy, other: str):

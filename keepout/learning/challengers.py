@@ -2,10 +2,11 @@
 
 Kinds: ``grawolf``, the thesis's learned challenger (goofspiel: GraWoLF at the fixed rate
 delta_l on its own coder, §6.4.1; grid soccer: Q-learning with optimistic Q, §4.4.3);
-``exact``, the exact best response (goofspiel n <= 5, grid soccer); ``deep``, a deep-RL
-challenger (not available yet). Each result is the frozen policy's value against that
+``exact``, the exact best response (goofspiel n <= 5, grid soccer); ``deep``, a PPO
+challenger trained through the game's Gymnasium environment (:mod:`keepout.learning.deep`,
+the optional torch extra). Each result is the frozen policy's value against that
 challenger; the worst case is the lowest (goofspiel: fraction of the points; grid soccer:
-percent of goals won).
+percent of goals won; keepout: the frozen side's worst, :func:`worst_case`).
 """
 
 from __future__ import annotations
@@ -17,8 +18,9 @@ from dataclasses import dataclass
 import numpy as np
 
 KINDS = ("grawolf", "exact", "deep")
-DEEP_MISSING = ("the deep challenger is not available yet (issue 17, item 3: a PPO/DQN "
-                "best response through the Gymnasium environments); use grawolf or exact")
+
+DEEP_STEPS = {"goofspiel": 100_000, "gridsoccer": 600_000, "keepout": 100_000}
+"""Environment steps a deep challenger trains by default (README: the calibration)."""
 
 
 @dataclass(frozen=True)
@@ -38,20 +40,23 @@ class ChallengeResult:
     how: str
 
 
-def worst_case(results: Sequence[ChallengeResult]) -> ChallengeResult:
-    """The challenger that held the policy lowest."""
+def worst_case(results: Sequence[ChallengeResult], higher_is_worse: bool = False
+               ) -> ChallengeResult:
+    """The challenger that held the policy lowest (highest where ``higher_is_worse``: a
+    keepout defender, whose value is the attacker's reward)."""
     if not results:
         raise ValueError("no challenger results")
-    return min(results, key=lambda r: r.value)
+    return (max if higher_is_worse else min)(results, key=lambda r: r.value)
 
 
-def format_results(results: Sequence[ChallengeResult], unit: str) -> str:
+def format_results(results: Sequence[ChallengeResult], unit: str,
+                   higher_is_worse: bool = False) -> str:
     """One line per challenger kind, then which one found the worst case."""
     lines = []
     for r in results:
         interval = "exact" if r.half_width == 0.0 else f"± {r.half_width:.4f}"
         lines.append(f"  {r.kind:<8} {r.value:+.4f} {unit} ({interval}; {r.how})")
-    worst = worst_case(results)
+    worst = worst_case(results, higher_is_worse)
     lines.append(f"  worst case found by: {worst.kind} ({worst.value:+.4f} {unit})")
     return "\n".join(lines)
 
@@ -62,7 +67,9 @@ def check_kinds(kinds: Sequence[str], exact_possible: bool, game: str) -> None:
         if kind not in KINDS:
             raise ValueError(f"challenger kinds are {', '.join(KINDS)}; got {kind!r}")
         if kind == "deep":
-            raise ValueError(DEEP_MISSING)
+            from keepout.learning.deep import check_available
+
+            check_available()
         if kind == "exact" and not exact_possible:
             raise ValueError(f"no exact best response for {game}: the game is too large to "
                              "enumerate (exact is offered for goofspiel up to 5 cards and "
@@ -74,8 +81,10 @@ def _interval(values: np.ndarray) -> float:
 
 
 def goofspiel_challenges(n: int, policy, coder, kinds: Sequence[str], challenger_games: int,
-                         eval_games: int, seed: int) -> list[ChallengeResult]:
-    """A frozen goofspiel policy (seat one, seen through ``coder``) against each kind."""
+                         eval_games: int, seed: int, deep_steps: int | None = None
+                         ) -> list[ChallengeResult]:
+    """A frozen goofspiel policy (seat one, seen through ``coder``) against each kind;
+    a deep challenger's value is exact for n <= 5, else sampled over ``eval_games``."""
     from keepout.learning.games.goofspiel import challenger_coder, play_agents
     from keepout.learning.games.goofspiel_exact import MAX_CARDS, agent_bidder, best_response
     from keepout.learning.validation import train_goofspiel_challenger
@@ -94,16 +103,51 @@ def goofspiel_challenges(n: int, policy, coder, kinds: Sequence[str], challenger
                                        f"GraWoLF at delta_l, {challenger_games} games, "
                                        f"{ch_coder.groups[0].tilings} tilings; "
                                        f"{eval_games} evaluation games"))
+        elif kind == "deep":
+            out.append(_deep_goofspiel(n, agent_bidder(policy, coder), eval_games, seed,
+                                       deep_steps or DEEP_STEPS["goofspiel"]))
         else:
             value = best_response(n, agent_bidder(policy, coder)).value
             out.append(ChallengeResult(kind, value, 0.0, "game tree enumerated"))
     return out
 
 
+def _deep_goofspiel(n: int, one, eval_games: int, seed: int, steps: int) -> ChallengeResult:
+    from keepout.learning.deep import goofspiel_challenger
+    from keepout.learning.games.goofspiel_exact import exact_value
+    from keepout.learning.validation import EXACT_CARDS
+
+    two = goofspiel_challenger(n, one, steps, seed)
+    how = f"PPO, {steps} steps"
+    if n <= EXACT_CARDS:
+        return ChallengeResult("deep", exact_value(n, one, two), 0.0,
+                               f"{how}; scored on the enumerated tree")
+    values = sampled_values(n, one, two, eval_games, np.random.default_rng([seed, 18]))
+    return ChallengeResult("deep", float(values.mean()), _interval(values),
+                           f"{how}; {eval_games} evaluation games")
+
+
+def sampled_values(n: int, one, two, games: int, rng: np.random.Generator) -> np.ndarray:
+    """Player one's score difference (fraction of the points) in each of ``games`` games
+    between two bidders (:data:`~keepout.learning.games.goofspiel_exact.Bidder`)."""
+    from keepout.learning.games.goofspiel import play_game
+
+    def chooser(bidder):
+        def choose(hand, opp, deck, card, rng):
+            own = tuple(sorted(hand))
+            p = bidder(own, tuple(sorted(opp)), tuple(sorted(deck)), card)
+            return own[int(rng.choice(len(own), p=np.asarray(p) / np.sum(p)))]
+        return choose
+
+    return np.array([play_game(n, chooser(one), chooser(two), rng)
+                     for _ in range(games)]) / (n * (n + 1) / 2)
+
+
 def gridsoccer_challenges(policy, kinds: Sequence[str], challenger_steps: int,
-                          eval_steps: int, seed: int) -> list[ChallengeResult]:
+                          eval_steps: int, seed: int, deep_steps: int | None = None
+                          ) -> list[ChallengeResult]:
     """A frozen grid-soccer policy (A's seat, a PolicyHillClimber) against each kind; the
-    values are A's percent of goals."""
+    values are A's percent of goals (a deep challenger's scored exactly on the MDP)."""
     from keepout.learning.games.gridsoccer import (
         behaviour_table,
         evaluate_challenger,
@@ -124,6 +168,15 @@ def gridsoccer_challenges(policy, kinds: Sequence[str], challenger_steps: int,
                                        100.0 * 1.96 * math.sqrt(p * (1 - p) / games),
                                        f"Q-learning, {challenger_steps} steps; {eval_steps} "
                                        f"evaluation steps, {won + lost} goals"))
+        elif kind == "deep":
+            from keepout.learning.deep import gridsoccer_challenger
+            from keepout.learning.games.gridsoccer_exact import induced_model, percent_won
+
+            steps = deep_steps or DEEP_STEPS["gridsoccer"]
+            table = behaviour_table(policy)
+            pi_b = gridsoccer_challenger(table, steps, seed)
+            out.append(ChallengeResult(kind, percent_won(induced_model(table), pi_b), 0.0,
+                                       f"PPO, {steps} steps; scored on the induced MDP"))
         else:
             out.append(ChallengeResult(kind, best_response(behaviour_table(policy)).percent_won,
                                        0.0, "MDP induced by the frozen policy, solved"))

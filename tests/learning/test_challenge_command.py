@@ -25,8 +25,6 @@ def test_goofspiel_policy_against_each_kind(tmp_path, capsys):
     assert main(argv) == 0
     out = capsys.readouterr().out
     assert "grawolf" in out and "exact" in out and "worst case found by: " in out
-    assert main([*argv, "--challenger", "deep"]) == 2
-    assert "not available yet" in capsys.readouterr().err
     assert main([*argv[:5], "9", "--challenger", "exact"]) == 2
     assert "no exact best response" in capsys.readouterr().err
 
@@ -45,11 +43,9 @@ def test_gridsoccer_policy_against_each_kind(tmp_path, capsys):
     assert found == ("exact" if exact < learned else "grawolf")
 
 
-def test_keepout_refuses_exact_and_deep_before_any_work(tmp_path, capsys):
+def test_keepout_refuses_exact_before_any_work(tmp_path, capsys):
     policy = tmp_path / "none.npz"
-    for kind, words in (("exact", "no exact best response for keepout"),
-                        ("deep", "not available yet")):
-        assert main(["challenge", str(policy), "--side", "attacker", "--challenger",
-                     kind]) == 2
-        assert words in capsys.readouterr().err
+    assert main(["challenge", str(policy), "--side", "attacker", "--challenger",
+                 "exact"]) == 2
+    assert "no exact best response for keepout" in capsys.readouterr().err
     assert not list(tmp_path.iterdir())

@@ -1,0 +1,221 @@
+"""Deep-RL challengers: PPO (Stable-Baselines3 on torch) trained against a frozen policy
+through the project's single-agent Gymnasium environments (issue 17, item 3).
+
+A learned challenger is only as strong as its function approximator; the thesis's GraWoLF
+challenger sees the game through tile codes. This one sees the environment's observation
+through a two-layer network, so where the game is small its strength can be calibrated
+against the exact best response, and where it is not it is a second, independent search
+for the worst case. Goofspiel (:mod:`~keepout.learning.games.goofspiel_env`) and grid
+soccer (:mod:`~keepout.learning.games.gridsoccer_env`) are fully observed, so the trained
+policy is read greedily (its most likely action; an exact best response is deterministic);
+keepout (``keepout/Attacker-v0`` / ``Defender-v0``) is read the same way, for a
+reproducible evaluation.
+
+torch and Stable-Baselines3 are the optional ``deep`` extra (``pip install -e ".[deep]"``);
+nothing else in keepout imports them. Training uses one torch thread (small networks; a
+shared machine) and the GPU when one is present. Same seed, same challenger.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import importlib.util
+from collections.abc import Callable, Iterator
+from dataclasses import asdict, dataclass, replace
+
+import numpy as np
+
+MISSING = ("the deep challenger needs torch and stable-baselines3 (the deep extra): "
+           "pip install -e \".[deep]\"")
+
+
+def check_available() -> None:
+    """A one-line error, before any work, if torch or Stable-Baselines3 is missing."""
+    if any(importlib.util.find_spec(m) is None for m in ("torch", "stable_baselines3")):
+        raise ValueError(MISSING)
+
+
+@dataclass(frozen=True)
+class PPOSettings:
+    """PPO's hyperparameters (Stable-Baselines3's names); ``hidden`` the two layers' widths.
+
+    ``n_envs`` copies of the environment collect ``n_steps`` steps each per update.
+    """
+
+    n_envs: int = 8
+    n_steps: int = 256
+    batch_size: int = 256
+    n_epochs: int = 10
+    gamma: float = 1.0
+    gae_lambda: float = 0.95
+    learning_rate: float = 1e-3
+    ent_coef: float = 0.01
+    hidden: tuple[int, int] = (128, 128)
+
+
+GOOFSPIEL = PPOSettings()
+"""Goofspiel: an episode is one game of n rounds, undiscounted (the value is the score)."""
+
+GRIDSOCCER = PPOSettings(gamma=0.99)
+"""Grid soccer: an episode is one game to the first goal; a slight discount makes the
+challenger score sooner (as the exact best response's 0.9999; a stalled game ends with
+the environment's step limit)."""
+
+KEEPOUT = PPOSettings(n_envs=4, n_steps=512, batch_size=128, learning_rate=3e-4)
+"""Keepout: a decision every 0.1 s; :func:`keepout_challenger` sets gamma to the task's
+discount over one decision (0.8 per second: 0.978), the objective the value measures."""
+
+
+@contextlib.contextmanager
+def one_thread() -> Iterator[None]:
+    """torch on one thread while training (a small network on a shared machine)."""
+    import torch
+
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)
+    try:
+        yield
+    finally:
+        torch.set_num_threads(threads)
+
+
+def device() -> str:
+    """``cuda`` when a GPU is present, else ``cpu``."""
+    import torch
+
+    return "cuda" if torch.cuda.is_available() else "cpu"
+
+
+def train_ppo(make_env: Callable[[], object], steps: int, seed: int,
+              settings: PPOSettings = GOOFSPIEL, progress: bool = False):
+    """A PPO model trained ``steps`` environment steps on ``settings.n_envs`` copies of
+    ``make_env()`` (seeded from ``seed``); returns the Stable-Baselines3 model."""
+    check_available()
+    if steps < 1:
+        raise ValueError(f"deep challenger steps must be at least 1, got {steps}")
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.env_util import make_vec_env
+
+    spec = asdict(settings)
+    hidden, n_envs = spec.pop("hidden"), spec.pop("n_envs")
+    # a run shorter than one rollout trains on what it asked for, not a whole rollout
+    spec["n_steps"] = min(spec["n_steps"], max(-(-int(steps) // n_envs), 2))
+    spec["batch_size"] = min(spec["batch_size"], spec["n_steps"] * n_envs)
+    with one_thread():
+        env = make_vec_env(make_env, n_envs=n_envs, seed=int(seed))
+        model = PPO("MlpPolicy", env, seed=int(seed), device=device(), verbose=0,
+                    policy_kwargs={"net_arch": list(hidden)}, **spec)
+        model.learn(int(steps), progress_bar=False)
+    return model
+
+
+def greedy_actions(model, observations: np.ndarray) -> np.ndarray:
+    """The model's most likely action for each row of ``observations``."""
+    with one_thread():
+        actions, _ = model.predict(np.asarray(observations, dtype=np.float32),
+                                   deterministic=True)
+    return np.asarray(actions, dtype=np.int64).reshape(-1)
+
+
+def goofspiel_challenger(n: int, one, steps: int, seed: int,
+                         settings: PPOSettings = GOOFSPIEL):
+    """A PPO challenger in goofspiel's seat two against the frozen bidder ``one``, read
+    greedily as a deterministic :data:`~keepout.learning.games.goofspiel_exact.Bidder`."""
+    return goofspiel_bidder(goofspiel_model(n, one, steps, seed, settings), n)
+
+
+def goofspiel_model(n: int, one, steps: int, seed: int, settings: PPOSettings = GOOFSPIEL):
+    """The trained PPO model behind :func:`goofspiel_challenger` (to train on with
+    :func:`train_more`)."""
+    from keepout.learning.games.goofspiel_env import GoofspielEnv
+
+    return train_ppo(lambda: GoofspielEnv(n, one), steps, seed, settings)
+
+
+def goofspiel_bidder(model, n: int):
+    """A goofspiel model's greedy bid in every state, as a deterministic bidder (a snapshot:
+    each state is read once)."""
+    from functools import cache
+
+    from keepout.learning.games.goofspiel_env import legal_bid, observe
+
+    @cache
+    def card(hand, opp, deck, upturned) -> int:
+        action = greedy_actions(model, observe(n, hand, opp, deck, upturned)[None])[0]
+        return legal_bid(hand, int(action))
+
+    def bid(hand, opp, deck, upturned) -> np.ndarray:
+        chosen = card(tuple(hand), tuple(opp), tuple(deck), int(upturned))
+        return np.array([float(c == chosen) for c in hand])
+
+    return bid
+
+
+def gridsoccer_challenger(pi_a: np.ndarray, steps: int, seed: int,
+                          settings: PPOSettings = GRIDSOCCER) -> np.ndarray:
+    """A PPO challenger in grid soccer's B seat against A's behaviour table ``pi_a``; its
+    greedy policy as a deterministic table ``(N_STATES, N_ACTIONS)``."""
+    from keepout.learning.games.gridsoccer_env import GridSoccerEnv
+
+    return gridsoccer_table(train_ppo(lambda: GridSoccerEnv(pi_a), steps, seed, settings))
+
+
+def gridsoccer_table(model) -> np.ndarray:
+    """A grid-soccer model's greedy move in every state, one-hot ``(N_STATES, N_ACTIONS)``."""
+    from keepout.learning.games.gridsoccer import N_ACTIONS, N_STATES
+    from keepout.learning.games.gridsoccer_env import observe
+
+    actions = greedy_actions(model, np.stack([observe(s) for s in range(N_STATES)]))
+    return np.eye(N_ACTIONS)[actions]
+
+
+def train_more(model, steps: int):
+    """Go on training ``model`` for ``steps`` more environment steps (for checkpoints)."""
+    with one_thread():
+        model.learn(int(steps), reset_num_timesteps=False, progress_bar=False)
+    return model
+
+
+@dataclass(frozen=True)
+class KeepoutChallenge:
+    """A deep keepout challenger's verdict: the attacker's discounted return and success
+    in each evaluation trial (the frozen policy against the greedy PPO policy)."""
+
+    returns: np.ndarray
+    scored: np.ndarray
+
+
+def keepout_challenger(policy: str, side: str, steps: int, eval_trials: int, seed: int,
+                       config=None, world_config=None,
+                       settings: PPOSettings = KEEPOUT) -> KeepoutChallenge:
+    """PPO in the other side's seat of ``keepout/Attacker-v0`` / ``Defender-v0`` against
+    the saved ``policy`` (frozen, playing ``side``), trained ``steps`` decisions, then
+    ``eval_trials`` trials of its greedy policy (trial ``k`` seeded from ``[seed, k]``)."""
+    from keepout.task.gym_env import KeepoutGymEnv
+    from keepout.task.rules import PAYOFFS, Outcome
+    from keepout.task.trial import ATTACKER, DEFENDER
+
+    if eval_trials < 1:
+        raise ValueError(f"evaluation trials must be at least 1, got {eval_trials}")
+    other = DEFENDER if side == ATTACKER else ATTACKER
+
+    def make() -> KeepoutGymEnv:
+        return KeepoutGymEnv(other, str(policy), config, world_config)
+
+    env = make()
+    gamma = env.config.discount ** env.parallel.decision_dt
+    model = train_ppo(make, steps, seed, replace(settings, gamma=gamma))
+    returns, scored = [], []
+    seeds = np.random.SeedSequence([seed, 1]).generate_state(eval_trials, np.uint64)
+    for k in range(eval_trials):
+        obs, _ = env.reset(seed=int(seeds[k] >> np.uint64(1)))
+        while True:
+            action = greedy_actions(model, obs[None])[0]
+            obs, _reward, terminated, truncated, info = env.step(int(action))
+            if terminated or truncated:
+                break
+        outcome = Outcome(info["outcome"])
+        returns.append(PAYOFFS[outcome].attacker * env.config.discount ** info["time"])
+        scored.append(outcome is Outcome.SCORED)
+    env.close()
+    return KeepoutChallenge(np.array(returns), np.array(scored, dtype=float))

@@ -1,0 +1,103 @@
+"""How much of a policy's exact exploitability does the deep (PPO) challenger recover?
+
+Goofspiel (``--game goofspiel``, n = ``--cards`` <= 5): a learner (``--variant``) trains
+``--train-games`` in self-play on the learners' coder and is frozen in seat one; PPO trains
+in seat two through ``keepout/Goofspiel-v0`` and is scored exactly (the tree enumerated
+against both) after each count of ``--steps`` (one challenger trained on), set beside the
+exact best response: share = value / exact value. Grid soccer (``--game gridsoccer``):
+WoLF-PHC trains ``--train-steps`` in self-play, A is frozen (its ε-projected behaviour) and
+PPO trains as B through ``keepout/GridSoccer-v0``, scored exactly on the induced MDP;
+share = (50 - A's percent won) / (50 - A's percent against the exact best response).
+
+    python scripts/deep_challenger_calibration.py --game goofspiel --steps 25000 50000 100000
+    python scripts/deep_challenger_calibration.py --game gridsoccer --steps 200000 600000
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+from keepout.learning import deep
+
+
+def goofspiel(args: argparse.Namespace, seed: int) -> list[tuple[int, float, float]]:
+    from keepout.learning.games.goofspiel import goofspiel_coder, play_agents
+    from keepout.learning.games.goofspiel_exact import agent_bidder, best_response, exact_value
+    from keepout.learning.grawolf import GraWoLF, Variant, goofspiel_config
+
+    n = args.cards
+    coder = goofspiel_coder(n, seed=seed)
+    config = goofspiel_config(coder.table_size, Variant(args.variant))
+    one, two = GraWoLF(config), GraWoLF(config)
+    rng = np.random.default_rng([seed, 1])
+    for _ in range(args.train_games):
+        play_agents(n, one, two, coder, rng)
+    bidder = agent_bidder(one.frozen(), coder)
+    exact = best_response(n, bidder).value
+    print(f"seed {seed}: {args.variant} after {args.train_games} games, exact best response "
+          f"{exact:+.4f}", flush=True)
+    model, done, out = None, 0, []
+    for steps in sorted(args.steps):
+        if model is None:
+            model = deep.goofspiel_model(n, bidder, steps, seed)
+        else:
+            deep.train_more(model, steps - done)
+        done = steps
+        value = exact_value(n, bidder, deep.goofspiel_bidder(model, n))
+        out.append((steps, value, value / exact))
+    return out
+
+
+def gridsoccer(args: argparse.Namespace, seed: int) -> list[tuple[int, float, float]]:
+    from keepout.learning.games.gridsoccer import GridSoccer, behaviour_table, soccer_config, train
+    from keepout.learning.games.gridsoccer_env import GridSoccerEnv
+    from keepout.learning.games.gridsoccer_exact import best_response, induced_model, percent_won
+    from keepout.learning.phc import PHCVariant, PolicyHillClimber
+
+    a, b = (PolicyHillClimber(soccer_config(PHCVariant.WOLF)) for _ in "ab")
+    train(GridSoccer(np.random.default_rng(seed)), a, b, args.train_steps)
+    table = behaviour_table(a)
+    model_a = induced_model(table)
+    exact = best_response(table).percent_won
+    print(f"seed {seed}: WoLF after {args.train_steps} steps, exact best response leaves A "
+          f"{exact:.2f}%", flush=True)
+    model, done, out = None, 0, []
+    for steps in sorted(args.steps):
+        if model is None:
+            model = deep.train_ppo(lambda: GridSoccerEnv(table), steps, seed, deep.GRIDSOCCER)
+        else:
+            deep.train_more(model, steps - done)
+        done = steps
+        won = percent_won(model_a, deep.gridsoccer_table(model))
+        out.append((steps, won, (50.0 - won) / max(50.0 - exact, 1e-12)))
+    return out
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--game", choices=("goofspiel", "gridsoccer"), default="goofspiel")
+    parser.add_argument("--cards", type=int, default=4)
+    parser.add_argument("--variant", default="fast", choices=("wolf", "fast", "slow"))
+    parser.add_argument("--seeds", type=int, default=1)
+    parser.add_argument("--train-games", type=int, default=20_000)
+    parser.add_argument("--train-steps", type=int, default=200_000)
+    parser.add_argument("--steps", type=int, nargs="+", default=[25_000, 50_000, 100_000])
+    args = parser.parse_args()
+    start = time.time()
+    rows: dict[int, list[float]] = {}
+    for seed in range(args.seeds):
+        for steps, value, share in (goofspiel if args.game == "goofspiel" else gridsoccer)(
+                args, seed):
+            rows.setdefault(steps, []).append(share)
+            print(f"seed {seed}, PPO {steps} steps: value {value:+.4f}, share of exact "
+                  f"{100 * share:.1f}% ({time.time() - start:.0f} s)", flush=True)
+    for steps, shares in rows.items():
+        print(f"PPO {steps} steps: mean share {100 * np.mean(shares):.1f}% over "
+              f"{len(shares)} seed(s), min {100 * min(shares):.1f}%")
+
+
+if __name__ == "__main__":
+    main()

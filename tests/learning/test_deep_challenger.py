@@ -1,0 +1,159 @@
+"""The deep challenger (issue 17, item 3): goofspiel and grid soccer as Gymnasium
+environments, PPO trained through them against a frozen policy, scored exactly where the
+game is small; keepout through ``keepout/Defender-v0``. Tiny sizes; the calibration at
+full size is ``scripts/deep_challenger_calibration.py``."""
+
+from __future__ import annotations
+
+import gymnasium
+import numpy as np
+import pytest
+
+import keepout  # noqa: F401  (registers the environments)
+from keepout.learning.games.goofspiel_env import GoofspielEnv, legal_bid, named_bidder
+from keepout.learning.games.goofspiel_exact import best_response, exact_value
+from keepout.learning.games.gridsoccer import N_ACTIONS, N_STATES, START, state_index
+from keepout.learning.games.gridsoccer_env import GridSoccerEnv, observe
+
+pytest.importorskip("torch")
+pytest.importorskip("stable_baselines3")
+
+
+def _game(env: GoofspielEnv, seed: int, policy) -> tuple[float, list]:
+    obs, _ = env.reset(seed=seed)
+    total, rounds, done = 0.0, [], False
+    while not done:
+        obs, reward, done, truncated, info = env.step(policy(obs))
+        assert not truncated
+        total += reward
+        rounds.append((info["card"], *info["bids"]))
+    return total, rounds
+
+
+def test_goofspiel_env_plays_the_rules_and_scores_the_challenger():
+    env = gymnasium.make("keepout/Goofspiel-v0", n=5, opponent="matcher").unwrapped
+    total, rounds = _game(env, 3, lambda obs: 4)  # always ask for the 5: nearest held card
+    assert sorted(c for c, _, _ in rounds) == [1, 2, 3, 4, 5]
+    assert all(one == card for card, one, _ in rounds)  # the matcher bids the card
+    assert [two for _, _, two in rounds] == [5, 4, 3, 2, 1]
+    points = sum(card * np.sign(two - one) for card, one, two in rounds)
+    assert total == pytest.approx(points / 15)
+    assert _game(env, 3, lambda obs: 4) == (total, rounds)  # same seed, same game
+    assert legal_bid((1, 3), 1) == 1 and legal_bid((1, 3), 3) == 3 and legal_bid((2,), 0) == 2
+
+
+def test_goofspiel_env_refuses_bad_input():
+    with pytest.raises(ValueError, match="at least 2 cards"):
+        GoofspielEnv(1)
+    with pytest.raises(ValueError, match="goofspiel opponent is one of"):
+        GoofspielEnv(4, "nobody")
+    env = GoofspielEnv(3)
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="action must be an integer in 0..2"):
+        env.step(3)
+
+
+def test_goofspiel_env_sampled_returns_match_the_exact_value():
+    """Random play through the env averages to the enumerated value of random v. random
+    (0) and, with the challenger bidding its hand's highest card, to that pairing's."""
+    one = named_bidder("random", 3)
+    env = GoofspielEnv(3, one)
+    highest = [_game(env, seed, lambda obs: 2)[0] for seed in range(3000)]
+
+    def top(hand, opp, deck, card):
+        return np.array([float(c == max(hand)) for c in hand])
+
+    assert -np.mean(highest) == pytest.approx(exact_value(3, one, top), abs=0.03)
+
+
+def test_deep_goofspiel_challenger_finds_the_best_response_to_random():
+    """Against R at n = 3 the exact best response wins 2/9 of the points; PPO after 4,096
+    steps recovers at least 90% of it (at 2,048 steps it recovered 77%)."""
+    from keepout.learning.deep import goofspiel_challenger
+
+    one = named_bidder("random", 3)
+    exact = best_response(3, one).value
+    two = goofspiel_challenger(3, one, 4096, seed=0)
+    assert exact_value(3, one, two) <= 0.9 * exact
+
+
+def test_deep_challenger_same_seed_same_policy():
+    from keepout.learning.deep import PPOSettings, gridsoccer_challenger
+
+    tiny = PPOSettings(n_envs=2, n_steps=64, batch_size=64, n_epochs=2)
+    table = np.full((N_STATES, N_ACTIONS), 1.0 / N_ACTIONS)
+    first = gridsoccer_challenger(table, 128, 5, tiny)
+    assert first.shape == (N_STATES, N_ACTIONS) and np.all(first.sum(axis=1) == 1.0)
+    assert np.array_equal(first, gridsoccer_challenger(table, 128, 5, tiny))
+
+
+def test_gridsoccer_env_rewards_b_and_ends_a_game_at_a_goal():
+    env = gymnasium.make("keepout/GridSoccer-v0", opponent="random", max_steps=50).unwrapped
+    obs, _ = env.reset(seed=1)
+    ball = env.game.ball
+    assert np.array_equal(obs, observe(state_index(START[0], START[1], ball)))
+    assert obs.sum() == 3.0
+    rewards, ends = [], 0
+    for _ in range(3000):
+        east_with_ball = 2 if env.game.ball == 1 else 4
+        obs, reward, terminated, truncated, _ = env.step(east_with_ball)
+        rewards.append(reward)
+        if terminated or truncated:
+            ends += 1
+            assert terminated == (reward != 0.0)
+            env.reset()
+    assert ends > 0 and set(rewards) <= {-1.0, 0.0, 1.0} and 1.0 in rewards
+    with pytest.raises(ValueError, match="shape"):
+        GridSoccerEnv(np.ones((3, 5)))
+
+
+def test_keepout_deep_challenger_runs_through_the_defender_env(tmp_path, capsys):
+    """``keepout challenge --challenger deep`` for a saved attacker: PPO plays the defender
+    through ``keepout/Defender-v0``; the printout names the worst case."""
+    from keepout.cli import main
+    from keepout.task.training import Run, TrainConfig
+
+    summary = Run(TrainConfig(trials=2, checkpoint_every=2), tmp_path / "run").train()
+    policy = summary.policies["attacker"]
+    assert main(["challenge", str(policy), "--side", "attacker", "--challenger", "deep",
+                 "--deep-steps", "16", "--eval-trials", "2", "--quiet"]) == 0
+    out = capsys.readouterr().out
+    assert "  deep " in out and "worst case found by: deep" in out
+    assert not (policy.parent / "attacker-challenger").exists()  # grawolf not asked for
+
+
+def test_missing_torch_is_one_line_before_any_work(tmp_path, capsys, monkeypatch):
+    import importlib.util
+
+    from keepout.cli import main
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec",
+                        lambda name, *a: None if name == "torch" else real(name, *a))
+    assert main(["challenge", str(tmp_path / "p.npz"), "--game", "goofspiel",
+                 "--challenger", "deep"]) == 2
+    err = capsys.readouterr().err
+    assert 'pip install -e ".[deep]"' in err and len(err.strip().splitlines()) == 1
+    assert not list(tmp_path.iterdir())
+
+
+def test_goofspiel_command_prints_each_kind_and_the_worst(tmp_path, capsys):
+    from keepout.cli import main
+    from keepout.learning.games.goofspiel import goofspiel_coder, play_agents
+    from keepout.learning.grawolf import GraWoLF, Variant, goofspiel_config
+
+    coder = goofspiel_coder(3)
+    one, two = (GraWoLF(goofspiel_config(coder.table_size, Variant.FAST)) for _ in "ab")
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        play_agents(3, one, two, coder, rng)
+    path = tmp_path / "one.npz"
+    one.save(path)
+    assert main(["challenge", str(path), "--game", "goofspiel", "--cards", "3", "--trials",
+                 "100", "--eval-trials", "100", "--challenger", "grawolf", "--challenger",
+                 "exact", "--challenger", "deep", "--deep-steps", "512"]) == 0
+    out = capsys.readouterr().out
+    values = {kind: float(out.split(f"  {kind}")[1].split()[0])
+              for kind in ("grawolf", "exact", "deep")}
+    assert out.split("worst case found by: ")[1].split()[0] == min(values, key=values.get)
+    assert values["exact"] <= values["deep"] + 1e-12  # nothing beats the exact answer
