@@ -4,8 +4,9 @@ Each run trains WoLF, Fast and Slow in self-play (``--train-games``, the thesis'
 run r of every variant shares its seed) and freezes player one. Its worst-case value is
 then measured three ways: the thesis's challenger as the thesis sized it (GraWoLF at
 delta_l, 10,000 games, on the learners' own coder), the full-strength challenger (its own
-coder with more tilings, :data:`CHALLENGER_GAMES`), and, for n <= 5, the exact best
-response. Learned challengers are scored exactly for n <= 5 (the tree enumerated against
+coder with more tilings, :data:`CHALLENGER_GAMES`), the deep challenger (PPO through
+``keepout/Goofspiel-v0``, ``--deep-steps``; 0 leaves it out) and, for n <= 5, the exact
+best response. Learned challengers are scored exactly for n <= 5 (the tree enumerated against
 both frozen policies), else over ``--eval-games``. Means with 95% intervals over runs, and
 one-sided Welch tests of WoLF above Fast and above Slow.
 
@@ -46,7 +47,7 @@ def challenged(n: int, policy, coder, ch_coder, games: int, eval_games: int,
 
 
 def worst_cases(n: int, policy, run: int, thesis_games: int, full_games: int,
-                eval_games: int) -> dict[str, float]:
+                eval_games: int, deep_steps: int = 0) -> dict[str, float]:
     coder = goofspiel_coder(n, seed=run)
     rng = np.random.default_rng([run, 3])
     out = {"thesis challenger": challenged(n, policy, coder, coder, thesis_games,
@@ -55,6 +56,14 @@ def worst_cases(n: int, policy, run: int, thesis_games: int, full_games: int,
         out["full-strength challenger"] = challenged(n, policy, coder,
                                                      challenger_coder(n, seed=run),
                                                      full_games, eval_games, rng)
+    if deep_steps:
+        from keepout.learning.challengers import sampled_values
+        from keepout.learning.deep import goofspiel_challenger
+
+        one = agent_bidder(policy, coder)
+        two = goofspiel_challenger(n, one, deep_steps, run)
+        out["deep challenger"] = (exact_value(n, one, two) if n <= EXACT_CARDS else float(
+            sampled_values(n, one, two, eval_games, rng).mean()))
     if n <= EXACT_CARDS:
         out["exact best response"] = best_response(n, agent_bidder(policy, coder)).value
     return out
@@ -69,6 +78,8 @@ def main() -> None:
     parser.add_argument("--full-games", type=int, default=CHALLENGER_GAMES,
                         help="games of the full-strength challenger (0: leave it out)")
     parser.add_argument("--eval-games", type=int, default=1_000)
+    parser.add_argument("--deep-steps", type=int, default=0,
+                        help="PPO steps of the deep challenger (0: leave it out)")
     parser.add_argument("--small", action="store_true",
                         help="4 runs of 10,000 training games")
     args = parser.parse_args()
@@ -76,6 +87,7 @@ def main() -> None:
         args.runs, args.train_games = 4, 10_000
     n = args.cards
     values: dict[str, dict[str, list[float]]] = {}
+    finders: dict[str, list[str]] = {}
     start = time.time()
     for run in range(args.runs):
         for name in VARIANTS:
@@ -85,16 +97,23 @@ def main() -> None:
             rng = np.random.default_rng([run, 1])
             for _ in range(args.train_games):
                 play_agents(n, one, two, coder, rng)
-            for kind, v in worst_cases(n, one.frozen(), run, args.thesis_games,
-                                       args.full_games, args.eval_games).items():
+            found = worst_cases(n, one.frozen(), run, args.thesis_games, args.full_games,
+                                args.eval_games, args.deep_steps)
+            for kind, v in found.items():
                 values.setdefault(kind, {}).setdefault(name, []).append(v)
                 print(f"run {run}, {name}, {kind}: {v:+.4f}", flush=True)
+            worst = min(found, key=found.get)
+            finders.setdefault(name, []).append(worst)
+            print(f"run {run}, {name}: worst case found by {worst}", flush=True)
         for kind, v in worst_cases(n, UniformPolicy(), run, args.thesis_games,
-                                   args.full_games, args.eval_games).items():
+                                   args.full_games, args.eval_games,
+                                   args.deep_steps).items():
             values[kind].setdefault("random", []).append(v)
         print(f"run {run} done ({time.time() - start:.0f} s)", flush=True)
         if run >= 1:
             report(values, n, run + 1, args)
+            print("worst case found by (per run): " + "; ".join(
+                f"{name}: {', '.join(kinds)}" for name, kinds in finders.items()), flush=True)
 
 
 def report(values: dict[str, dict[str, list[float]]], n: int, runs: int, args) -> None:
