@@ -157,3 +157,16 @@ def test_goofspiel_command_prints_each_kind_and_the_worst(tmp_path, capsys):
               for kind in ("grawolf", "exact", "deep")}
     assert out.split("worst case found by: ")[1].split()[0] == min(values, key=values.get)
     assert values["exact"] <= values["deep"] + 1e-12  # nothing beats the exact answer
+
+
+def test_the_game_envs_and_challenge_command_never_import_torch():
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    code = ("import sys, gymnasium, keepout, keepout.learning.challengers, keepout.cli.challenge;"
+            " gymnasium.make('keepout/Goofspiel-v0'); gymnasium.make('keepout/GridSoccer-v0');"
+            " print('torch' in sys.modules, 'stable_baselines3' in sys.modules)")
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            check=True, cwd=Path(__file__).parents[2])
+    assert result.stdout.strip() == "False False"
