@@ -34,7 +34,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                              "the game offers except deep (keepout: grawolf)")
     parser.add_argument("--deep-steps", type=numbers.count, default=None,
                         help="deep challenger's training steps (defaults: goofspiel 100000, "
-                             "grid soccer 600000, keepout 100000 decisions; README)")
+                             "grid soccer 200000, keepout 100000 decisions; README)")
     parser.add_argument("--cards", type=numbers.at_least(2), default=4, help="goofspiel's n")
     parser.add_argument("--side", choices=SIDES,
                         help="keepout: the side POLICY plays; the challenger plays the other")

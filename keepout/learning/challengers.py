@@ -19,7 +19,7 @@ import numpy as np
 
 KINDS = ("grawolf", "exact", "deep")
 
-DEEP_STEPS = {"goofspiel": 100_000, "gridsoccer": 600_000, "keepout": 100_000}
+DEEP_STEPS = {"goofspiel": 100_000, "gridsoccer": 200_000, "keepout": 100_000}
 """Environment steps a deep challenger trains by default (README: the calibration)."""
 
 
