@@ -279,7 +279,7 @@ def test_five_a_side_world_is_name_scoped():
         (lambda: World([("a", "omni"), ("b", "omni")],
                        poses={"a": (0, 0, 0), "b": (0.1, 0, 0)}), "overlap"),
         (lambda: World([("a", "omni")], poses={"c": (0, 0, 0)}), "unknown robots: c"),
-        (lambda: World([]), "1 to 10 robots"),
+        (lambda: World([]), "1 to 12 robots"),
         (lambda: WorldConfig(command_latency=-0.01), "command_latency"),
         (lambda: WorldConfig(position_noise=-1.0), "position_noise"),
         (lambda: WorldConfig(camera_rate=30.0, physics_dt=0.001), "does not divide"),
