@@ -40,7 +40,8 @@ SCENARIOS = {
     "along the north wall into a corner": ((-1.1, 0.95, 0.0), (1.25, 0.96), [(0.0, 0.6, 0.0)]),
     "to the west wall at a steep angle": ((0.2, -0.9, 2.0), (-1.26, 0.4), []),
 }
-SEEDS = (0, 1, 2)
+SEEDS = (0, 1)
+MORE_SEEDS = (2, 3, 4, 5, 6)  # the expensive run's
 
 
 def drive(start, target, parked, seed: int) -> tuple[float, set, float, float]:
@@ -67,8 +68,11 @@ def drive(start, target, parked, seed: int) -> tuple[float, set, float, float]:
     return error, touched, margin, gap
 
 
+@pytest.mark.parametrize("seeds", [
+    pytest.param(SEEDS, id="seeds 0-1"),
+    pytest.param(MORE_SEEDS, id="seeds 2-6", marks=pytest.mark.expensive)])
 @pytest.mark.parametrize("name", SCENARIOS)
-def test_the_diff_robot_arrives_without_contact_inside_the_field(name):
+def test_the_diff_robot_arrives_without_contact_inside_the_field(name, seeds):
     """Through a 0.38 m gap (0.1 m to spare each side) and into the north-east corner this
     failed before the diff's path following was fixed (issue 13): it aimed along the
     velocity it had, so its heading lagged the way to go; it drove at full speed while far
@@ -81,7 +85,7 @@ def test_the_diff_robot_arrives_without_contact_inside_the_field(name):
     # (it brakes in time), and keeps at least half ERRT's 2 cm clearance to parked hulls
     own = min(field.half_length - RADIUS - abs(target[0]),
               field.half_width - RADIUS - abs(target[1]))
-    for seed in SEEDS:
+    for seed in seeds:
         error, touched, margin, gap = drive(start, target, parked, seed)
         assert error < TOLERANCE, (name, seed, error)
         assert not touched, (name, seed, touched)
