@@ -132,7 +132,7 @@ def _outside(folder):
 def _learner(folder, variant="wolf", side="attacker", trials=2):
     learner = make_learner(variant, CONFIG.keepout, side)
     learner.save(folder / "checkpoint" / "attacker-0000002.npz",
-                 {**policy_header(side, CONFIG.keepout), "trials": trials})
+                 {**policy_header(side, CONFIG.task), "trials": trials})
 
 
 A, D = "attacker-0000002.npz", "defender-0000002.npz"
