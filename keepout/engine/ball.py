@@ -43,7 +43,9 @@ class BallFilterConfig:
         initial_speed_std: velocity uncertainty of a freshly seen ball, m/s.
     """
 
-    rolling_deceleration: float = 0.065  # measured: a ball rolled at 0.5 and 1 m/s
+    # measured with ball.xml's rolling friction: a ball rolled at 0.5 and 2 m/s slows by
+    # 0.36 m/s in a second (tests/soccer/test_ball_physics.py)
+    rolling_deceleration: float = 0.36
     acceleration_noise: float = 0.5  # a rolling ball is well modelled: kicks pass the gate
     gate: float = 6.0
     initial_speed_std: float = 1.0

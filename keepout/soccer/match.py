@@ -26,10 +26,9 @@ from keepout.soccer.referee import Call, restart_spot, soccer_referee
 from keepout.soccer.tactics import Order, RobotView, Status, Tactic, make_tactic
 from keepout.soccer.world import SoccerWorld
 
-#: The ball's rolling deceleration on the soccer floor (``ball.xml``), m/s^2: measured, a
-#: ball rolled at 0.5 and 2 m/s slows by 0.36 m/s in a second (tests/soccer/
-#: test_ball_physics.py); the views' ball filters predict with it.
-ROLLING_DECELERATION = 0.36
+#: The ball's rolling deceleration on the floor (``ball.xml``), m/s^2, which the views' ball
+#: filters predict with: the engine's measured default.
+ROLLING_DECELERATION = BallFilterConfig().rolling_deceleration
 
 
 @dataclass
