@@ -120,7 +120,10 @@ def _keepout(args: argparse.Namespace) -> int:
     from keepout.task.training import Run, TrainConfig
 
     policy = Path(args.policy)
+    from keepout.cli.warmup import announce
+
     task = task_settings(args, [args.policy])
+    announce(args.quiet)
     config = task.keepout
     load_policy(policy, args.side, config)  # fail early on a wrong side or tile coding
     other = SIDES[1 - SIDES.index(args.side)]

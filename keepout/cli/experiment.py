@@ -122,6 +122,9 @@ def run_experiment_command(args: argparse.Namespace) -> int:
         raise ValueError(f"this sweep would take about {hours:.1f} h on this machine (over "
                          f"an hour): add --yes to run it, or use --preset smoke, fewer --runs "
                          f"or a cluster (--address)")
+    from keepout.cli.warmup import announce
+
+    announce(args.quiet)
     if args.game == "keepout":
         from keepout.cli.warmup import warm_up_keepout
         from keepout.task.saved_policy import TaskSettings

@@ -43,7 +43,7 @@ def run(args: argparse.Namespace) -> int:
 
     from tqdm import tqdm
 
-    from keepout.cli.warmup import warm_up_keepout
+    from keepout.cli.warmup import announce, warm_up_keepout
     from keepout.task.players import make_player
     from keepout.task.recording import check_output_path, record
     from keepout.task.rules import Outcome
@@ -51,6 +51,7 @@ def run(args: argparse.Namespace) -> int:
 
     specs = {"attacker": args.attacker, "defender": args.defender}
     task = task_settings(args, list(specs.values()))
+    announce(args.quiet)
     players = {side: make_player(specs[side], side, task.keepout) for side in SIDES}
     if args.file is not None:
         out = check_output_path(args.file)

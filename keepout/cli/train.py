@@ -49,9 +49,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run_train(args: argparse.Namespace) -> int:
+    from keepout.cli.warmup import announce
     from keepout.task.training import Run, TrainConfig
 
     task = task_settings(args, [args.attacker, args.defender])
+    announce(args.quiet)
     config = TrainConfig(attacker=args.attacker, defender=args.defender, trials=args.trials,
                          seed=args.seed, checkpoint_every=args.checkpoint_every,
                          keepout=task.keepout, latency=task.latency,
@@ -132,13 +134,14 @@ def run_eval(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from keepout.cli.report import emit, estimate, success, success_line
-    from keepout.cli.warmup import warm_up_keepout
+    from keepout.cli.warmup import announce, warm_up_keepout
     from keepout.task.evaluate import evaluate
     from keepout.task.players import make_player
     from keepout.task.rules import Outcome
     from keepout.task.trial import KeepoutMatch
 
     task = task_settings(args, [args.attacker, args.defender])
+    announce(args.quiet)
     config = task.keepout
     players = {side: make_player(getattr(args, side), side, config)
                for side in ("attacker", "defender")}

@@ -15,27 +15,33 @@ from collections.abc import Callable
 
 from keepout import kernel_cache
 
+_first: dict[str, float | bool] = {}  # this process's first look at the cache
+
 
 def announce(quiet: bool = False) -> bool:
     """Print ``compiling kernels, first run only, about N s`` if the cache is cold; returns
-    whether it was."""
-    cold = kernel_cache.is_cold()
-    if cold and not quiet:
-        print(f"keepout: compiling kernels, first run only, about "
-              f"{kernel_cache.compile_estimate():.0f} s", file=sys.stderr, flush=True)
-    return cold
+    whether it was. Only the first call of a process looks (and prints): call it before
+    anything that may compile (building a match or a learner does)."""
+    if not _first:
+        _first.update(cold=kernel_cache.is_cold(), since=time.perf_counter())
+        if _first["cold"] and not quiet:
+            print(f"keepout: compiling kernels, first run only, about "
+                  f"{kernel_cache.compile_estimate():.0f} s", file=sys.stderr, flush=True)
+    return bool(_first["cold"])
 
 
 def warm_up(run: Callable[[], object], quiet: bool = False) -> float:
-    """Run ``run`` (something that calls every kernel) after :func:`announce`; a cold run's
-    duration is kept for the next announcement. Returns its duration, s."""
+    """Run ``run`` (something that calls every kernel) after :func:`announce`; a cold
+    start's compilation time (from the announcement to the end of ``run``) is kept for the
+    next announcement. Returns ``run``'s duration, s."""
     cold = announce(quiet)
     start = time.perf_counter()
     run()
-    elapsed = time.perf_counter() - start
-    if cold:
-        kernel_cache.record_compile_time(elapsed)
-    return elapsed
+    end = time.perf_counter()
+    if cold and not _first.get("recorded"):
+        kernel_cache.record_compile_time(end - float(_first["since"]))
+        _first["recorded"] = True
+    return end - start
 
 
 def warm_up_keepout(task, quiet: bool = False) -> float:

@@ -58,8 +58,8 @@ def run(args: argparse.Namespace) -> int:
         command_latency=args.latency / 3,
         drop_probability=args.drop,
     )
-    world = World(robots, config=config, ball=not args.no_ball, seed=args.seed)
     announce(args.quiet)
+    world = World(robots, config=config, ball=not args.no_ball, seed=args.seed)
     held = {}
     for text in args.wheels:
         name, sep, values = text.partition("=")
