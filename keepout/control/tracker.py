@@ -14,8 +14,8 @@ of direction by about speed x latency -- what lets a robot fake its opponent.
 
 Speed: every agent tracks every robot every frame, so the robots' filters share stacked
 arrays (each filterpy filter's ``x`` and ``P`` are views of one row) and one compiled call
-folds a whole camera frame into all of them. ``fast=False`` steps each filter with
-filterpy's own ``predict`` and ``update`` instead: the reference the tests compare with.
+folds a whole camera frame into all of them. The tests hold that call to filterpy's own
+``predict`` and ``update`` (``tests/oracles/tracker.py``).
 """
 
 from __future__ import annotations
@@ -373,24 +373,6 @@ def _new_filter(z: np.ndarray, r: np.ndarray, speed_std: float) -> KalmanFilter:
     return kf
 
 
-def _reference_step(
-    kf: KalmanFilter, dt: float, sigmas: np.ndarray, z: np.ndarray, prior: np.ndarray | None,
-    angle_axis: int,
-) -> None:
-    """filterpy's own predict and update: what :func:`kalman_step` compiles."""
-    n = len(sigmas)
-    f, q = np.empty((2 * n, 2 * n)), np.empty((2 * n, 2 * n))
-    constant_velocity.py_func(dt, sigmas, f, q)
-    z = np.array(z, dtype=float).reshape(-1, 1)
-    u = np.zeros((2 * n, 1)) if prior is None else prior.reshape(-1, 1) - f @ kf.x
-    if angle_axis >= 0:
-        a = angle_axis
-        predicted = f[a] @ kf.x[:, 0] + u[a, 0]
-        z[a, 0] = predicted + (z[a, 0] - predicted + np.pi) % (2 * np.pi) - np.pi
-    kf.predict(u=u, B=np.eye(2 * n), F=f, Q=q)
-    kf.update(z)
-
-
 class Tracker:
     """One agent's view of the field: its own robot predicted, everything else latent.
 
@@ -416,10 +398,7 @@ class Tracker:
         command_latency: float,
         config: TrackerConfig | None = None,
         response: ResponseModel | None = None,
-        fast: bool = True,
     ) -> None:
-        """``fast`` folds frames in with the compiled kernels; False uses filterpy's own
-        predict and update (the reference, slower by about 15 us a filter)."""
         if not np.isfinite(command_latency) or command_latency < 0:
             raise ValueError(f"command_latency must be finite and >= 0, got {command_latency!r}")
         self.own = own
@@ -427,7 +406,6 @@ class Tracker:
         self.command_latency = float(command_latency)
         self.config = config if config is not None else TrackerConfig()
         self.response = response if response is not None else ResponseModel.of(kind)
-        self.fast = fast
         c = self.config
         self._pose_r = np.array([c.position_noise, c.position_noise, c.angle_noise])
         self.pose_covariance = np.diag(self._pose_r**2)
@@ -509,17 +487,7 @@ class Tracker:
         rows = self._rows_by_names.get(observation.names)
         if rows is None:
             rows = self._admit(observation.names, poses, t)
-        if self.fast:
-            self.n_commands = observe_robots(
-                self.means, self.covariances, self.times, self.process_sigmas, self.pose_covariance,
-                poses, rows, t, self.own_row, self.command_times, self.commands,
-                self.n_commands, self.response_numbers,
-            )
-        else:
-            self._reference_observe(poses, rows, t)
-            own_time = self.times[self.own_row] if self.own_row >= 0 else t
-            self.n_commands = forget_commands(self.command_times, self.commands,
-                                              self.n_commands, min(t, own_time))
+        self._fold_robots(poses, rows, t)
         if observation.ball is not None:
             self._observe_ball(np.asarray(observation.ball, dtype=float), t)
         self.last_observation_time = t
@@ -690,19 +658,14 @@ class Tracker:
         for name in self._row:
             self._point_filter(name)
 
-    def _reference_observe(self, poses: np.ndarray, rows: np.ndarray, t: float) -> None:
-        for name, i in self._row.items():
-            hits = np.flatnonzero(rows == i)
-            if not len(hits) or not np.isfinite(poses[hits[0]]).all():
-                continue
-            kf = self.filters[name]
-            prior = None
-            if i == self.own_row:
-                prior = self._replay(self.means[i], float(self.times[i]), t)
-            _reference_step(kf, t - self.times[i], self.process_sigmas[i], poses[hits[0]], prior,
-                            _ANGLE_AXIS)
-            self.means[i], self.covariances[i], self.times[i] = kf.x[:, 0], kf.P, t
-            self._point_filter(name)
+    def _fold_robots(self, poses: np.ndarray, rows: np.ndarray, t: float) -> None:
+        """Fold a frame's poses (``rows``: each pose's filter row) into the robots' filters
+        and forget the commands that are no longer in flight."""
+        self.n_commands = observe_robots(
+            self.means, self.covariances, self.times, self.process_sigmas, self.pose_covariance,
+            poses, rows, t, self.own_row, self.command_times, self.commands,
+            self.n_commands, self.response_numbers,
+        )
 
     def _observe_ball(self, ball: np.ndarray, t: float) -> None:
         if not np.isfinite(ball).all():
@@ -710,16 +673,12 @@ class Tracker:
         c = self.config
         if self._ball is None:
             self._ball = _new_filter(ball, np.full(2, c.position_noise), c.initial_speed_std)
-        elif self.fast:
-            kf = self._ball
-            x = kf.x[:, 0].copy()
-            kalman_step(x, kf.P, t - self._ball_time, self._ball_sigmas, kf.R, ball, x, False, -1)
-            kf.x = x[:, None]
         else:
-            _reference_step(self._ball, t - self._ball_time, self._ball_sigmas, ball, None, -1)
+            self._fold_ball(ball, t)
         self._ball_time = t
 
-    def _replay(self, state: np.ndarray, start: float, end: float) -> np.ndarray:
-        n = self.n_commands
-        return self.response.replay(state, start, end, self.command_times[:n],
-                                    self.commands[:n])
+    def _fold_ball(self, ball: np.ndarray, t: float) -> None:
+        kf = self._ball
+        x = kf.x[:, 0].copy()
+        kalman_step(x, kf.P, t - self._ball_time, self._ball_sigmas, kf.R, ball, x, False, -1)
+        kf.x = x[:, None]

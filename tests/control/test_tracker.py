@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from oracles import tracker as oracle_tracker
 
 from keepout.control.response import ResponseModel, advance
 from keepout.control.tracker import Tracker, TrackerConfig, spd_inverse_into
@@ -122,7 +123,7 @@ def test_dropped_frames_prediction_continues_covariance_grows():
 def test_compiled_filter_matches_filterpy():
     kind = robot_kind("omni")
     rng = np.random.default_rng(1)
-    fast, ref = (Tracker("me", kind, 0.03, fast=f) for f in (True, False))
+    fast, ref = Tracker("me", kind, 0.03), oracle_tracker.install(Tracker("me", kind, 0.03))
 
     class Ob:
         def __init__(self, t, poses, ball):
