@@ -15,9 +15,8 @@ the plan into wheel speeds. The loop around it belongs to the caller::
 Speed: every robot runs this every frame, and Python's cost per call dwarfs the arithmetic.
 So by default a frame is one compiled call, :func:`agent_frame`, on the tracker's,
 navigator's and controller's own arrays, built from the same kernels those objects use; it
-reaches ruckig through :mod:`~keepout.control.ruckig_bridge`. ``fast=False`` runs the frame
-through the objects' public methods (and ruckig's Python binding) instead: the readable
-reference, which the tests hold the compiled frame to.
+reaches ruckig through :mod:`~keepout.control.ruckig_bridge`. The tests hold it to the frame
+through the objects' public methods and ruckig's Python binding (``tests/oracles/controller.py``).
 """
 
 from __future__ import annotations
@@ -333,14 +332,12 @@ class RobotController:
         tracker_config: TrackerConfig | None = None,
         errt_config: ERRTConfig | None = None,
         motion_config: MotionConfig | None = None,
-        fast: bool = True,
     ) -> None:
         """``radii`` gives other robots' radii (default: this robot's); ``rng`` (a Generator
-        or a seed) drives the navigator's sampling; ``fast`` False runs the reference frame."""
+        or a seed) drives the navigator's sampling."""
         self.name = name
         self.kind = kind
         self.field = field
-        self.fast = fast
         self.command_latency = float(config.command_latency)
         tc = tracker_config or TrackerConfig(
             position_noise=max(config.position_noise, 1e-4),
@@ -458,9 +455,7 @@ class RobotController:
             self.tracker.observe(observation)
         if not self.tracker.has(self.name):
             return self._send(time, np.zeros(3))
-        if self.fast:
-            return self._compiled_step(time)
-        return self._reference_step(time)
+        return self._frame(time)
 
     @property
     def plan(self) -> Plan | None:
@@ -490,7 +485,8 @@ class RobotController:
 
     # -- internals -----------------------------------------------------------------------
 
-    def _compiled_step(self, time: float) -> np.ndarray:
+    def _frame(self, time: float) -> np.ndarray:
+        """The frame for an agent that has seen its robot: one compiled call."""
         predicted, wheels, executed = np.empty(6), np.empty(len(self._wheel_matrix)), np.empty(3)
         failed, result = agent_frame(*self.frame_arguments(time, predicted, wheels, executed))
         self.frame_done(failed, result, predicted, executed)
@@ -550,38 +546,6 @@ class RobotController:
         what = "plan the xy trapezoid" if failed == _XY_FAILED else "plan the turn"
         return (f"ruckig could not {what} for {self.name!r} from the predicted state "
                 f"{predicted.tolist()} (request {self._request.tolist()}): {result_name(result)}")
-
-    def _reference_step(self, time: float) -> np.ndarray:
-        """The frame through the objects' public methods (what the compiled frame fuses)."""
-        land = time + self.command_latency
-        own = self.tracker.predict_own(land).state
-        self.predicted = own
-        if self._goal[_HAS_TARGET] == _VELOCITY:
-            self._plan = None
-            wheels, executed = np.empty(len(self._wheel_matrix)), np.empty(3)
-            velocity_frame(own, self._goal, self.motion.limit_numbers,
-                           self.motion.setting_numbers, self._wheel_matrix, self._wheel_pinv,
-                           self._max_wheel_speed, wheels, executed)
-            self.command = executed
-            self.tracker.record_command(time, executed)
-            return wheels
-        if self.target is None:
-            self._plan = None
-            return self._send(time, self.motion.command(own, own[:2], heading=own[2]))
-        plan = self.navigator.plan(own[:2], self.target, self.obstacle_circles(land))
-        self._plan = plan
-        wx, wy, tvx, tvy, final = leg.py_func(
-            plan.path, len(plan.path), plan.reached, self.motion.limit_numbers
-        )
-        if math.isnan(self._goal[_HOLD]):
-            self._goal[_HOLD] = float(own[2])
-        hold = float(self._goal[_HOLD])
-        heading = self.heading if final and self.heading is not None else hold
-        if not self.motion.limits.holonomic:
-            heading = self.heading if final else None
-        body = self.motion.command(own, np.array([wx, wy]), np.array([tvx, tvy]),
-                                   heading=heading, final=final)
-        return self._send(time, body)
 
     def _send(self, time: float, body: np.ndarray) -> np.ndarray:
         """Wheel speeds for ``body``, saturated; the body velocity they produce is what the

@@ -11,7 +11,7 @@ from copy import deepcopy
 
 import numpy as np
 import pytest
-from oracles import tracker as oracle_tracker
+from oracles import controller as oracle_controller
 
 from keepout.control.motion import MotionController
 from keepout.engine import Engine, RobotController, controllers_for
@@ -87,9 +87,7 @@ def _shadow(controller: RobotController) -> RobotController:
     controller._bundle = controller.tracker._bundle = None  # (compiled bundles do not copy)
     motion = controller.motion  # (ruckig's binding does not copy; it keeps no state)
     copy = deepcopy(controller, {id(motion): MotionController(motion.limits, motion.config)})
-    copy.fast = False
-    oracle_tracker.install(copy.tracker)
-    return copy
+    return oracle_controller.install(copy)
 
 
 @pytest.mark.parametrize(("home", "away", "ball"), TEAMS)
