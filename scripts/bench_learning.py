@@ -13,8 +13,10 @@ microseconds; on a machine shared with other work, expect run-to-run spread.
 from __future__ import annotations
 
 import argparse
+import sys
 import time
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 
@@ -29,6 +31,9 @@ from keepout.learning import (
 )
 from keepout.learning.games.goofspiel import goofspiel_coder, play_agents
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))  # the numpy oracle
+from oracles.grawolf import NumpyGraWoLF  # noqa: E402
+
 
 def best_of(repeats: int, fn: Callable[[], object]) -> float:
     times = []
@@ -40,7 +45,7 @@ def best_of(repeats: int, fn: Callable[[], object]) -> float:
 
 
 def bench_step(steps: int, table_size: int, fast: bool) -> float:
-    learner = GraWoLF(keepout_config(table_size), fast=fast)
+    learner = (GraWoLF if fast else NumpyGraWoLF)(keepout_config(table_size))
     rng = np.random.default_rng(0)
     features = [rng.integers(0, table_size, size=(7, 16)) for _ in range(256)]
 

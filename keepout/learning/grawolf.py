@@ -22,11 +22,10 @@ Everything is sparse: traces are kept as (indices, coefficient) rows, and the av
 date only when it is read or its ``theta`` changes, using the running sum of
 ``log(1 - beta)`` — so a step costs O(actions x active tiles), not O(table size).
 
-**Speed**: a learner decides every tenth of a second of every simulated robot, so by default
-(``fast=True``) a step is one compiled call of :func:`_step_kernel`, with the trace held in
-preallocated arrays. ``fast=False`` runs the original numpy step, kept as the reference the
-tests compare the kernel with; both take the same random draws, so they choose the same
-actions and agree to round-off.
+**Speed**: a learner decides every tenth of a second of every simulated robot, so a step is
+one compiled call of :func:`_step_kernel`, with the trace held in preallocated arrays. The
+tests hold it to the original numpy step (``tests/oracles/grawolf.py``), which takes the same
+random draws, so the two choose the same actions and agree to round-off.
 """
 
 from __future__ import annotations
@@ -45,9 +44,7 @@ from keepout.learning.policy import (
     Decision,
     GibbsPolicy,
     as_features,
-    entropy,
     gibbs,
-    sample_epsilon_greedy,
     softmax,
 )
 from keepout.learning.schedules import Hyperbolic, constant
@@ -57,11 +54,6 @@ _LOG_FLOOR = -745.0  # log(1 - beta) for beta = 1: exp of it is 0 in float64
 _LOG_TINY = math.log(sys.float_info.min)  # exp below this is subnormal, ~10x slower on x86
 _TRACE_CAPACITY = 1024  # initial trace entries of the fast path; grown when a step needs more
 _NO_FEATURES = np.zeros((0, 0), dtype=np.intp)  # the fast step's s' when s is terminal
-
-
-def _row_sums(x: np.ndarray) -> np.ndarray:
-    """Sum over the active tiles of each action (``phi_sa · v`` for every a)."""
-    return np.add.reduce(x, axis=1)
 
 
 @numba.njit(cache=True)
@@ -87,7 +79,8 @@ def _step_kernel(table: np.ndarray, trace_idx: np.ndarray, trace_coef: np.ndarra
                  features: np.ndarray, action: int, next_features: np.ndarray,
                  next_action: int, bootstrap: bool, reward: float, dt: float,
                  time: float) -> tuple[int, float, float, bool, float, float]:
-    """:meth:`GraWoLF._step_reference` on the table in place, as one compiled call.
+    """One GraWoLF step on the table in place, as one compiled call (the numpy step the
+    tests hold it to is ``tests/oracles/grawolf.py``).
 
     Returns ``(trace length, log_keep, td, winning, delta, alpha)``. The trace holds one
     entry per index of every traced row, with that row's coefficient, oldest first: the
@@ -370,13 +363,10 @@ class GraWoLF:
 
     ``observe`` accumulates ``reward`` discounted by the time already spent in the action
     (``gamma ** elapsed``) and adds ``dt`` (seconds, or moves) to the action's duration.
-    ``fast=False`` selects the numpy reference step instead of the compiled one (for tests
-    and benchmarks; fixed for the learner's life, since the two keep their traces apart).
     """
 
-    def __init__(self, config: GraWoLFConfig, fast: bool = True) -> None:
+    def __init__(self, config: GraWoLFConfig) -> None:
         self.config = config
-        self._fast = fast
         # What the kernel reads of the (frozen) configuration, converted once.
         self._schedules = np.array([[r.numerator, r.base, r.per] for r in
                                     (config.alpha, config.delta_w, config.delta_l, config.beta)])
@@ -398,8 +388,7 @@ class GraWoLF:
         self.last_decision: Decision | None = None
         self._last_step: tuple[float, bool, float, float] | None = None  # see last_update
         self.extra: dict = {}  # the ``extra`` header of the checkpoint this was loaded from
-        self._trace: list[tuple[np.ndarray, float]] = []  # the reference's (row, coefficient)
-        self._trace_idx = np.empty(_TRACE_CAPACITY, dtype=np.intp)  # the fast path's entries
+        self._trace_idx = np.empty(_TRACE_CAPACITY, dtype=np.intp)  # the trace's entries
         self._trace_coef = np.empty(_TRACE_CAPACITY)
         self._trace_len = 0
         self._clear_episode()
@@ -426,11 +415,6 @@ class GraWoLF:
     def frozen(self) -> GibbsPolicy:
         """A snapshot of the current actor that no longer learns (same exploration)."""
         return GibbsPolicy(self.theta, self.config.epsilon)
-
-    @property
-    def fast(self) -> bool:
-        """Whether the learner acts and steps in compiled calls (fixed for its life)."""
-        return self._fast
 
     def stats(self) -> LearnerStats:
         return LearnerStats(self.updates, self.winning_updates)
@@ -465,24 +449,6 @@ class GraWoLF:
         the chosen action as Sarsa's a'.
         """
         f = as_features(features)
-        if self._fast:
-            return self._act_fast(f, rng)
-        pi = softmax(_row_sums(self.theta[f]))
-        h = entropy(pi)
-        action, explored = sample_epsilon_greedy(pi, self.config.epsilon, rng)
-        if self._features is not None:
-            if self._pending_dt <= 0.0:
-                raise ValueError("act() called again before observe() reported a duration")
-            self._learn(self._features, self._action, self._pending_reward, self._pending_dt,
-                        f, action, self._time)
-            self._time += self._pending_dt
-        self._features, self._action = f, action
-        self._pending_reward, self._pending_dt = 0.0, 0.0
-        self.last_decision = Decision(action, pi, h, explored)
-        return action
-
-    def _act_fast(self, f: np.ndarray, rng: np.random.Generator) -> int:
-        """:meth:`act` as one :func:`act_kernel` call, with the same two draws."""
         arguments = self.act_arguments()
         if arguments is None:
             raise ValueError("act() called again before observe() reported a duration")
@@ -493,7 +459,7 @@ class GraWoLF:
         """:func:`act_kernel`'s arguments after the features and the two uniforms, for
         callers that act inside a compiled call of their own (the keepout trial's decision);
         None when acting now is an error (no duration observed since the last act). Follow
-        the call with :meth:`acted`. Compiled learners only."""
+        the call with :meth:`acted`."""
         previous = self._features
         learn = previous is not None
         if learn:
@@ -537,7 +503,6 @@ class GraWoLF:
             self._clear_episode()
 
     def _clear_episode(self) -> None:
-        self._trace.clear()
         self._trace_len = 0
         self._features: np.ndarray | None = None
         self._action = -1
@@ -562,13 +527,12 @@ class GraWoLF:
     def _learn(self, f: np.ndarray, action: int, reward: float, dt: float,
                next_f: np.ndarray | None, next_action: int | None, time: float) -> None:
         """:meth:`learn` on features already checked by :func:`as_features`, floats as floats."""
-        step = self._step_fast if self._fast else self._step_reference
-        td, winning, delta, alpha = step(f, action, reward, dt, next_f, next_action, time)
+        td, winning, delta, alpha = self._step(f, action, reward, dt, next_f, next_action, time)
         self.updates += 1
         self.winning_updates += int(winning)
         self._last_step = (td, winning, delta, alpha)
 
-    def _step_fast(self, f: np.ndarray, action: int, reward: float, dt: float,
+    def _step(self, f: np.ndarray, action: int, reward: float, dt: float,
                    next_f: np.ndarray | None, next_action: int | None,
                    time: float) -> tuple[float, bool, float, float]:
         """One :func:`_step_kernel` call; returns (td, winning, delta, alpha)."""
@@ -590,58 +554,6 @@ class GraWoLF:
             extra = max(needed, 2 * self._trace_idx.size) - self._trace_idx.size
             self._trace_idx = np.concatenate([self._trace_idx, np.empty(extra, np.intp)])
             self._trace_coef = np.concatenate([self._trace_coef, np.empty(extra)])
-
-    def _step_reference(self, f: np.ndarray, action: int, reward: float, dt: float,
-                        next_f: np.ndarray | None, next_action: int | None,
-                        time: float) -> tuple[float, bool, float, float]:
-        """The step in numpy, the definition :func:`_step_kernel` is tested against."""
-        cfg = self.config
-        m = f.shape[1]
-        t = self.updates
-        discount = cfg.gamma ** dt
-        phi = f[action]
-        q_sa = float(np.add.reduce(self.w[phi]))
-        target = reward
-        if next_f is not None:
-            target += discount * float(np.add.reduce(self.w[next_f[next_action]]))
-        td = target - q_sa
-        # Critic: accumulate, step, then decay the trace by the time this action took.
-        self._trace.append((phi, 1.0))
-        alpha = cfg.alpha(t) / m
-        if len(self._trace) == 1:
-            np.add.at(self.w, phi, alpha * td)
-        else:
-            idx = np.concatenate([row for row, _ in self._trace])
-            coef = np.repeat([c for _, c in self._trace], [row.size for row, _ in self._trace])
-            np.add.at(self.w, idx, alpha * td * coef)
-        decay = cfg.lam * discount
-        if next_f is None or decay == 0.0:
-            self._trace.clear()
-        else:
-            self._trace = [(row, c * decay) for row, c in self._trace
-                           if c * decay > cfg.trace_tolerance]
-        # Actor: WoLF-chosen step along Eq. 6.4, with the updated critic.
-        rows = self._table[f]  # (n_actions, m, 4): w, theta, theta_bar, stamp
-        q = _row_sums(rows[..., 0])
-        theta = rows[..., 1]
-        pi = softmax(_row_sums(theta))
-        v = float(pi @ q)
-        # theta_bar brought up to date; needed below in any case, to move theta lazily.
-        bar = theta + (rows[..., 2] - theta) * np.exp(self._log_keep - rows[..., 3])
-        if cfg.variant is Variant.WOLF:
-            winning = v > float(softmax(_row_sums(bar)) @ q)
-        else:
-            winning = cfg.variant is Variant.SLOW
-        delta = (cfg.delta_w if winning else cfg.delta_l)(t) / m
-        step = (cfg.gamma ** time) * delta * pi * (q - v)
-        flat = f.ravel()
-        self._bar[flat] = bar.ravel()  # theta_bar brought up to date before theta moves
-        self._bar_stamp[flat] = self._log_keep
-        np.add.at(self.theta, flat, np.repeat(step, m))
-        # Average parameters: theta_bar <- (1 - beta) theta_bar + beta theta, lazily.
-        beta = cfg.beta(t)
-        self._log_keep += math.log1p(-beta) if beta < 1.0 else _LOG_FLOOR
-        return float(td), bool(winning), delta, alpha
 
     # ----------------------------------------------------------------- persistence
     def save(self, path: str | os.PathLike, extra: dict | None = None) -> None:

@@ -359,7 +359,7 @@ class Trial:
         the numbers its own draws would take, in the same order, so the trial is the same.
         """
         self.decision_taken(side)
-        compiled = self.match.fused and isinstance(player, GraWoLF) and player.fast
+        compiled = self.match.fused and isinstance(player, GraWoLF)
         arguments = player.act_arguments() if compiled else None
         if arguments is None:  # (also when acting now is an error: the reference says so)
             tiles, unchanged = self.decision_tiles(side)

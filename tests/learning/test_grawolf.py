@@ -7,6 +7,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from oracles.grawolf import NumpyGraWoLF
 
 from keepout.learning.grawolf import (
     GraWoLF,
@@ -284,7 +285,7 @@ def random_features(rng: np.random.Generator, table_size: int, m: int) -> np.nda
 ], ids=["keepout", "lam1", "fast", "slow"])
 def test_compiled_step_matches_the_numpy_reference(cfg):
     m = 8 if cfg.lam == 1.0 else 4
-    fast, ref = GraWoLF(cfg), GraWoLF(cfg, fast=False)
+    fast, ref = GraWoLF(cfg), NumpyGraWoLF(cfg)
     rng_fast, rng_ref, scene = (np.random.default_rng(s) for s in (3, 3, 4))
     for learner in (fast, ref):
         learner.begin_episode()
@@ -324,7 +325,7 @@ def test_compiled_step_matches_the_numpy_reference(cfg):
 def test_compiled_step_matches_the_reference_through_learn():
     cfg = config(table_size=40, lam=0.7, alpha=Hyperbolic(0.3, 1.0, 50.0),
                  delta_l=Hyperbolic(0.6, 1.0, 30.0), delta_w=Hyperbolic(0.15, 1.0, 30.0))
-    fast, ref = GraWoLF(cfg), GraWoLF(cfg, fast=False)
+    fast, ref = GraWoLF(cfg), NumpyGraWoLF(cfg)
     rng = np.random.default_rng(12)
     f, time = random_features(rng, 40, 3), 0.0
     for _ in range(200):
@@ -343,9 +344,9 @@ def test_compiled_step_matches_the_reference_through_learn():
     assert np.allclose(fast.average_theta(idx), ref.average_theta(idx), rtol=1e-10, atol=1e-12)
 
 
-@pytest.mark.parametrize("fast", [True, False])
-def test_indices_outside_the_table_raise(fast):
-    learner = GraWoLF(config(table_size=8), fast=fast)
+@pytest.mark.parametrize("learner_class", [GraWoLF, NumpyGraWoLF])
+def test_indices_outside_the_table_raise(learner_class):
+    learner = learner_class(config(table_size=8))
     rng = np.random.default_rng(0)
     with pytest.raises(IndexError):
         learner.act(np.array([[0], [8]]), rng)
