@@ -213,7 +213,7 @@ def agent_frame(
     wheels: np.ndarray,
     executed: np.ndarray,
 ) -> tuple[int, int]:
-    """A whole frame in one call, what :meth:`RobotController._reference_step` does call by
+    """A whole frame in one call, what the frame through the objects' methods does call by
     call: the own robot (row ``own_row`` of the tracker's arrays) predicted to ``land``; the
     opponents extrapolated to it and, with the extra circles, inflated into obstacles; the ERRT plan
     (into the navigator's buffers, ``plan_info`` = [length, nodes, reached, straight,

@@ -72,19 +72,20 @@ class Engine:
     ``controllers`` holds one :class:`RobotController` per robot of ``world``, in its order.
     ``referee`` is a compiled referee's address (``cfunc.address``, default: none) and
     ``referee_params`` its parameters. ``ball_filter`` sets the views' ball filters.
-    ``compiled`` False runs every frame through the objects (the path the tests hold the
-    compiled frames to).
     """
+
+    #: test hook: True runs every frame through the objects, not only the first ones (the
+    #: path the tests hold the compiled frames to)
+    _objects_only = False
 
     def __init__(self, world: World, controllers: Sequence[RobotController], *,
                  referee: int | None = None, referee_params: Sequence[float] = (),
-                 ball_filter: BallFilterConfig | None = None, compiled: bool = True) -> None:
+                 ball_filter: BallFilterConfig | None = None) -> None:
         names = tuple(c.name for c in controllers)
         if names != world.robot_names:
             raise ValueError(f"an engine needs one controller per robot in the world's order "
                              f"{list(world.robot_names)}, got {list(names)}")
         self.world = world
-        self.compiled = compiled
         self.controllers = tuple(controllers)
         n = len(controllers)
         self.record = CommandRecord(n)
@@ -158,7 +159,7 @@ class Engine:
                                  self._ball_numbers)
         self._observations = []
         if all(c.tracker.layout(world.robot_names) is not None for c in self.controllers):
-            self._compiled = self.compiled
+            self._compiled = not self._objects_only
 
     def advance(self, frames: int = 1) -> FramesRun:
         """Up to ``frames`` frames (stopping at a ruling), each robot executing its row of

@@ -180,12 +180,13 @@ class KeepoutMatch:
     control agents stay; each trial resets the agents (trackers, waypoint caches) to new.
     One trial at a time: a trial in progress owns the world and the agents."""
 
+    #: test hook: False decides through the objects' methods (``player.act``), not in one
+    #: compiled call (the path the tests hold the compiled decision to)
+    _compiled_decisions = True
+
     def __init__(self, config: KeepoutConfig | None = None,
-                 world_config: WorldConfig | None = None, *, fused: bool = True) -> None:
-        """``fused`` False runs every frame through the objects' methods (the path the tests
-        hold the engine's compiled frames to)."""
+                 world_config: WorldConfig | None = None) -> None:
         self.config = config if config is not None else KeepoutConfig()
-        self.fused = fused
         self.world = World(
             [(ATTACKER, self.config.attacker_kind), (DEFENDER, self.config.defender_kind)],
             config=world_config,
@@ -207,7 +208,7 @@ class KeepoutMatch:
         touch = world.touch_sensors[frozenset(SIDES)]
         self.engine = Engine(world, [self.agents[side] for side in SIDES],
                              referee=keepout_referee.address,
-                             referee_params=referee_params(self.config, touch), compiled=fused)
+                             referee_params=referee_params(self.config, touch))
 
     def begin(self, seed: int | list[int]) -> Trial:
         """Start a trial; ``seed`` fixes the start, the camera and the planners' draws."""
@@ -359,7 +360,7 @@ class Trial:
         the numbers its own draws would take, in the same order, so the trial is the same.
         """
         self.decision_taken(side)
-        compiled = self.match.fused and isinstance(player, GraWoLF)
+        compiled = self.match._compiled_decisions and isinstance(player, GraWoLF)
         arguments = player.act_arguments() if compiled else None
         if arguments is None:  # (also when acting now is an error: the reference says so)
             tiles, unchanged = self.decision_tiles(side)

@@ -49,7 +49,8 @@ def _rows(means: np.ndarray, n: int) -> np.ndarray:
 
 def _run(home: int, away: int, ball: bool, compiled: bool, seconds: int = 3) -> tuple:
     world = _world(home, away, ball)
-    engine = Engine(world, controllers_for(world, 11), compiled=compiled)
+    engine = Engine(world, controllers_for(world, 11))
+    engine._objects_only = not compiled  # the test hook: every frame through the objects
     rng = np.random.default_rng(5)
     poses, means, commands, balls = [], [], [], []
     n = len(world.robot_names)

@@ -167,6 +167,13 @@ def test_every_robot_kind_plays_a_finite_repeatable_trial(attacker_kind, defende
     assert first.decisions[ATTACKER] > 0 and first.decisions[DEFENDER] > 0
 
 
+def _fused_or_not(match: KeepoutMatch, fused: bool) -> KeepoutMatch:
+    """``match``, or with ``fused`` False, the same match deciding and running every frame
+    through the objects' methods (the test hooks of the match and its engine)."""
+    match._compiled_decisions, match.engine._objects_only = fused, not fused
+    return match
+
+
 @pytest.mark.parametrize(
     "attacker_kind, defender_kind, command_latency",
     [("omni", "omni", None), ("diff", "omni", None), ("omni", "diff", 0.05), ("omni", "omni", 0.0)],
@@ -189,7 +196,7 @@ def test_fused_frames_play_the_reference_trials_bit_for_bit(
         command_latency=command_latency, observation_latency=0.1 - command_latency)
     runs = []
     for fused, hooked in ((True, True), (False, True), (True, False)):
-        match = KeepoutMatch(config, world_config, fused=fused)
+        match = _fused_or_not(KeepoutMatch(config, world_config), fused)
         players = {side: make_player("wolf", side, config) for side in (ATTACKER, DEFENDER)}
         frames = []
 
@@ -224,7 +231,7 @@ def test_a_compiled_decision_takes_its_generators_uniforms_in_order(monkeypatch)
     config = KeepoutConfig()
     actions = []
     for fused in (True, False):
-        match = KeepoutMatch(config, fused=fused)
+        match = _fused_or_not(KeepoutMatch(config), fused)
         player = make_learner("wolf", config, ATTACKER)
         player = GraWoLF(replace(player.config, epsilon=1.0))
         trial = match.begin([3, 1])
