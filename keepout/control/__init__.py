@@ -1,4 +1,5 @@
 """Control stack of one robot: tracker -> ERRT navigator -> trapezoidal motion control.
 
-See docs/design.md, Control. :class:`Agent` runs the column for one robot once a camera frame.
+See docs/design.md, Control. :class:`~keepout.control.agent.RobotController` runs the column
+for one robot once a camera frame.
 """

@@ -558,5 +558,5 @@ class RobotController:
         return wheels
 
 
-#: the name this class had before the engine (the learner is ``keepout.learning.policy.Agent``)
+#: the name this class had before the engine (the learner is ``keepout.learning.policy.Learner``)
 Agent = RobotController

@@ -16,12 +16,12 @@ from keepout.learning.grawolf import (
     goofspiel_config,
     keepout_config,
 )
-from keepout.learning.policy import Agent, Decision, GibbsPolicy, UniformPolicy
+from keepout.learning.policy import Agent, Decision, GibbsPolicy, Learner, UniformPolicy
 from keepout.learning.schedules import Hyperbolic, constant
 from keepout.learning.tiles import TileCoder, TilingGroup
 
 __all__ = [
     "Agent", "Decision", "GibbsPolicy", "GraWoLF", "GraWoLFConfig", "Hyperbolic",
-    "LearnerStats", "TileCoder", "TilingGroup", "UniformPolicy", "Update", "Variant",
+    "Learner", "LearnerStats", "TileCoder", "TilingGroup", "UniformPolicy", "Update", "Variant",
     "challenger_config", "constant", "effective_rates", "goofspiel_config", "keepout_config",
 ]

@@ -1,4 +1,5 @@
-"""Gibbs (softmax) policies over sparse features, and the agent interface learners share.
+"""Gibbs (softmax) policies over sparse features, and the interface learners share
+(:class:`Learner`).
 
 Features of one decision are an integer array ``(n_actions, n_active)``: row ``a`` lists the
 table indices switched on for the state-action pair ``(s, a)`` (what :class:`TileCoder`
@@ -112,8 +113,9 @@ class Decision(NamedTuple):
     explored: bool
 
 
-class Agent(Protocol):
-    """The per-episode interface every policy and learner here offers.
+class Learner(Protocol):
+    """The per-episode interface every policy and learner here offers (the robot's control
+    loop is :class:`keepout.control.agent.RobotController`).
 
     A trial: ``begin_episode()``; then at each decision ``act(features, rng)``; after the
     action has run for a while, one or more ``observe(reward, dt)`` calls (say one per
@@ -127,10 +129,14 @@ class Agent(Protocol):
     def observe(self, reward: float, dt: float, done: bool = False) -> None: ...
 
 
+#: the name :class:`Learner` had before it was told apart from the robot's control loop
+Agent = Learner
+
+
 class GibbsPolicy:
     """A frozen Gibbs policy: the actor of a trained learner, which no longer learns.
 
-    Offers the :class:`Agent` interface (``observe`` does nothing), so a trainer can put a
+    Offers the :class:`Learner` interface (``observe`` does nothing), so a trainer can put a
     frozen policy wherever a learner goes — e.g. opposite a challenger.
     """
 

@@ -45,7 +45,7 @@ from gymnasium import spaces
 from pettingzoo import AECEnv, ParallelEnv
 from pettingzoo.utils import parallel_to_aec, wrappers
 
-from keepout.learning.policy import Agent as Player
+from keepout.learning.policy import Learner as Player
 from keepout.sim import WorldConfig
 from keepout.sim.config import FieldGeometry
 from keepout.task.config import KeepoutConfig

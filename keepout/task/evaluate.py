@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from keepout.learning.policy import Agent as Player
+from keepout.learning.policy import Learner as Player
 from keepout.task.rules import Outcome
 from keepout.task.trial import KeepoutMatch, TrialResult
 

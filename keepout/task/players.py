@@ -10,7 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from keepout.learning import GraWoLF, UniformPolicy, Variant, challenger_config, keepout_config
-from keepout.learning.policy import Agent as Player
+from keepout.learning.policy import Learner as Player
 from keepout.task.config import KeepoutConfig
 from keepout.task.geometry import make_tile_coder
 from keepout.task.rules import PAYOFFS

@@ -24,7 +24,7 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
-from keepout.learning.policy import Agent as Player
+from keepout.learning.policy import Learner as Player
 from keepout.sim import World
 from keepout.task.rules import Outcome
 from keepout.task.trial import ATTACKER, DEFENDER, SIDES, KeepoutMatch, Trial, TrialResult

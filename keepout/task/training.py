@@ -26,7 +26,7 @@ from typing import NamedTuple
 
 from keepout.atomic import naming, write_json_atomic, write_text_atomic
 from keepout.learning import GraWoLF
-from keepout.learning.policy import Agent as Player
+from keepout.learning.policy import Learner as Player
 from keepout.lock import FolderLock
 from keepout.settings import check_fields, from_spec, require, require_all
 from keepout.sim import WorldConfig

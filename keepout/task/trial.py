@@ -19,8 +19,8 @@ from keepout.control.agent import RobotController
 from keepout.control.tracker import extrapolate_mean_into, predict_mean_into
 from keepout.engine import Engine
 from keepout.learning.grawolf import GraWoLF, act_kernel
-from keepout.learning.policy import Agent as Player
 from keepout.learning.policy import Decision
+from keepout.learning.policy import Learner as Player
 from keepout.learning.tiles import tiles_kernel
 from keepout.sim import World, WorldConfig
 from keepout.task.config import KeepoutConfig

@@ -14,7 +14,7 @@ import hashlib
 
 import numpy as np
 
-from keepout.learning.policy import Agent as Player
+from keepout.learning.policy import Learner as Player
 from keepout.task.trial import SIDES, TrialResult
 
 HASH_CHARS = 16  # hex characters: 64 bits

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from keepout.learning.policy import Agent
+from keepout.learning.policy import Learner
 from keepout.learning.tiles import TileCoder, TilingGroup
 
 Chooser = Callable[[Sequence[int], Sequence[int], Sequence[int], int, np.random.Generator], int]
@@ -143,13 +143,13 @@ def match_card_bid(hand, opp_hand, deck, card, rng) -> int:
 
 
 class TiledPlayer:
-    """Seats an :class:`Agent` (a learner or frozen policy) at the table via tile features.
+    """Seats a :class:`Learner` (a learner or frozen policy) at the table via tile features.
 
     Each bid is one decision of duration 1; the round's reward goes to the agent before its
     next decision, and the last round ends its episode (the caller begins it).
     """
 
-    def __init__(self, agent: Agent, coder: TileCoder, seat: int) -> None:
+    def __init__(self, agent: Learner, coder: TileCoder, seat: int) -> None:
         self.agent, self.coder, self.seat = agent, coder, seat
 
     def choose(self, hand, opp_hand, deck, card, rng) -> int:
@@ -161,7 +161,7 @@ class TiledPlayer:
         self.agent.observe(reward, 1.0, done=last)
 
 
-def play_agents(n: int, one: Agent, two: Agent, coder: TileCoder,
+def play_agents(n: int, one: Learner, two: Learner, coder: TileCoder,
                 rng: np.random.Generator, coder_two: TileCoder | None = None) -> float:
     """One game between two agents; returns one's score difference. Player two sees the
     game through ``coder_two`` when given (a challenger's own features), else ``coder``."""
