@@ -11,6 +11,7 @@ from copy import deepcopy
 
 import numpy as np
 import pytest
+from oracles import controller as oracle_controller
 
 from keepout.control.motion import MotionController
 from keepout.engine import Engine, RobotController, controllers_for
@@ -48,7 +49,8 @@ def _rows(means: np.ndarray, n: int) -> np.ndarray:
 
 def _run(home: int, away: int, ball: bool, compiled: bool, seconds: int = 3) -> tuple:
     world = _world(home, away, ball)
-    engine = Engine(world, controllers_for(world, 11), compiled=compiled)
+    engine = Engine(world, controllers_for(world, 11))
+    engine._objects_only = not compiled  # the test hook: every frame through the objects
     rng = np.random.default_rng(5)
     poses, means, commands, balls = [], [], [], []
     n = len(world.robot_names)
@@ -86,8 +88,7 @@ def _shadow(controller: RobotController) -> RobotController:
     controller._bundle = controller.tracker._bundle = None  # (compiled bundles do not copy)
     motion = controller.motion  # (ruckig's binding does not copy; it keeps no state)
     copy = deepcopy(controller, {id(motion): MotionController(motion.limits, motion.config)})
-    copy.fast = copy.tracker.fast = False
-    return copy
+    return oracle_controller.install(copy)
 
 
 @pytest.mark.parametrize(("home", "away", "ball"), TEAMS)
