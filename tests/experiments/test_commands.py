@@ -12,7 +12,10 @@ def _rows(path):
         return list(csv.DictReader(handle))
 
 
-@pytest.mark.parametrize("game", ["goofspiel", "keepout"])
+# goofspiel's smoke sweep takes ~45 s on 2 cores; the default run keeps keepout's, which
+# exercises the same table, figures and report
+@pytest.mark.parametrize("game", [pytest.param("goofspiel", marks=pytest.mark.expensive),
+                                  "keepout"])
 def test_experiments_write_table_figures_and_report(tmp_path, ray_local, game, capsys):
     out = tmp_path / game
     for experiment in ("challengers", "improvement", "learning-curve"):
