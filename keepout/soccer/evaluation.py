@@ -50,7 +50,7 @@ DEFENCES = PLAYS_FOLDER / "defences"
 #: Table 7.7's order of the plays and defences (the rows and columns of Table 7.8).
 PLAY_FILES = ("shoot_1.play", "shoot_2.play", "screen_1.play", "screen_2.play")
 DEFENCE_FILES = ("block.play", "active_def.play", "brick.play")
-#: The match's trial function (issue 20); until it exists, pass ``--trial``.
+#: The match's trial function (issue 21: :func:`keepout.soccer.match_plays.play_trial`).
 MATCH_TRIAL = "keepout.soccer.match:evaluation_trial"
 STAND_IN_TRIAL = "keepout.soccer.evaluation:table_trial"
 THESIS_TRIALS = 750

@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from keepout.engine import BallFilterConfig, Engine, controllers_for
+from keepout.engine.command import CommandRecord
 from keepout.sim.config import WorldConfig
 from keepout.soccer.field import FieldPreset, mirror
 from keepout.soccer.referee import Call, restart_spot, soccer_referee
@@ -119,8 +120,9 @@ class Match:
         return RobotView(pose, velocity, ball_xy, ball_v, mates, opponents,
                          team.index(name), int(world.kicks[i]), world.preset, time)
 
-    def _write(self, i: int, order: Order) -> None:
-        record, away = self.engine.record, i >= self.world.n_home
+    def _write(self, i: int, order: Order, record: CommandRecord | None = None) -> None:
+        record = self.engine.record if record is None else record
+        away = i >= self.world.n_home
         if order.mode == "pose":
             x, y, heading = order.x, order.y, order.heading
             if away:
@@ -198,4 +200,13 @@ class Match:
         return self.result
 
 
-__all__ = ["Match", "MatchResult"]
+def evaluation_trial(offence, defence, rng: np.random.Generator, time_limit: float) -> bool:
+    """The evaluation harness's trial (:data:`keepout.soccer.evaluation.TrialFn`): two
+    attackers running ``offence`` against one defender running ``defence`` from the
+    kick-off; True when the attackers score within ``time_limit`` s."""
+    from keepout.soccer.match_plays import play_trial
+
+    return play_trial(offence, defence, rng, time_limit)
+
+
+__all__ = ["Match", "MatchResult", "evaluation_trial"]
