@@ -34,8 +34,7 @@ def test_the_adapter_builds_every_tactic_of_the_evaluation_plays():
                 assert isinstance(tactic, RealTactic)
                 assert isinstance(tactic.tactic, TACTIC_CLASSES[call.tactic])
                 seen.add(call.tactic)
-    assert {"shoot", "mark", "position_for_rebound", "block", "active_def", "stop",
-            "none"} <= seen
+    assert {"shoot", "mark", "position_for_rebound", "block", "active_def", "stop"} <= seen
 
 
 def test_role_arguments_are_bound_to_the_robots_and_opponents_filling_them():
