@@ -12,12 +12,22 @@ Build bundles with a cached compiled constructor: the proxy's own Python constru
 compiles afresh in every process.
 
 To define one: subclass :class:`BundleType` under ``numba.experimental.structref.register``,
-then ``structref.define_proxy(Proxy, TheType, fields)``.
+then :func:`define_bundle` ``(Proxy, TheType, fields)``.
+
+With ``NUMBA_DISABLE_JIT=1`` the kernels run as plain Python, where a StructRef cannot be
+built; a bundle is then a plain object with the same named fields (:func:`define_bundle`),
+so the same kernels read it the same way; and :func:`hypot` is the C library's there too.
 """
 
 from __future__ import annotations
 
+import math
+from collections.abc import Sequence
+
+import numba
+import numpy as np
 from numba.core import types
+from numba.experimental import structref
 
 
 class BundleType(types.StructRef):
@@ -26,3 +36,35 @@ class BundleType(types.StructRef):
 
     def preprocess_fields(self, fields: tuple) -> tuple:
         return tuple((name, types.unliteral(typ)) for name, typ in fields)
+
+
+def define_bundle(proxy: type, struct_type: type, fields: Sequence[str]) -> None:
+    """``structref.define_proxy(proxy, struct_type, fields)``; under ``NUMBA_DISABLE_JIT``
+    instead make ``proxy(*values)`` a plain object holding ``fields`` as attributes (a
+    StructRef needs the compiler), for the kernels run as Python."""
+    if not numba.config.DISABLE_JIT:
+        structref.define_proxy(proxy, struct_type, fields)
+        return
+    names = tuple(fields)
+
+    def plain(cls: type, *values: object) -> object:
+        if len(values) != len(names):
+            raise TypeError(f"{cls.__name__} takes {len(names)} fields {names}, "
+                            f"got {len(values)}")
+        instance = object.__new__(cls)
+        for name, value in zip(names, values, strict=True):
+            setattr(instance, name, value)
+        return instance
+
+    proxy.__new__ = plain
+
+
+def _c_hypot(x: float, y: float) -> float:
+    """The C library's ``hypot`` (numpy's), as compiled ``math.hypot`` computes it."""
+    return float(np.hypot(x, y))
+
+
+#: ``math.hypot`` for kernels: compiled, numba's (the C library's); run as plain Python
+#: (``NUMBA_DISABLE_JIT``), the C library's again, since Python's own ``math.hypot`` rounds
+#: differently in the last bit
+hypot = _c_hypot if numba.config.DISABLE_JIT else math.hypot

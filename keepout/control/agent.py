@@ -30,7 +30,7 @@ import numba
 import numpy as np
 from numba.experimental import structref
 
-from keepout.compiled import BundleType
+from keepout.compiled import BundleType, define_bundle, hypot
 from keepout.control.errt import ERRTConfig, Navigator, Plan, plan_path
 from keepout.control.motion import (
     MotionConfig,
@@ -85,14 +85,14 @@ def leg(path: np.ndarray, m: int, reached: bool, limits: np.ndarray) -> tuple[
         return path[m - 1, 0], path[m - 1, 1], 0.0, 0.0, reached
     wx, wy = path[1, 0], path[1, 1]
     ox, oy = path[2, 0] - wx, path[2, 1] - wy
-    out_len = math.hypot(ox, oy)
+    out_len = hypot(ox, oy)
     ix, iy = wx - path[0, 0], wy - path[0, 1]
-    in_len = math.hypot(ix, iy)
+    in_len = hypot(ix, iy)
     if out_len < 1e-9:
         return wx, wy, 0.0, 0.0, False
     remaining = out_len
     for k in range(2, m - 1):
-        remaining += math.hypot(path[k + 1, 0] - path[k, 0], path[k + 1, 1] - path[k, 1])
+        remaining += hypot(path[k + 1, 0] - path[k, 0], path[k + 1, 1] - path[k, 1])
     speed = min(limits[0], math.sqrt(2 * limits[1] * remaining))
     if in_len > 1e-9:
         cos_turn = (ix * ox + iy * oy) / (in_len * out_len)
@@ -151,11 +151,11 @@ def velocity_frame(
     the caller steers."""
     horizon = motion[0]
     dvx, dvy = goal[_VX] - predicted[3], goal[_VY] - predicted[4]
-    change, most = math.hypot(dvx, dvy), limits[1] * horizon
+    change, most = hypot(dvx, dvy), limits[1] * horizon
     if change > most:
         dvx, dvy = dvx * most / change, dvy * most / change
     fx, fy = predicted[3] + dvx, predicted[4] + dvy
-    speed = math.hypot(fx, fy)
+    speed = hypot(fx, fy)
     if speed > limits[0]:
         fx, fy = fx * limits[0] / speed, fy * limits[0] / speed
     wanted = min(max(goal[_OMEGA], -limits[2]), limits[2])
@@ -181,7 +181,7 @@ class FrameArrays(structref.StructRefProxy):
     :meth:`RobotController.frame_arrays` builds it."""
 
 
-structref.define_proxy(FrameArrays, FrameArraysType, (
+define_bundle(FrameArrays, FrameArraysType, (
     "opponent_radii", "extra", "pool", "pad", "bounds", "settings", "cache", "counts",
     "nodes", "parents", "path", "free_goal", "goal", "limits", "motion", "plan_info",
     "request", "wheel_matrix", "wheel_pinv", "max_wheel_speed", "goal_memory",

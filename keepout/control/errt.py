@@ -23,6 +23,8 @@ from typing import TYPE_CHECKING
 import numba
 import numpy as np
 
+from keepout.compiled import hypot
+
 if TYPE_CHECKING:
     from keepout.sim.config import FieldGeometry
 
@@ -316,7 +318,7 @@ def settle_goal(
     if k >= 0:
         if memory[_TX] == x and memory[_TY] == y and k < circles.shape[0]:
             cx, cy, r = circles[k, 0], circles[k, 1], circles[k, 2]
-            if math.hypot(x - cx, y - cy) >= r + margin:
+            if hypot(x - cx, y - cy) >= r + margin:
                 k = -1  # the circle has left the target
             else:
                 dx, dy = memory[_GX] - cx, memory[_GY] - cy

@@ -23,6 +23,8 @@ import numba
 import numpy as np
 from ruckig import InputParameter, OutputParameter, Result, Ruckig, Synchronization
 
+from keepout.compiled import hypot
+
 if TYPE_CHECKING:
     from keepout.sim.robots import RobotKind
 
@@ -130,8 +132,8 @@ def xy_request(
     """
     speed_limit, acceleration = limits[0], limits[1]
     dx, dy = gx - px, gy - py
-    dist = math.hypot(dx, dy)
-    speed = math.hypot(vx, vy)
+    dist = hypot(dx, dy)
+    speed = hypot(vx, vy)
     if (dist < settings[1] and tvx == 0.0 and tvy == 0.0
             and speed < acceleration * settings[0]):
         return False
@@ -147,7 +149,7 @@ def xy_request(
         # reach by first backing off for a run-up: a diff robot cannot do that sideways
         closing = max(vx * ux + vy * uy, 0.0)
         reach = math.sqrt(closing * closing + 2.0 * plan_acceleration * dist)
-        wanted = math.hypot(tvx, tvy)
+        wanted = hypot(tvx, tvy)
         if wanted > reach:
             tvx, tvy = tvx * reach / wanted, tvy * reach / wanted
     request[0], request[1], request[2], request[3] = px, py, vx, vy
@@ -168,10 +170,10 @@ def xy_limit(
     speed_limit, acceleration = limits[0], limits[1]
     ex, ey = ox - vx, oy - vy
     most = acceleration * settings[0]
-    norm = math.hypot(ex, ey)
+    norm = hypot(ex, ey)
     if norm > most:
         ox, oy = vx + ex * most / norm, vy + ey * most / norm
-    norm = math.hypot(ox, oy)
+    norm = hypot(ox, oy)
     if norm > speed_limit:
         ox, oy = ox * speed_limit / norm, oy * speed_limit / norm
     return ox, oy
@@ -194,8 +196,8 @@ def turn_goal(
     """
     if limits[4] != 0.0:
         aim = theta if math.isnan(heading) else heading
-    elif math.hypot(gx - px, gy - py) > settings[2] or not final:
-        if math.hypot(gx - px, gy - py) > settings[2] or math.hypot(fx, fy) <= 1e-3:
+    elif hypot(gx - px, gy - py) > settings[2] or not final:
+        if hypot(gx - px, gy - py) > settings[2] or hypot(fx, fy) <= 1e-3:
             aim = math.atan2(gy - py, gx - px)
         else:
             aim = math.atan2(fy, fx)
@@ -228,7 +230,7 @@ def body_velocity(
         body[2] = w
         return
     forward = math.cos(theta) * fx + math.sin(theta) * fy
-    misalignment = abs(wrap(math.atan2(fy, fx) - theta)) if math.hypot(fx, fy) > 1e-3 else 0.0
+    misalignment = abs(wrap(math.atan2(fy, fx) - theta)) if hypot(fx, fy) > 1e-3 else 0.0
     off = min(misalignment, math.pi - misalignment)
     if off > 1e-6:
         # turning through ``off`` at the rated angular acceleration takes sqrt(2 off / a),

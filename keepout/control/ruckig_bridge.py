@@ -9,7 +9,9 @@ along; the tests hold them equal (the binding is this kernel's reference).
 Kernels that call :func:`trapezoid` cache to disk as usual: the function is found by name
 when they load. After changing ``_ruckig.cpp``, rebuild (``pip install -e .``); the cache
 folder is keyed on this file and the built library (:mod:`keepout.kernel_cache`), so the
-callers then compile afresh with the new calling convention.
+callers then compile afresh with the new calling convention. With ``NUMBA_DISABLE_JIT=1``
+(the kernels as plain Python) :func:`trapezoid` calls the same C++ function through
+``ctypes``.
 """
 
 from __future__ import annotations
@@ -33,10 +35,10 @@ except ImportError as error:  # a source tree that was never installed, or a fai
     ) from error
 
 _SYMBOL = "keepout_ruckig_trapezoid"
+_BRIDGE = getattr(ctypes.CDLL(_ruckig.__file__), _SYMBOL)
 # Only this one address is given to numba's JIT: the library's own copy of ruckig stays
 # local to it, so nothing else in the process (ruckig's binding, say) binds to it.
-llvm.add_symbol(_SYMBOL, ctypes.cast(getattr(ctypes.CDLL(_ruckig.__file__), _SYMBOL),
-                                     ctypes.c_void_p).value)
+llvm.add_symbol(_SYMBOL, ctypes.cast(_BRIDGE, ctypes.c_void_p).value)
 
 #: ruckig's results that carry a usable velocity (``Result.Working``, ``Result.Finished``)
 WORKING, FINISHED = 0, 1
@@ -77,6 +79,31 @@ def _pointer_intrinsic(writable: bool):
 
 _read_pointer = _pointer_intrinsic(writable=False)
 _write_pointer = _pointer_intrinsic(writable=True)
+
+_DOUBLE_POINTER = ctypes.POINTER(ctypes.c_double)
+
+
+def _python_pointer(writable: bool):
+    """The intrinsic's check and pointer for the kernels run as plain Python."""
+
+    def pointer(array: np.ndarray) -> ctypes._Pointer:
+        if not (array.ndim == 1 and array.flags.c_contiguous and array.dtype == np.float64
+                and (array.flags.writeable or not writable)):
+            raise TypeError(f"ruckig's bridge needs a 1-D C-contiguous{' writable' * writable}"
+                            f" float64 array, got {array.dtype} {array.shape}")
+        return array.ctypes.data_as(_DOUBLE_POINTER)
+
+    return pointer
+
+
+if numba.config.DISABLE_JIT:
+    # the kernels as plain Python: the same C++ function through ctypes
+    _BRIDGE.argtypes = (ctypes.c_long, ctypes.c_double, ctypes.c_long, _DOUBLE_POINTER,
+                        _DOUBLE_POINTER)
+    _BRIDGE.restype = ctypes.c_int
+    _trapezoid = _BRIDGE
+    _read_pointer = _python_pointer(writable=False)
+    _write_pointer = _python_pointer(writable=True)
 
 
 @numba.njit(cache=True)

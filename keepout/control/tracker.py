@@ -29,7 +29,7 @@ import numpy as np
 from filterpy.kalman import KalmanFilter
 from numba.experimental import structref
 
-from keepout.compiled import BundleType
+from keepout.compiled import BundleType, define_bundle
 from keepout.control.response import ResponseModel, advance
 
 if TYPE_CHECKING:
@@ -106,11 +106,15 @@ def add_process_noise(dt: float, sigmas: np.ndarray, p: np.ndarray) -> None:
     """Add to ``p`` the discrete white-acceleration noise of ``dt``, one standard deviation
     per axis (positions first, then their rates)."""
     n = sigmas.shape[0]
+    # dt**4 and dt**3 as numba computes them (by squaring), so that the kernel run as plain
+    # Python (NUMBA_DISABLE_JIT) gives the same bits; Python's ** rounds once
+    dt2 = dt * dt
+    dt3, dt4 = dt * dt2, dt2 * dt2
     for i in range(n):
         var = sigmas[i] * sigmas[i]
-        p[i, i] += var * dt**4 / 4.0
-        p[i, i + n] += var * dt**3 / 2.0
-        p[i + n, i] += var * dt**3 / 2.0
+        p[i, i] += var * dt4 / 4.0
+        p[i, i + n] += var * dt3 / 2.0
+        p[i + n, i] += var * dt3 / 2.0
         p[i + n, i + n] += var * dt * dt
 
 
@@ -344,7 +348,7 @@ class TrackerArrays(structref.StructRefProxy):
     :meth:`Tracker.arrays` builds it."""
 
 
-structref.define_proxy(TrackerArrays, TrackerArraysType, (
+define_bundle(TrackerArrays, TrackerArraysType, (
     "means", "covariances", "times", "process_sigmas", "pose_covariance", "response",
     "command_times", "commands", "opponent_rows",
 ))

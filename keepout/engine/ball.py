@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
+from keepout.compiled import hypot
 from keepout.control.tracker import TIME_EPS, kalman_step
 from keepout.sim.ball_handling import handle_ball_in_task
 
@@ -67,7 +68,7 @@ class BallFilterConfig:
 def roll_into(mean: np.ndarray, dt: float, deceleration: float, out: np.ndarray) -> None:
     """The ball ``dt`` later rolling to a stop at ``deceleration`` (m/s^2)."""
     vx, vy = mean[2], mean[3]
-    speed = math.hypot(vx, vy)
+    speed = hypot(vx, vy)
     if speed <= deceleration * dt:  # stops within dt, after speed / deceleration
         t = speed / deceleration
         out[0], out[1] = mean[0] + 0.5 * vx * t, mean[1] + 0.5 * vy * t
@@ -100,7 +101,8 @@ def ball_observe(mean: np.ndarray, covariance: np.ndarray, state: np.ndarray, t:
     prior = np.empty(4)
     roll_into(mean, dt, deceleration, prior)
     # the innovation's covariance: H (F P F^T + Q) H^T + R, F constant velocity over dt
-    q_pos = sigma * sigma * dt**4 / 4.0
+    dt2 = dt * dt
+    q_pos = sigma * sigma * (dt2 * dt2) / 4.0  # dt**4 as numba computes it (add_process_noise)
     s = np.empty((2, 2))
     for i in range(2):
         for j in range(2):

@@ -33,7 +33,7 @@ import numba
 import numpy as np
 from numba.experimental import structref
 
-from keepout.compiled import BundleType
+from keepout.compiled import BundleType, define_bundle
 from keepout.control.agent import FrameArrays, agent_frame
 from keepout.control.tracker import TrackerArrays, observe_robots
 from keepout.engine.ball import ball_handling, ball_observe
@@ -90,7 +90,7 @@ class RobotArrays(structref.StructRefProxy):
     they execute, and ``layout``: the tracker's row of each of the world's robots."""
 
 
-structref.define_proxy(RobotArrays, RobotArraysType, (
+define_bundle(RobotArrays, RobotArraysType, (
     "tracked", "arrays", "predicted", "wheels", "executed", "layout",
 ))
 
@@ -130,7 +130,7 @@ _FIELDS = (
     "ball_sigma", "frame", "arrivals_due", "arrivals_rows", "arrivals_state", "record",
     "referee_params",
 )
-structref.define_proxy(EngineArrays, EngineArraysType, _FIELDS)
+define_bundle(EngineArrays, EngineArraysType, _FIELDS)
 
 
 @numba.njit(cache=True)

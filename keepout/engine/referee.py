@@ -7,17 +7,26 @@ can call any task's referee through its address (:func:`call_referee`) and still
 disk (a jitted function passed as an argument would not). It returns 0 while play goes on,
 else the task's own ruling code, which ends the engine's call.
 
-A referee reads its arguments with ``numba.carray``::
+A task declares its referee with :func:`compiled_referee` (``numba.cfunc`` of
+:data:`REFEREE_SIGNATURE`, cached) and reads its arguments with ``numba.carray``::
 
-    @numba.cfunc(REFEREE_SIGNATURE, cache=True)
+    @compiled_referee
     def my_referee(time, poses, n_robots, ball, sensordata, n_sensors, params, n_params):
         p = numba.carray(poses, (n_robots, 3))  # true [x, y, theta] per robot, world order
         ...
+
+With ``NUMBA_DISABLE_JIT=1`` (the kernels as plain Python) a referee cannot be compiled:
+:func:`compiled_referee` then keeps the Python function under a stand-in address, and
+:func:`call_referee` calls that same function on ``ctypes`` pointers to the same arrays.
 """
 
 from __future__ import annotations
 
+import ctypes
+from collections.abc import Callable
+
 import numba
+import numpy as np
 from llvmlite import ir
 from numba import types
 from numba.core import cgutils
@@ -30,7 +39,32 @@ REFEREE_SIGNATURE = types.int64(types.float64, _DOUBLES, types.int64, _DOUBLES, 
                                 types.int64, _DOUBLES, types.int64)
 
 
-@numba.cfunc(REFEREE_SIGNATURE, cache=True)
+class PythonReferee:
+    """A referee kept as its Python function (under ``NUMBA_DISABLE_JIT``): ``address``
+    names it for :func:`call_referee`, as a compiled referee's address does."""
+
+    def __init__(self, function: Callable[..., int]) -> None:
+        self.function = function
+        self.address = id(function)
+        _PYTHON_REFEREES[self.address] = function
+
+    def __call__(self, *args: object) -> int:
+        return self.function(*args)
+
+
+_PYTHON_REFEREES: dict[int, Callable[..., int]] = {}
+
+
+def compiled_referee(function: Callable[..., int]) -> numba.core.ccallback.CFunc:
+    """``function`` as a referee the engine calls by address: ``numba.cfunc`` of
+    :data:`REFEREE_SIGNATURE` (cached to disk), or its :class:`PythonReferee` under
+    ``NUMBA_DISABLE_JIT``."""
+    if numba.config.DISABLE_JIT:
+        return PythonReferee(function)
+    return numba.cfunc(REFEREE_SIGNATURE, cache=True)(function)
+
+
+@compiled_referee
 def no_referee(time, poses, n_robots, ball, sensordata, n_sensors, params, n_params):  # noqa: ARG001
     """Play never ends (a task without rules, a benchmark)."""
     return 0
@@ -66,3 +100,25 @@ def call_referee(typingctx, address, time, poses, ball, sensordata, params):  # 
                                       n_sensors, param_data, n_params])
 
     return signature, codegen
+
+
+_DOUBLE_POINTER = ctypes.POINTER(ctypes.c_double)
+
+
+def _call_referee_python(address: int, time: float, poses: np.ndarray, ball: np.ndarray,
+                         sensordata: np.ndarray, params: np.ndarray) -> int:
+    """:func:`call_referee` for the kernels run as plain Python: the same referee's Python
+    function on pointers to the same arrays."""
+    referee = _PYTHON_REFEREES.get(address)
+    if referee is None:
+        raise ValueError(f"no referee at address {address}: under NUMBA_DISABLE_JIT a referee "
+                         "must be made with compiled_referee")
+    arrays = [np.ascontiguousarray(a, dtype=np.float64) for a in (poses, ball, sensordata,
+                                                                  params)]
+    pointers = [a.ctypes.data_as(_DOUBLE_POINTER) for a in arrays]
+    return int(referee(time, pointers[0], arrays[0].shape[0], pointers[1], pointers[2],
+                       arrays[2].shape[0], pointers[3], arrays[3].shape[0]))
+
+
+if numba.config.DISABLE_JIT:
+    call_referee = _call_referee_python  # noqa: F811 (the intrinsic needs the compiler)

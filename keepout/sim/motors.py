@@ -27,7 +27,7 @@ import numba
 import numpy as np
 from numba.experimental import structref
 
-from keepout.compiled import BundleType
+from keepout.compiled import BundleType, define_bundle
 
 
 @structref.register
@@ -41,7 +41,7 @@ class Motors(structref.StructRefProxy):
     actuator ids, -1 padding; per actuator its speed limit, torque limit and servo gain."""
 
 
-structref.define_proxy(Motors, MotorsType, (
+define_bundle(Motors, MotorsType, (
     "ctrl", "velocity", "forcerange", "wheel_ids", "speed_limit", "torque_limit", "kv",
 ))
 

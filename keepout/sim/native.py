@@ -11,6 +11,9 @@ object costs about 1 us a call.
 MuJoCo's fatal errors (``mju_error``) cannot cross a compiled frame as Python exceptions;
 the worlds here never raise them (their arena is sized for every robot), and MuJoCo's
 warnings (an unstable step, say) are not errors.
+
+With ``NUMBA_DISABLE_JIT=1`` (the kernels as plain Python) :func:`call_mj_step` calls the
+same C function at the same address on the same ``mjModel``/``mjData`` through ``ctypes``.
 """
 
 from __future__ import annotations
@@ -20,6 +23,7 @@ import glob
 import os
 
 import mujoco
+import numba
 from llvmlite import ir
 from numba import types
 from numba.extending import intrinsic
@@ -61,3 +65,20 @@ def call_mj_step(typingctx, function, model, data):  # noqa: ARG001 (numba's sig
         return context.get_dummy_value()
 
     return signature, codegen
+
+
+_STEP_TYPE = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_void_p)
+_PYTHON_STEPS: dict[int, ctypes._CFuncPtr] = {}
+
+
+def _call_mj_step_python(function: int, model: int, data: int) -> None:
+    """:func:`call_mj_step` for the kernels run as plain Python: the same C function at
+    ``function`` on the same model and data, through ``ctypes``."""
+    step = _PYTHON_STEPS.get(function)
+    if step is None:
+        step = _PYTHON_STEPS[function] = _STEP_TYPE(function)
+    step(model, data)
+
+
+if numba.config.DISABLE_JIT:
+    call_mj_step = _call_mj_step_python  # noqa: F811 (the intrinsic needs the compiler)

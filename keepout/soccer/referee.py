@@ -16,7 +16,7 @@ import math
 import numba
 import numpy as np
 
-from keepout.engine.referee import REFEREE_SIGNATURE
+from keepout.engine.referee import compiled_referee
 
 
 class Call(enum.IntEnum):
@@ -84,7 +84,7 @@ def referee_check(sensordata: np.ndarray, goal_west: int, goal_east: int, ball: 
 _PARAMS, _STATE, _GOALS = slice(0, 7), slice(7, 10), 10
 
 
-@numba.cfunc(REFEREE_SIGNATURE, cache=True)
+@compiled_referee
 def soccer_referee(time, poses, n_robots, ball, sensordata, n_sensors, params, n_params):  # noqa: ANN001, ARG001
     """:func:`referee_check` as the engine's compiled frame calls a referee: everything it
     needs is in the soccer task's parameter array."""

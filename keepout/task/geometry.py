@@ -18,6 +18,7 @@ import math
 import numba
 import numpy as np
 
+from keepout.compiled import hypot
 from keepout.learning.tiles import TileCoder, TilingGroup
 from keepout.task.config import KeepoutConfig
 
@@ -120,7 +121,7 @@ def decision_geometry(
     ``unit_offsets`` and ``coordinates`` are ``unit_offsets(n)`` and
     ``action_coordinates(n)``."""
     ax, ay = attacker[0], attacker[1]
-    r = math.hypot(ax, ay)
+    r = hypot(ax, ay)
     ux, uy = (ax / r, ay / r) if r >= _MIN_DISTANCE else (1.0, 0.0)
     dx, dy, vdx, vdy = defender[0], defender[1], defender[2], defender[3]
     vax, vay = attacker[2], attacker[3]

@@ -6,13 +6,13 @@ The referee sees the true state, not either agent's view.
 from __future__ import annotations
 
 import enum
-import math
 from dataclasses import dataclass
 
 import numba
 import numpy as np
 
-from keepout.engine.referee import REFEREE_SIGNATURE
+from keepout.compiled import hypot
+from keepout.engine.referee import compiled_referee
 from keepout.task.config import KeepoutConfig
 
 
@@ -64,17 +64,17 @@ def referee(attacker_x: float, attacker_y: float, defender_x: float, defender_y:
             time_limit: float) -> int:
     """:func:`judge`'s ruling as an index into ``OUTCOMES``, for compiled callers (the fused
     frames), so that both paths rule with the same arithmetic (positions m, time s)."""
-    attacker_distance = math.hypot(attacker_x, attacker_y)
+    attacker_distance = hypot(attacker_x, attacker_y)
     if attacker_distance <= circle_radius:
         return 1
-    if collision_rule and touching and math.hypot(defender_x, defender_y) < attacker_distance:
+    if collision_rule and touching and hypot(defender_x, defender_y) < attacker_distance:
         return 2
     if time >= time_limit - 1e-9:
         return 3
     return 0
 
 
-@numba.cfunc(REFEREE_SIGNATURE, cache=True)
+@compiled_referee
 def keepout_referee(time, poses, n_robots, ball, sensordata, n_sensors, params, n_params):  # noqa: ARG001
     """:func:`referee` as the engine calls it (:mod:`keepout.engine.referee`): the world's
     first robot is the attacker, the second the defender; ``params`` is
