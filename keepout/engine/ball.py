@@ -1,4 +1,4 @@
-"""The ball: each robot's compiled filter of it, and the hook where robots handle it.
+"""The ball: each robot's compiled filter of it.
 
 Each robot's view tracks the ball from the camera's frames with a constant-velocity Kalman
 filter whose prediction rolls the ball down at the floor's rolling deceleration (a rolling
@@ -12,10 +12,8 @@ the kick part way), so the next frames set it.
 The per-view state is ``mean`` [x, y, vx, vy] (m, m/s), ``covariance`` (4, 4) and ``state``
 [time of the last frame folded in (s), seen (0/1), restarts so far].
 
-:func:`ball_handling` runs between ``mj_step1`` and ``mj_step2`` of every physics step of
-a world with a ball: the place where the robots' kickers and dribblers act on it, from the
-command record's ``kick_speed`` and ``dribble``. The engine leaves it a no-op; the soccer
-task fills it in.
+Where robots handle the ball (kickers, dribblers) is the physics loop's ball hook
+(:func:`~keepout.sim.world.advance_steps`), between ``mj_step1`` and ``mj_step2``.
 """
 
 from __future__ import annotations
@@ -28,7 +26,6 @@ import numpy as np
 
 from keepout.compiled import hypot
 from keepout.control.tracker import TIME_EPS, kalman_step
-from keepout.sim.ball_handling import handle_ball_in_task
 
 _TIME, _SEEN, _RESTARTS = range(3)
 
@@ -144,16 +141,3 @@ def ball_extrapolate_into(mean: np.ndarray, state: np.ndarray, time: float,
         out[:] = mean
         return
     roll_into(mean, dt, deceleration, out)
-
-
-@numba.njit(cache=True)
-def ball_handling(arrays, step: int) -> None:  # noqa: ANN001 (any engine bundle)
-    """Between ``mj_step1`` and ``mj_step2`` of physics step ``step`` in a world with a
-    ball: the robots' kickers and dribblers act on the ball, reading ``arrays.record``
-    (:data:`~keepout.engine.command.COMMAND_DTYPE`: ``kick_speed``, ``dribble``) and writing
-    MuJoCo's ``arrays.qvel`` / ``arrays.xfrc_applied``: the soccer task's kicker and
-    dribbler (:func:`~keepout.sim.ball_handling.handle_ball_in_task`), which read their
-    settings and the robots' layout from the task's ``arrays.referee_params`` and do nothing
-    for a task whose parameters do not carry them."""
-    handle_ball_in_task(arrays.qpos, arrays.qvel, arrays.xfrc_applied, arrays.qpos_index,
-                        arrays.ball_qpos, arrays.record, arrays.referee_params)

@@ -8,9 +8,11 @@ One frame (:func:`run_frames`), for N robots in the world's order:
    robot extrapolated and planned round with ERRT, ruckig's trapezoids, wheel speeds (or,
    for a held velocity, the velocity ramped by the motion limits; for a stop, a brake);
 2. the wheel speeds into the command delay line (:func:`~keepout.sim.world.push_command`);
-3. the physics, :func:`engine_steps`: per step the due commands into the motors,
+3. the physics, :func:`engine_steps` (the one physics loop,
+   :func:`~keepout.sim.world.advance_steps`): per step the due commands into the motors,
    ``mj_step1``, the motor firmware (:func:`~keepout.sim.motors.share_torque`), the ball
-   hook (:func:`~keepout.engine.ball.ball_handling`, only with a ball), ``mj_step2``; the
+   hook (:func:`~keepout.sim.ball_handling.handle_ball_in_task`, only with a ball),
+   ``mj_step2``; the
    camera's frame (:func:`~keepout.sim.camera.capture_frame`) into the observation delay
    line ``capture_offset`` steps before the frame's end;
 4. the task's referee on the true state and the sensors (:mod:`keepout.engine.referee`);
@@ -36,13 +38,11 @@ from numba.experimental import structref
 from keepout.compiled import BundleType, define_bundle
 from keepout.control.agent import FrameArrays, agent_frame
 from keepout.control.tracker import TrackerArrays, observe_robots
-from keepout.engine.ball import ball_handling, ball_observe
+from keepout.engine.ball import ball_observe
 from keepout.engine.referee import call_referee
 from keepout.sim.camera import capture_frame
 from keepout.sim.latency import pop_due_row, push_row
-from keepout.sim.motors import share_torque
-from keepout.sim.native import call_mj_step
-from keepout.sim.world import apply_due_commands, gather_poses, push_command
+from keepout.sim.world import advance_steps, gather_poses, push_command
 
 
 class Stepping(NamedTuple):
@@ -166,24 +166,16 @@ def needs_python(e: EngineArrays, block: int) -> bool:
 
 @numba.njit(cache=True)
 def engine_steps(s: Stepping, e: EngineArrays, step: int, n_steps: int) -> int:
-    """``n_steps`` physics steps from ``step``, as :func:`~keepout.sim.world.advance_steps`
-    (commands switched at the steps they fall due, the motor firmware between each step's
-    halves) with the ball hook there too when the world has a ball; returns the step it
-    ends at."""
-    due, rows, state, motors = e.commands_due, e.commands_rows, e.commands_state, e.motors
-    end = step + n_steps
-    next_due = apply_due_commands(due, rows, state, step, motors)
-    while step < end:
-        stop = end if next_due < 0 else min(next_due, end)
-        while step < stop:
-            call_mj_step(s.mj_step1, s.model, s.data)
-            share_torque(motors)
-            if s.has_ball:
-                ball_handling(e, step)
-            call_mj_step(s.mj_step2, s.model, s.data)
-            step += 1
-        next_due = apply_due_commands(due, rows, state, step, motors)
-    return step
+    """``n_steps`` physics steps from ``step`` through the one physics loop,
+    :func:`~keepout.sim.world.advance_steps`, on the engine's arrays, with the ball hook
+    when the world has a ball; returns the step it ends at."""
+    if s.has_ball:
+        return advance_steps(s.mj_step1, s.mj_step2, s.model, s.data, e.commands_due,
+                             e.commands_rows, e.commands_state, step, n_steps, e.motors,
+                             (e.qpos, e.qvel, e.xfrc_applied, e.qpos_index, e.ball_qpos,
+                              e.record, e.referee_params))
+    return advance_steps(s.mj_step1, s.mj_step2, s.model, s.data, e.commands_due,
+                         e.commands_rows, e.commands_state, step, n_steps, e.motors, None)
 
 
 @numba.njit(cache=True)

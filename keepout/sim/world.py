@@ -21,6 +21,7 @@ import numpy as np
 from dm_control import mjcf
 
 from keepout.assets import BALL_XML, FIELD_XML, robot_xml
+from keepout.sim.ball_handling import handle_ball_in_task
 from keepout.sim.camera import Camera, Observation, capture_frame, wrap_angle
 from keepout.sim.config import FieldGeometry, WorldConfig
 from keepout.sim.latency import DelayLine, pop_due_row, push_row
@@ -106,12 +107,17 @@ def apply_due_commands(due: np.ndarray, rows: np.ndarray, state: np.ndarray, ste
 @numba.njit(cache=True)
 def advance_steps(mj_step1: int, mj_step2: int, model: int, data: int, due: np.ndarray,
                   rows: np.ndarray, state: np.ndarray, step: int, n_steps: int,
-                  motors: Motors) -> int:
-    """:meth:`World.advance` in one compiled call: ``n_steps`` physics steps from ``step``
+                  motors: Motors, ball: tuple | None = None) -> int:
+    """The physics loop, the one every caller steps through (:meth:`World.advance`, a
+    soccer world's, the engine's compiled frames): ``n_steps`` physics steps from ``step``
     (``mj_step1``, ``mj_step2`` are :data:`~keepout.sim.native.MJ_STEP1` and ``MJ_STEP2``,
     ``model`` and ``data`` the addresses of the world's: all ints), switching commands at
     the steps they fall due, the motor firmware between each step's halves
-    (:func:`~keepout.sim.motors.share_torque`); returns the step it ends at."""
+    (:func:`~keepout.sim.motors.share_torque`), then the ball hook: with ``ball`` (the
+    arguments of :func:`~keepout.sim.ball_handling.handle_ball_in_task`: ``qpos``,
+    ``qvel``, ``xfrc_applied``, ``qpos_index``, ``ball_qpos``, the command record, the
+    task's parameters) the robots' kickers and dribblers act on the ball; ``None`` (a
+    world without ball handling) compiles without it. Returns the step it ends at."""
     end = step + n_steps
     next_due = apply_due_commands(due, rows, state, step, motors)
     while step < end:
@@ -119,6 +125,9 @@ def advance_steps(mj_step1: int, mj_step2: int, model: int, data: int, due: np.n
         while step < stop:
             call_mj_step(mj_step1, model, data)
             share_torque(motors)
+            if ball is not None:
+                handle_ball_in_task(ball[0], ball[1], ball[2], ball[3], ball[4], ball[5],
+                                    ball[6])
             call_mj_step(mj_step2, model, data)
             step += 1
         next_due = apply_due_commands(due, rows, state, step, motors)

@@ -12,7 +12,6 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import mujoco
-import numba
 import numpy as np
 from dm_control import mjcf
 
@@ -28,43 +27,18 @@ from keepout.sim.ball_handling import (
     T_ROBOTS,
     BallHandling,
     check_kicks,
-    handle_ball_in_task,
     handling_parameters,
     task_layout,
 )
 from keepout.sim.config import WorldConfig
 from keepout.sim.latency import DelayLine
-from keepout.sim.motors import Motors, share_torque
-from keepout.sim.native import MJ_STEP1, MJ_STEP2, call_mj_step
-from keepout.sim.world import BALL_RADIUS, World, apply_due_commands
+from keepout.sim.native import MJ_STEP1, MJ_STEP2
+from keepout.sim.world import BALL_RADIUS, World, advance_steps
 from keepout.soccer.field import FieldPreset, arena, field_preset
 from keepout.soccer.referee import referee_check, referee_parameters, referee_state
 
 BALL_MASS = 0.046  # kg
 NOISE_POOL = 1024  # kick direction errors drawn ahead
-
-
-@numba.njit(cache=True)
-def advance_with_ball(mj_step1: int, mj_step2: int, model: int, data: int, due: np.ndarray,
-                      rows: np.ndarray, state: np.ndarray, step: int, n_steps: int,
-                      motors: Motors, qpos: np.ndarray, qvel: np.ndarray, xfrc: np.ndarray,
-                      qpos_index: np.ndarray, ball_qpos: int, record: np.ndarray,
-                      params: np.ndarray) -> int:
-    """:func:`~keepout.sim.world.advance_steps` with the ball handling
-    (:func:`~keepout.sim.ball_handling.handle_ball_in_task`, as the engine's ball hook runs
-    it) after the motor firmware, between each step's halves."""
-    end = step + n_steps
-    next_due = apply_due_commands(due, rows, state, step, motors)
-    while step < end:
-        stop = end if next_due < 0 else min(next_due, end)
-        while step < stop:
-            call_mj_step(mj_step1, model, data)
-            share_torque(motors)
-            handle_ball_in_task(qpos, qvel, xfrc, qpos_index, ball_qpos, record, params)
-            call_mj_step(mj_step2, model, data)
-            step += 1
-        next_due = apply_due_commands(due, rows, state, step, motors)
-    return step
 
 
 def team_names(n_home: int, n_away: int) -> tuple[str, ...]:
@@ -190,11 +164,11 @@ class SoccerWorld(World):
         """The physics ``n_steps`` steps with the ball handling reading :attr:`record`."""
         self.prepare_ball_handling()
         line: DelayLine = self.commands
-        self.step_count = advance_with_ball(
+        self.step_count = advance_steps(
             MJ_STEP1, MJ_STEP2, self.model_address, self.data_address, line.due, line.rows,
-            line.state, self.step_count, n_steps, self.motors, self.qpos, self.data.qvel,
-            self.data.xfrc_applied, self.qpos_index, self.ball_qpos, self.record.array,
-            self.task_params)
+            line.state, self.step_count, n_steps, self.motors,
+            (self.qpos, self.data.qvel, self.data.xfrc_applied, self.qpos_index,
+             self.ball_qpos, self.record.array, self.task_params))
 
     def referee(self, time: float) -> int:
         """The referee's :class:`~keepout.soccer.referee.Call` at match time ``time``."""
@@ -221,4 +195,4 @@ class SoccerWorld(World):
         mujoco.mj_forward(self.model, self.data)
 
 
-__all__ = ["SoccerWorld", "advance_with_ball", "team_names"]
+__all__ = ["SoccerWorld", "team_names"]
