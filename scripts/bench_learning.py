@@ -16,6 +16,7 @@ import argparse
 import sys
 import time
 from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -33,6 +34,7 @@ from keepout.learning.games.goofspiel import goofspiel_coder, play_agents
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))  # the numpy oracle
 from oracles.grawolf import NumpyGraWoLF  # noqa: E402
+from oracles.tiles import numpy_tiles  # noqa: E402
 
 
 def best_of(repeats: int, fn: Callable[[], object]) -> float:
@@ -66,7 +68,7 @@ def bench_tiles(calls: int, fast: bool) -> float:
     coder = TileCoder([TilingGroup(tuple(range(8)), (0.8,) * 4 + (1.6,) * 3 + (3.0,), 16)],
                       2**20)
     points = np.random.default_rng(0).normal(size=(7, 8))
-    tiles = coder.tiles if fast else coder.tiles_reference
+    tiles = coder.tiles if fast else partial(numpy_tiles, coder)
     tiles(points)  # warm up
     return best_of(5, lambda: [tiles(points) for _ in range(calls)]) / calls * 1e6
 

@@ -57,11 +57,11 @@ if TYPE_CHECKING:
     from keepout.sim.config import FieldGeometry, WorldConfig
     from keepout.sim.robots import RobotKind
 
-# slots of RobotController._goal, the command as the kernels read it: the mode (the command
+# slots of RobotController.goal, the command as the kernels read it: the mode (the command
 # record's, keepout.engine.command.CommandMode: 0 stop, 1 go to a pose, 2 hold a velocity),
 # the target, its heading, the heading an omni robot keeps on the way, the velocity to hold
-_HAS_TARGET, _TX, _TY, _HEADING, _HOLD, _VX, _VY, _OMEGA = range(8)
-_STOP, _POSE, _VELOCITY = 0.0, 1.0, 2.0
+GOAL_MODE, GOAL_X, GOAL_Y, GOAL_HEADING, GOAL_HOLD, GOAL_VX, GOAL_VY, GOAL_OMEGA = range(8)
+MODE_STOP, MODE_POSE, MODE_VELOCITY = 0.0, 1.0, 2.0
 # slots of RobotController._request past ruckig's twelve xy inputs: the leg the frame drives
 _WX, _WY, _LEG_HEADING, _FINAL, _TURN_GOAL = range(12, 17)
 
@@ -150,7 +150,7 @@ def velocity_frame(
     rated speeds, as saturated wheel speeds and the body velocity they produce. No plan:
     the caller steers."""
     horizon = motion[0]
-    dvx, dvy = goal[_VX] - predicted[3], goal[_VY] - predicted[4]
+    dvx, dvy = goal[GOAL_VX] - predicted[3], goal[GOAL_VY] - predicted[4]
     change, most = hypot(dvx, dvy), limits[1] * horizon
     if change > most:
         dvx, dvy = dvx * most / change, dvy * most / change
@@ -158,7 +158,7 @@ def velocity_frame(
     speed = hypot(fx, fy)
     if speed > limits[0]:
         fx, fy = fx * limits[0] / speed, fy * limits[0] / speed
-    wanted = min(max(goal[_OMEGA], -limits[2]), limits[2])
+    wanted = min(max(goal[GOAL_OMEGA], -limits[2]), limits[2])
     turn, most_turn = wanted - predicted[5], limits[3] * horizon
     w = predicted[5] + min(max(turn, -most_turn), most_turn)
     body = np.empty(3)
@@ -234,14 +234,14 @@ def agent_frame(
     predict_mean_into(means, times, own_row, land, command_times, commands, n_commands, response,
                       predicted)
     px, py, theta, vx, vy = predicted[0], predicted[1], predicted[2], predicted[3], predicted[4]
-    if goal[_HAS_TARGET] == _VELOCITY:
+    if goal[GOAL_MODE] == MODE_VELOCITY:
         plan_info[:] = 0
         velocity_frame(predicted, goal, limits, motion, wheel_matrix, wheel_pinv,
                        max_wheel_speed, wheels, executed)
         command_times[n_commands] = land
         commands[n_commands] = executed
         return 0, 0
-    if goal[_HAS_TARGET] == _STOP:
+    if goal[GOAL_MODE] == MODE_STOP:
         plan_info[:] = 0
         wx, wy, tvx, tvy, final, heading = px, py, 0.0, 0.0, True, theta
     else:  # plan round the opponents, extrapolated to ``land``, and the extra circles
@@ -257,17 +257,17 @@ def agent_frame(
             circles[n_others + j, 1] = extra[j, 1]
             circles[n_others + j, 2] = extra[j, 2] + pad
         m, n, reached, straight, escaped = plan_path(
-            predicted[:2], goal[_TX:_TY + 1], circles, bounds, settings, cache, counts, pool,
+            predicted[:2], goal[GOAL_X:GOAL_Y + 1], circles, bounds, settings, cache, counts, pool,
             nodes, parents, path, free_goal, arrays.goal_memory,
         )
         plan_info[0], plan_info[1] = m, n
         plan_info[2], plan_info[3], plan_info[4] = reached, straight, escaped
         wx, wy, tvx, tvy, final = leg(path, m, reached, limits)
-        if math.isnan(goal[_HOLD]):
-            goal[_HOLD] = theta
-        wanted = goal[_HEADING]
+        if math.isnan(goal[GOAL_HOLD]):
+            goal[GOAL_HOLD] = theta
+        wanted = goal[GOAL_HEADING]
         if limits[4] != 0.0:
-            heading = wanted if final and not math.isnan(wanted) else goal[_HOLD]
+            heading = wanted if final and not math.isnan(wanted) else goal[GOAL_HOLD]
         else:
             heading = wanted if final else math.nan
     request[_WX], request[_WY] = wx, wy
@@ -318,6 +318,8 @@ class RobotController:
         plan: the last frame's :class:`Plan` (path, tree), None before the first.
         predicted: own state ``[x, y, theta, vx, vy, omega]`` when the last command lands.
         command: the last body velocity sent ``[vx, vy, omega]`` (after wheel saturation).
+        wheel_matrix, wheel_pinv, max_wheel_speed: the robot's wheel map (body velocity to
+            wheel speeds, rad/s), its inverse and the motors' limit, as the kernels read them.
     """
 
     def __init__(
@@ -355,15 +357,15 @@ class RobotController:
         self.predicted: np.ndarray | None = None
         self.command = np.zeros(3)
         self._plan: Plan | None = None
-        self._goal = np.array([_STOP, 0.0, 0.0, math.nan, math.nan, 0.0, 0.0, 0.0])  # _HAS_TARGET..
+        self._goal = np.array([MODE_STOP, 0.0, 0.0, math.nan, math.nan, 0.0, 0.0, 0.0])  # GOAL_*
         self._request = np.empty(_TURN_GOAL + 1)
         self._plan_info = np.zeros(5, dtype=np.int64)
         self._planned = False  # the compiled frame left a plan in the navigator's buffers
         self._free_goal = np.empty(2)
         self._opponent_radii = np.zeros(0)
-        self._wheel_matrix = np.ascontiguousarray(kind.wheel_matrix)
-        self._wheel_pinv = np.ascontiguousarray(kind.wheel_pinv)
-        self._max_wheel_speed = float(kind.max_wheel_speed)
+        self.wheel_matrix = np.ascontiguousarray(kind.wheel_matrix)
+        self.wheel_pinv = np.ascontiguousarray(kind.wheel_pinv)
+        self.max_wheel_speed = float(kind.max_wheel_speed)
         self._holonomic = kind.holonomic
         self._bundle: tuple | None = None  # frame_arrays(), and what it was built from
 
@@ -396,7 +398,7 @@ class RobotController:
         goal = self._goal
         if xy is None:
             self.target, self.heading = None, None
-            goal[_HAS_TARGET], goal[_HEADING], goal[_HOLD] = _STOP, math.nan, math.nan
+            goal[GOAL_MODE], goal[GOAL_HEADING], goal[GOAL_HOLD] = MODE_STOP, math.nan, math.nan
             return
         target = np.asarray(xy, dtype=float)
         if target.shape != (2,):
@@ -422,9 +424,9 @@ class RobotController:
             x, y = reach_x, reach_y
             target = np.array([x, y])
         self.target, self.heading = target, heading
-        goal[_HAS_TARGET], goal[_TX], goal[_TY] = _POSE, x, y
-        goal[_HEADING] = math.nan if heading is None else heading
-        goal[_HOLD] = math.nan  # the heading an omni robot keeps: taken at the next frame
+        goal[GOAL_MODE], goal[GOAL_X], goal[GOAL_Y] = MODE_POSE, x, y
+        goal[GOAL_HEADING] = math.nan if heading is None else heading
+        goal[GOAL_HOLD] = math.nan  # the heading an omni robot keeps: taken at the next frame
 
     def hold_velocity(self, vx: float, vy: float, omega: float = 0.0) -> None:
         """Hold the field velocity ``(vx, vy)`` (m/s) turning at ``omega`` (rad/s), reached
@@ -435,8 +437,8 @@ class RobotController:
                 raise ValueError(f"velocity must be three finite numbers, got {(vx, vy, omega)!r}")
         self.target, self.heading = None, None
         goal = self._goal
-        goal[_HAS_TARGET], goal[_HEADING], goal[_HOLD] = _VELOCITY, math.nan, math.nan
-        goal[_VX], goal[_VY], goal[_OMEGA] = vx, vy, omega
+        goal[GOAL_MODE], goal[GOAL_HEADING], goal[GOAL_HOLD] = MODE_VELOCITY, math.nan, math.nan
+        goal[GOAL_VX], goal[GOAL_VY], goal[GOAL_OMEGA] = vx, vy, omega
 
     def set_obstacles(self, circles: np.ndarray | Sequence[Sequence[float]]) -> None:
         """Extra circular obstacles ``[x, y, radius]`` (m) to avoid besides the other robots."""
@@ -454,18 +456,31 @@ class RobotController:
         for observation in observations:
             self.tracker.observe(observation)
         if not self.tracker.has(self.name):
-            return self._send(time, np.zeros(3))
-        return self._frame(time)
+            return self.send(time, np.zeros(3))
+        return self.frame(time)
 
     @property
     def plan(self) -> Plan | None:
-        """The last frame's plan (None before the first, or when the robot had no target)."""
+        """The last frame's plan (None before the first, or when the robot had no target);
+        a frame run outside :func:`agent_frame` sets it."""
         if self._planned:
             m, n, reached, straight, escaped = self._plan_info.tolist()
             self._plan = self.navigator.plan_made(m, n, bool(reached), bool(straight),
                                                   bool(escaped), self._free_goal.copy())
             self._planned = False
         return self._plan
+
+    @plan.setter
+    def plan(self, plan: Plan | None) -> None:
+        self._plan, self._planned = plan, False
+
+    @property
+    def goal(self) -> np.ndarray:
+        """What the robot is asked to do, as the kernels read it (and write ``GOAL_HOLD``):
+        slots ``GOAL_MODE`` (``MODE_STOP``, ``MODE_POSE``, ``MODE_VELOCITY``), ``GOAL_X``,
+        ``GOAL_Y``, ``GOAL_HEADING``, ``GOAL_HOLD``, ``GOAL_VX``, ``GOAL_VY``,
+        ``GOAL_OMEGA``."""
+        return self._goal
 
     def obstacle_circles(self, time: float) -> np.ndarray:
         """Other robots as tracked, extrapolated to ``time``, plus the extra circles."""
@@ -485,9 +500,11 @@ class RobotController:
 
     # -- internals -----------------------------------------------------------------------
 
-    def _frame(self, time: float) -> np.ndarray:
-        """The frame for an agent that has seen its robot: one compiled call."""
-        predicted, wheels, executed = np.empty(6), np.empty(len(self._wheel_matrix)), np.empty(3)
+    def frame(self, time: float) -> np.ndarray:
+        """The frame at ``time`` (s) for an agent that has seen its robot: one compiled call
+        (:func:`agent_frame`); :meth:`step` calls it, and the tests install their oracle
+        here (``tests/oracles/controller.py``)."""
+        predicted, wheels, executed = np.empty(6), np.empty(len(self.wheel_matrix)), np.empty(3)
         failed, result = agent_frame(*self.frame_arguments(time, predicted, wheels, executed))
         self.frame_done(failed, result, predicted, executed)
         return wheels
@@ -525,8 +542,8 @@ class RobotController:
                 self._opponent_radii, self.obstacles, nav.pool, nav.pad, nav.bounds,
                 nav.settings, nav.cache_store, nav.counts, nav.nodes, nav.parents, nav.path,
                 self._free_goal, self._goal, motion.limit_numbers, motion.setting_numbers,
-                self._plan_info, self._request, self._wheel_matrix, self._wheel_pinv,
-                self._max_wheel_speed, nav.goal_memory)
+                self._plan_info, self._request, self.wheel_matrix, self.wheel_pinv,
+                self.max_wheel_speed, nav.goal_memory)
             held = self._bundle = (bundle, self._opponent_radii, self.obstacles, nav.pool)
         return held[0]
 
@@ -547,11 +564,11 @@ class RobotController:
         return (f"ruckig could not {what} for {self.name!r} from the predicted state "
                 f"{predicted.tolist()} (request {self._request.tolist()}): {result_name(result)}")
 
-    def _send(self, time: float, body: np.ndarray) -> np.ndarray:
-        """Wheel speeds for ``body``, saturated; the body velocity they produce is what the
-        tracker will replay."""
-        wheels, executed = np.empty(len(self._wheel_matrix)), np.empty(3)
-        drive_wheels(body, self._wheel_matrix, self._wheel_pinv, self._max_wheel_speed,
+    def send(self, time: float, body: np.ndarray) -> np.ndarray:
+        """Wheel speeds for the body velocity ``body`` sent at ``time``, saturated; the body
+        velocity they produce becomes :attr:`command`, recorded for the tracker to replay."""
+        wheels, executed = np.empty(len(self.wheel_matrix)), np.empty(3)
+        drive_wheels(body, self.wheel_matrix, self.wheel_pinv, self.max_wheel_speed,
                      wheels, executed)
         self.command = executed
         self.tracker.record_command(time, executed)

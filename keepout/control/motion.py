@@ -21,9 +21,9 @@ from typing import TYPE_CHECKING
 
 import numba
 import numpy as np
-from ruckig import InputParameter, OutputParameter, Result, Ruckig, Synchronization
 
 from keepout.compiled import hypot
+from keepout.control.ruckig_bridge import FINISHED, WORKING, result_name, trapezoid
 
 if TYPE_CHECKING:
     from keepout.sim.robots import RobotKind
@@ -253,21 +253,6 @@ class MotionController:
         self.limit_numbers = limits.numbers()
         self.setting_numbers = self.config.numbers()
         self._request = np.empty(12)
-        # ruckig's control cycle is the lookahead: ``update`` solves and samples there
-        self._otg_xy = Ruckig(2, self.config.lookahead)
-        self._in_xy = InputParameter(2)
-        self._in_xy.synchronization = Synchronization.Phase
-        self._in_xy.current_acceleration = [0.0, 0.0]
-        self._in_xy.target_acceleration = [0.0, 0.0]
-        self._out_xy = OutputParameter(2)
-        self._otg_th = Ruckig(1, self.config.lookahead)
-        self._in_th = InputParameter(1)
-        self._in_th.max_velocity = [limits.angular_speed]
-        self._in_th.max_acceleration = [limits.angular_acceleration]
-        self._in_th.current_acceleration = [0.0]
-        self._in_th.target_velocity = [0.0]
-        self._in_th.target_acceleration = [0.0]
-        self._out_th = OutputParameter(1)
 
     def _field_velocity(
         self, px: float, py: float, vx: float, vy: float, gx: float, gy: float,
@@ -281,38 +266,29 @@ class MotionController:
         return xy_limit(vx, vy, ox, oy, self.limit_numbers, self.setting_numbers)
 
     def solve_xy(self, request: np.ndarray) -> tuple[float, float]:
-        """ruckig's time-optimal trapezoids for an :func:`xy_request`; the velocity one
+        """ruckig's time-optimal trapezoids for an :func:`xy_request` (through the compiled
+        bridge, :func:`~keepout.control.ruckig_bridge.trapezoid`); the velocity one
         lookahead along them (the end state's when they are shorter)."""
-        px, py, vx, vy, gx, gy, tvx, tvy, cx, cy, ax, ay = request[:12].tolist()
-        inp = self._in_xy
-        inp.current_position = [px, py]
-        inp.current_velocity = [vx, vy]
-        inp.target_position = [gx, gy]
-        inp.target_velocity = [tvx, tvy]
-        inp.max_velocity = [cx, cy]
-        inp.max_acceleration = [ax, ay]
-        self._otg_xy.reset()  # solve afresh: an unchanged input would step on along the last
-        result = self._otg_xy.update(inp, self._out_xy)
-        if result is not Result.Working and result is not Result.Finished:
-            raise ValueError(
-                f"ruckig could not plan from {[px, py]} {[vx, vy]} to {[gx, gy]}: {result}"
-            )
-        velocity = self._out_xy.new_velocity
-        return velocity[0], velocity[1]
+        velocity = np.empty(2)
+        result = trapezoid(request, self.config.lookahead, True, velocity)
+        if result != WORKING and result != FINISHED:
+            px, py, vx, vy, gx, gy = request[:6].tolist()
+            raise ValueError(f"ruckig could not plan from {[px, py]} {[vx, vy]} to "
+                             f"{[gx, gy]}: {result_name(result)}")
+        return float(velocity[0]), float(velocity[1])
 
     def solve_turn(self, theta: float, omega: float, goal: float) -> float:
         """ruckig's angular trapezoid from ``theta`` turning at ``omega`` to rest at ``goal``
         (already unwrapped next to ``theta``); the turn rate one lookahead along it."""
         most = self.limits.angular_speed
-        inp = self._in_th
-        inp.current_position = [theta]
-        inp.current_velocity = [min(max(omega, -most), most)]
-        inp.target_position = [goal]
-        self._otg_th.reset()
-        result = self._otg_th.update(inp, self._out_th)
-        if result is not Result.Working and result is not Result.Finished:
-            raise ValueError(f"ruckig could not turn from {theta} to {goal}: {result}")
-        return self._out_th.new_velocity[0]
+        turn = np.array([theta, min(max(omega, -most), most), goal, 0.0, most,
+                         self.limits.angular_acceleration])
+        velocity = np.empty(1)
+        result = trapezoid(turn, self.config.lookahead, False, velocity)
+        if result != WORKING and result != FINISHED:
+            raise ValueError(f"ruckig could not turn from {theta} to {goal}: "
+                             f"{result_name(result)}")
+        return float(velocity[0])
 
     def command(
         self,

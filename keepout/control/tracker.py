@@ -1,7 +1,7 @@
 """Kalman tracking of robots and ball from delayed, noisy camera frames (§6.1.2, §7.1.1).
 
 Each agent owns one :class:`Tracker`: the latency makes the game partially observable and
-every player has a *separate* view. A robot's filter is a ``filterpy`` Kalman filter over
+every player has a *separate* view. A robot's filter is a Kalman filter over
 ``[x, y, theta, vx, vy, omega]`` (field frame, m, rad, m/s, rad/s); the ball's is over
 ``[x, y, vx, vy]``. The latent estimates sit at the capture time of the last frame.
 
@@ -12,9 +12,9 @@ when the next command lands. An *opponent*'s commands are unknown: its estimate 
 extrapolated at constant velocity (:meth:`Tracker.extrapolate`), which lags a sudden change
 of direction by about speed x latency -- what lets a robot fake its opponent.
 
-Speed: every agent tracks every robot every frame, so the robots' filters share stacked
-arrays (each filterpy filter's ``x`` and ``P`` are views of one row) and one compiled call
-folds a whole camera frame into all of them. The tests hold that call to filterpy's own
+Speed: every agent tracks every robot every frame, so the robots' filters are rows of
+stacked arrays (a row's mean and covariance) and one compiled call folds a whole camera
+frame into all of them. The tests hold that call to filterpy's own
 ``predict`` and ``update`` (``tests/oracles/tracker.py``).
 """
 
@@ -26,7 +26,6 @@ from typing import TYPE_CHECKING, Protocol
 
 import numba
 import numpy as np
-from filterpy.kalman import KalmanFilter
 from numba.experimental import structref
 
 from keepout.compiled import BundleType, define_bundle
@@ -82,20 +81,21 @@ class TrackerConfig:
 
 @dataclass(frozen=True)
 class Estimate:
-    """A tracked state at a time: ``state`` (n,) and its covariance (n, n)."""
+    """A tracker's estimate at a time: the ``mean`` (n,) (a robot's ``[x, y, theta, vx, vy,
+    omega]``, the ball's ``[x, y, vx, vy]``) and its ``covariance`` (n, n)."""
 
     time: float
-    state: np.ndarray
+    mean: np.ndarray
     covariance: np.ndarray
 
     @property
     def position(self) -> np.ndarray:
-        return self.state[:2]
+        return self.mean[:2]
 
     @property
     def velocity(self) -> np.ndarray:
-        half = len(self.state) // 2
-        return self.state[half : half + 2]
+        half = len(self.mean) // 2
+        return self.mean[half : half + 2]
 
 
 # -- kernels ---------------------------------------------------------------------------------
@@ -364,27 +364,13 @@ def tracker_arrays(
                          command_times, commands, opponent_rows)
 
 
-# -- filters -----------------------------------------------------------------------------------
-
-
-def _new_filter(z: np.ndarray, r: np.ndarray, speed_std: float) -> KalmanFilter:
-    n = len(z)
-    kf = KalmanFilter(dim_x=2 * n, dim_z=n)
-    kf.H = np.hstack([np.eye(n), np.zeros((n, n))])
-    kf.R = np.diag(r**2)
-    kf.x = np.concatenate([z, np.zeros(n)]).reshape(-1, 1)
-    kf.P = np.diag(np.concatenate([r**2, np.full(n, speed_std**2)]))
-    return kf
-
-
 class Tracker:
     """One agent's view of the field: its own robot predicted, everything else latent.
 
     Feed it every observation that arrives (:meth:`observe`) and every command the agent
     sends (:meth:`record_command`, the body velocity the wheels were told to produce).
-    ``filters[name]`` is each robot's filterpy ``KalmanFilter``.
 
-    The stacked arrays behind the filters are public for the compiled agent frame, which
+    Each robot's filter is its rows of stacked arrays, public for the compiled agent frame, which
     reads them directly; they are reallocated as robots and commands are added, so read
     them afresh at every call and never keep them (or take them as one bundle,
     :meth:`arrays`, which is built again when they are): ``means`` (rows, 6),
@@ -392,7 +378,13 @@ class Tracker:
     ``process_sigmas`` (rows, 3), ``own_row``,
     ``opponent_rows``; the commands in flight are ``command_times[:n_commands]`` (when each
     takes effect, s) and ``commands[:n_commands]`` (body velocities); ``response_numbers``
-    is the response model as one array (:attr:`ResponseModel.numbers`).
+    is the response model as one array (:attr:`ResponseModel.numbers`). The ball's filter
+    is ``ball_mean`` [x, y, vx, vy], ``ball_covariance`` (4, 4) and ``ball_time`` (its
+    capture time, s), with its measurement noise ``ball_noise`` (2, 2) and acceleration
+    noise ``ball_sigmas`` (2,); ``ball_seen`` says whether it has been seen.
+
+    A frame is folded in by :meth:`fold_robots` and :meth:`fold_ball` (the kernels); the
+    tests install their filterpy oracle there (``tests/oracles/tracker.py``).
     """
 
     def __init__(
@@ -414,7 +406,6 @@ class Tracker:
         self._pose_r = np.array([c.position_noise, c.position_noise, c.angle_noise])
         self.pose_covariance = np.diag(self._pose_r**2)
         self.response_numbers = self.response.numbers
-        self.filters: dict[str, KalmanFilter] = {}
         self.opponent_rows = np.zeros(0, dtype=np.int64)
         self._row: dict[str, int] = {}
         self.own_row = -1
@@ -423,13 +414,16 @@ class Tracker:
         self.times = np.zeros(4)  # the capture time each filter stands at, s
         self.process_sigmas = np.zeros((4, _POSE_AXES))  # process noise per robot
         self._rows_by_names: dict[tuple[str, ...], np.ndarray] = {}
-        self._spare_filters: list[KalmanFilter] = []
         self._initial_covariance = np.diag(
             np.concatenate([self._pose_r**2, np.full(_POSE_AXES, c.initial_speed_std**2)])
         )
-        self._ball: KalmanFilter | None = None
-        self._ball_time = 0.0
-        self._ball_sigmas = np.full(2, c.ball_acceleration_noise)
+        self._ball_r = np.full(2, c.position_noise)
+        self.ball_noise = np.diag(self._ball_r**2)
+        self.ball_sigmas = np.full(2, c.ball_acceleration_noise)
+        self.ball_mean = np.zeros(4)
+        self.ball_covariance = np.zeros((4, 4))
+        self.ball_time = 0.0
+        self.ball_seen = False
         self.command_times = np.zeros(16)  # when each command takes effect, s
         self.commands = np.zeros((16, 3))  # body velocities [vx, vy, omega]
         self.n_commands = 0
@@ -441,13 +435,11 @@ class Tracker:
 
     def reset(self) -> None:
         """Forget every robot, the ball and the commands (a new trial), as if new."""
-        self._spare_filters.extend(self.filters.values())
-        self.filters = {}
         self._row = {}
         self.own_row = -1
         self.opponent_rows = np.zeros(0, dtype=np.int64)
         self._rows_by_names = {}
-        self._ball = None
+        self.ball_seen = False
         self.n_commands = 0
         self.last_observation_time = None
         self._own_prediction = None
@@ -491,7 +483,7 @@ class Tracker:
         rows = self._rows_by_names.get(observation.names)
         if rows is None:
             rows = self._admit(observation.names, poses, t)
-        self._fold_robots(poses, rows, t)
+        self.fold_robots(poses, rows, t)
         if observation.ball is not None:
             self._observe_ball(np.asarray(observation.ball, dtype=float), t)
         self.last_observation_time = t
@@ -596,15 +588,14 @@ class Tracker:
 
     def ball(self, time: float | None = None) -> Estimate | None:
         """The ball's latent estimate, extrapolated to ``time`` when given; None if unseen."""
-        kf = self._ball
-        if kf is None:
+        if not self.ball_seen:
             return None
-        x, p = kf.x[:, 0], kf.P
-        dt = 0.0 if time is None else time - self._ball_time
+        x, p = self.ball_mean, self.ball_covariance
+        dt = 0.0 if time is None else time - self.ball_time
         if dt <= TIME_EPS:
-            return Estimate(self._ball_time, x.copy(), p.copy())
+            return Estimate(self.ball_time, x.copy(), p.copy())
         state, covariance = np.empty(4), np.empty((4, 4))
-        extrapolate_into(x, p, dt, self._ball_sigmas, state, covariance)
+        extrapolate_into(x, p, dt, self.ball_sigmas, state, covariance)
         return Estimate(time, state, covariance)
 
     # -- internals -----------------------------------------------------------------------
@@ -626,10 +617,6 @@ class Tracker:
         i = len(self._row)
         if i == len(self.times):
             self._grow()
-        if self._spare_filters:  # filterpy filters are slow to build: reuse a reset's
-            kf = self._spare_filters.pop()
-        else:
-            kf = _new_filter(pose, self._pose_r, self.config.initial_speed_std)
         self.means[i, :_POSE_AXES], self.means[i, _POSE_AXES:] = pose, 0.0
         self.covariances[i] = self._initial_covariance
         self.times[i] = t
@@ -640,18 +627,10 @@ class Tracker:
             else [c.opponent_acceleration_noise] * 2 + [c.opponent_angular_noise]
         )
         self._row[name] = i
-        self.filters[name] = kf
         if own:
             self.own_row = i
         else:
             self.opponent_rows = np.append(self.opponent_rows, i)
-        self._point_filter(name)
-
-    def _point_filter(self, name: str) -> None:
-        """Make the filterpy filter's ``x`` and ``P`` views of its rows of the stacked arrays."""
-        i = self._row[name]
-        self.filters[name].x = self.means[i, :, None]
-        self.filters[name].P = self.covariances[i]
 
     def _grow(self) -> None:
         def doubled(a: np.ndarray) -> np.ndarray:
@@ -659,12 +638,11 @@ class Tracker:
 
         self.means, self.covariances = doubled(self.means), doubled(self.covariances)
         self.times, self.process_sigmas = doubled(self.times), doubled(self.process_sigmas)
-        for name in self._row:
-            self._point_filter(name)
 
-    def _fold_robots(self, poses: np.ndarray, rows: np.ndarray, t: float) -> None:
-        """Fold a frame's poses (``rows``: each pose's filter row) into the robots' filters
-        and forget the commands that are no longer in flight."""
+    def fold_robots(self, poses: np.ndarray, rows: np.ndarray, t: float) -> None:
+        """Fold a frame's poses, captured at ``t`` (``rows``: each pose's row in the stacked
+        arrays, -1 for none), into the robots' filters and forget the commands that are no
+        longer in flight (:func:`observe_robots`); :meth:`observe` calls it."""
         self.n_commands = observe_robots(
             self.means, self.covariances, self.times, self.process_sigmas, self.pose_covariance,
             poses, rows, t, self.own_row, self.command_times, self.commands,
@@ -674,15 +652,18 @@ class Tracker:
     def _observe_ball(self, ball: np.ndarray, t: float) -> None:
         if not np.isfinite(ball).all():
             return  # a corrupt detection is a missed one
-        c = self.config
-        if self._ball is None:
-            self._ball = _new_filter(ball, np.full(2, c.position_noise), c.initial_speed_std)
+        if not self.ball_seen:
+            r2 = self._ball_r**2
+            self.ball_mean[:2], self.ball_mean[2:] = ball, 0.0
+            self.ball_covariance[:, :] = np.diag(np.concatenate(
+                [r2, np.full(2, self.config.initial_speed_std**2)]))
+            self.ball_seen = True
         else:
-            self._fold_ball(ball, t)
-        self._ball_time = t
+            self.fold_ball(ball, t)
+        self.ball_time = t
 
-    def _fold_ball(self, ball: np.ndarray, t: float) -> None:
-        kf = self._ball
-        x = kf.x[:, 0].copy()
-        kalman_step(x, kf.P, t - self._ball_time, self._ball_sigmas, kf.R, ball, x, False, -1)
-        kf.x = x[:, None]
+    def fold_ball(self, ball: np.ndarray, t: float) -> None:
+        """Fold the ball measured at ``ball`` (m), captured at ``t`` (s), into the ball's
+        filter (:func:`kalman_step`); :meth:`observe` calls it once the ball was seen."""
+        kalman_step(self.ball_mean, self.ball_covariance, t - self.ball_time, self.ball_sigmas,
+                    self.ball_noise, ball, self.ball_mean, False, -1)

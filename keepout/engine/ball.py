@@ -9,7 +9,7 @@ deviations from the prediction: at the measured position, moving with the displa
 the last estimate, that velocity as uncertain as a new ball's (the frame may have caught
 the kick part way), so the next frames set it.
 
-The per-view state is ``mean`` [x, y, vx, vy] (m, m/s), ``covariance`` (4, 4) and ``state``
+Each view's filter is ``mean`` [x, y, vx, vy] (m, m/s), ``covariance`` (4, 4) and ``status``
 [time of the last frame folded in (s), seen (0/1), restarts so far].
 
 Where robots handle the ball (kickers, dribblers) is the physics loop's ball hook
@@ -78,7 +78,7 @@ def roll_into(mean: np.ndarray, dt: float, deceleration: float, out: np.ndarray)
 
 
 @numba.njit(cache=True)
-def ball_observe(mean: np.ndarray, covariance: np.ndarray, state: np.ndarray, t: float,
+def ball_observe(mean: np.ndarray, covariance: np.ndarray, status: np.ndarray, t: float,
                  z: np.ndarray, numbers: np.ndarray) -> None:
     """Fold the ball measured at ``z`` (m), captured at ``t`` (s), into one view's filter
     (``numbers``: :meth:`BallFilterConfig.numbers`). A non-finite ``z`` is a missed
@@ -88,11 +88,11 @@ def ball_observe(mean: np.ndarray, covariance: np.ndarray, state: np.ndarray, t:
     deceleration, sigma, gate, speed_std, noise = (numbers[0], numbers[1], numbers[2],
                                                    numbers[3], numbers[4])
     r = noise * noise
-    if state[_SEEN] == 0.0:
+    if status[_SEEN] == 0.0:
         _restart(mean, covariance, z, 0.0, 0.0, r, speed_std * speed_std)
-        state[_TIME], state[_SEEN] = t, 1.0
+        status[_TIME], status[_SEEN] = t, 1.0
         return
-    dt = t - state[_TIME]
+    dt = t - status[_TIME]
     if dt <= TIME_EPS:
         return
     prior = np.empty(4)
@@ -112,12 +112,12 @@ def ball_observe(mean: np.ndarray, covariance: np.ndarray, state: np.ndarray, t:
     if distance2 > gate * gate:  # a kick or a bounce: start again from here
         vx, vy = (z[0] - mean[0]) / dt, (z[1] - mean[1]) / dt
         _restart(mean, covariance, z, vx, vy, r, speed_std * speed_std + 2.0 * r / (dt * dt))
-        state[_RESTARTS] += 1.0
+        status[_RESTARTS] += 1.0
     else:
         sigmas = np.array([sigma, sigma])
         kalman_step(mean, covariance, dt, sigmas, np.diag(np.array([r, r])), z, prior, True,
                     -1)
-    state[_TIME] = t
+    status[_TIME] = t
 
 
 @numba.njit(cache=True)
@@ -130,13 +130,13 @@ def _restart(mean: np.ndarray, covariance: np.ndarray, z: np.ndarray, vx: float,
 
 
 @numba.njit(cache=True)
-def ball_extrapolate_into(mean: np.ndarray, state: np.ndarray, time: float,
+def ball_extrapolate_into(mean: np.ndarray, status: np.ndarray, time: float,
                           deceleration: float, out: np.ndarray) -> None:
     """One view's ball carried to ``time`` (s), rolling; NaN when it has not been seen."""
-    if state[_SEEN] == 0.0:
+    if status[_SEEN] == 0.0:
         out[:] = math.nan
         return
-    dt = time - state[_TIME]
+    dt = time - status[_TIME]
     if dt <= TIME_EPS:
         out[:] = mean
         return

@@ -115,7 +115,7 @@ class EngineArrays(structref.StructRefProxy):
     before one), ``refill_after`` (its navigator's pool cursor past which Python refills),
     ``latency`` (command latency, s), ``own_row`` (its own row in its tracker),
     ``world_row`` (its row in the world), ``ball_means`` / ``ball_covariances`` /
-    ``ball_states`` (its ball filter, :mod:`keepout.engine.ball`). The world's: the command
+    ``ball_status`` (its ball filter, :mod:`keepout.engine.ball`). The world's: the command
     delay line (``commands_*``), MuJoCo's ``qpos``, ``qvel``, ``xfrc_applied`` and
     ``sensordata``, the robots' and the ball's qpos addresses, the motors, the camera's noise
     and scratch frame, the observation delay line (``arrivals_*``). The task's: the command
@@ -124,10 +124,10 @@ class EngineArrays(structref.StructRefProxy):
 
 _FIELDS = (
     "robots", "n_commands", "last_seen", "refill_after", "latency", "own_row", "world_row",
-    "ball_means", "ball_covariances", "ball_states", "ball_numbers",
-    "commands_due", "commands_rows", "commands_state", "qpos", "qvel", "xfrc_applied",
+    "ball_means", "ball_covariances", "ball_status", "ball_numbers",
+    "commands_due", "commands_rows", "commands_ring", "qpos", "qvel", "xfrc_applied",
     "qpos_index", "ball_qpos", "motors", "sensordata", "noise", "drops", "cursor", "sigma",
-    "ball_sigma", "frame", "arrivals_due", "arrivals_rows", "arrivals_state", "record",
+    "ball_sigma", "frame", "arrivals_due", "arrivals_rows", "arrivals_ring", "record",
     "referee_params",
 )
 define_bundle(EngineArrays, EngineArraysType, _FIELDS)
@@ -135,16 +135,16 @@ define_bundle(EngineArrays, EngineArraysType, _FIELDS)
 
 @numba.njit(cache=True)
 def engine_arrays(robots, n_commands, last_seen, refill_after, latency, own_row, world_row,  # noqa: ANN001, PLR0913
-                  ball_means, ball_covariances, ball_states, ball_numbers, commands_due,
-                  commands_rows, commands_state, qpos, qvel, xfrc_applied, qpos_index,
+                  ball_means, ball_covariances, ball_status, ball_numbers, commands_due,
+                  commands_rows, commands_ring, qpos, qvel, xfrc_applied, qpos_index,
                   ball_qpos, motors, sensordata, noise, drops, cursor, sigma, ball_sigma, frame,
-                  arrivals_due, arrivals_rows, arrivals_state, record,
+                  arrivals_due, arrivals_rows, arrivals_ring, record,
                   referee_params) -> EngineArrays:
     return EngineArrays(robots, n_commands, last_seen, refill_after, latency, own_row,
-                        world_row, ball_means, ball_covariances, ball_states, ball_numbers,
-                        commands_due, commands_rows, commands_state, qpos, qvel, xfrc_applied,
+                        world_row, ball_means, ball_covariances, ball_status, ball_numbers,
+                        commands_due, commands_rows, commands_ring, qpos, qvel, xfrc_applied,
                         qpos_index, ball_qpos, motors, sensordata, noise, drops, cursor, sigma,
-                        ball_sigma, frame, arrivals_due, arrivals_rows, arrivals_state, record,
+                        ball_sigma, frame, arrivals_due, arrivals_rows, arrivals_ring, record,
                         referee_params)
 
 
@@ -159,8 +159,8 @@ def needs_python(e: EngineArrays, block: int) -> bool:
         if (robot.arrays.counts[1] > e.refill_after[i]
                 or e.n_commands[i] == robot.tracked.command_times.shape[0]):
             return True
-    return (e.commands_state[1] + len(robots) > e.commands_due.shape[0]
-            or e.arrivals_state[1] == e.arrivals_due.shape[0]
+    return (e.commands_ring[1] + len(robots) > e.commands_due.shape[0]
+            or e.arrivals_ring[1] == e.arrivals_due.shape[0]
             or e.cursor[0] == block)
 
 
@@ -171,11 +171,11 @@ def engine_steps(s: Stepping, e: EngineArrays, step: int, n_steps: int) -> int:
     when the world has a ball; returns the step it ends at."""
     if s.has_ball:
         return advance_steps(s.mj_step1, s.mj_step2, s.model, s.data, e.commands_due,
-                             e.commands_rows, e.commands_state, step, n_steps, e.motors,
+                             e.commands_rows, e.commands_ring, step, n_steps, e.motors,
                              (e.qpos, e.qvel, e.xfrc_applied, e.qpos_index, e.ball_qpos,
                               e.record, e.referee_params))
     return advance_steps(s.mj_step1, s.mj_step2, s.model, s.data, e.commands_due,
-                         e.commands_rows, e.commands_state, step, n_steps, e.motors, None)
+                         e.commands_rows, e.commands_ring, step, n_steps, e.motors, None)
 
 
 @numba.njit(cache=True)
@@ -184,7 +184,7 @@ def capture_into(s: Stepping, e: EngineArrays, time: float, at: int) -> None:
     due at step ``at`` (it has room), unless the frame is lost."""
     if capture_frame(e.qpos, e.qpos_index, e.ball_qpos, e.noise, e.drops, e.cursor, e.sigma,
                      e.ball_sigma, s.drop_probability, time, e.frame):
-        push_row(e.arrivals_due, e.arrivals_rows, e.arrivals_state, at, e.frame)
+        push_row(e.arrivals_due, e.arrivals_rows, e.arrivals_ring, at, e.frame)
 
 
 @numba.njit(cache=True)
@@ -203,10 +203,10 @@ def fold_arrivals(e: EngineArrays, step: int) -> None:
     """Every camera frame due by ``step``, oldest first, folded into every robot's tracker
     as :meth:`Tracker.observe` does (frames no newer than a tracker's last are skipped), and
     the ball into every robot's ball filter."""
-    due, rows, state = e.arrivals_due, e.arrivals_rows, e.arrivals_state
+    due, rows, ring = e.arrivals_due, e.arrivals_rows, e.arrivals_ring
     n = e.qpos_index.shape[0]
     robots = e.robots
-    slot = pop_due_row(due, state, step)
+    slot = pop_due_row(due, ring, step)
     while slot >= 0:
         t = rows[slot, 0]
         seen = rows[slot, 1:1 + 3 * n].copy().reshape((n, 3))
@@ -220,9 +220,9 @@ def fold_arrivals(e: EngineArrays, step: int) -> None:
                     e.n_commands[i], a.response)
                 e.last_seen[i] = t
                 if e.ball_qpos >= 0:
-                    ball_observe(e.ball_means[i], e.ball_covariances[i], e.ball_states[i], t,
+                    ball_observe(e.ball_means[i], e.ball_covariances[i], e.ball_status[i], t,
                                  ball, e.ball_numbers)
-        slot = pop_due_row(due, state, step)
+        slot = pop_due_row(due, ring, step)
 
 
 @numba.njit(cache=True)
@@ -246,7 +246,7 @@ def run_frames(s: Stepping, e: EngineArrays, frames: int, step: int) -> FrameRun
         for i in range(n):
             e.n_commands[i] += 1
         for i in range(n):
-            if push_command(e.commands_due, e.commands_rows, e.commands_state,
+            if push_command(e.commands_due, e.commands_rows, e.commands_ring,
                             step + s.command_delay, e.world_row[i], robots[i].wheels) < 0:
                 return FrameRun(k + 1, step, 0, i, 0, 0)
         step = engine_steps(s, e, step, s.steps_per_frame - s.capture_offset)

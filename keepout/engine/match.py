@@ -95,7 +95,7 @@ class Engine:
         self._ball_numbers = self.ball_filter.numbers(max(world.config.position_noise, 1e-4))
         self.ball_means = np.zeros((n, 4))
         self.ball_covariances = np.zeros((n, 4, 4))
-        self.ball_states = np.zeros((n, 3))  # [time, seen, restarts], :mod:`.ball`
+        self.ball_status = np.zeros((n, 3))  # [time, seen, restarts], :mod:`.ball`
         self.n_commands = np.zeros(n, dtype=np.int64)
         self.last_seen = np.full(n, -math.inf)
         self.refill_after = np.zeros(n, dtype=np.int64)
@@ -123,7 +123,7 @@ class Engine:
         self._observations: list = []
         self._compiled = False
         self._fresh = True  # the robots' rows in their trackers are to be read again
-        self.ball_states[:] = 0.0
+        self.ball_status[:] = 0.0
         self.record.clear()
 
     # -- views ---------------------------------------------------------------------------
@@ -131,10 +131,10 @@ class Engine:
     def ball(self, robot: int, time: float | None = None) -> np.ndarray | None:
         """Robot ``robot``'s view of the ball ``[x, y, vx, vy]`` (m, m/s), carried to
         ``time`` (default: the world's now); None before it has seen it."""
-        if not self.ball_states[robot, 1]:
+        if not self.ball_status[robot, 1]:
             return None
         out = np.empty(4)
-        ball_extrapolate_into(self.ball_means[robot], self.ball_states[robot],
+        ball_extrapolate_into(self.ball_means[robot], self.ball_status[robot],
                               self.world.time if time is None else time,
                               self.ball_filter.rolling_deceleration, out)
         return out
@@ -155,7 +155,7 @@ class Engine:
                 if (observation.ball is not None
                         and (seen_before is None or observation.time > seen_before)):
                     ball_observe(self.ball_means[i], self.ball_covariances[i],
-                                 self.ball_states[i], observation.time, observation.ball,
+                                 self.ball_status[i], observation.time, observation.ball,
                                  self._ball_numbers)
         self._observations = []
         if all(c.tracker.layout(world.robot_names) is not None for c in self.controllers):
@@ -277,11 +277,11 @@ class Engine:
             bundle = engine_arrays(
                 robots, self.n_commands, self.last_seen, self.refill_after, self.latency,
                 self.own_row, self.world_row, self.ball_means, self.ball_covariances,
-                self.ball_states, self._ball_numbers, line.due, line.rows, line.state,
+                self.ball_status, self._ball_numbers, line.due, line.rows, line.ring,
                 world.qpos, world.data.qvel, world.data.xfrc_applied, world.qpos_index,
                 world.ball_qpos, world.motors, world.sensordata, camera.noise, camera.drops,
                 camera.cursor, camera.sigma, camera.ball_sigma, self._frame, arrivals.due,
-                arrivals.rows, arrivals.state, self.record.array, self.referee_params)
+                arrivals.rows, arrivals.ring, self.record.array, self.referee_params)
             self._bundle = held = (bundle, key)
         return held[0]
 

@@ -7,8 +7,8 @@ returns for the points of every action). A repeated index counts twice, as in a 
 vector ``phi_sa``. The Gibbs policy is ``pi(s, a) ∝ exp(theta · phi_sa)`` (§6.2.1).
 
 Acting runs once per decision of every robot, so :func:`gibbs` is compiled with numba;
-:func:`softmax` is compiled too (GraWoLF's kernels call it); :func:`entropy` is the numpy
-definition :func:`gibbs` agrees with to round-off.
+:func:`softmax` is compiled too (GraWoLF's kernels call it); the numpy entropy :func:`gibbs`
+agrees with to round-off is the tests' (``tests/oracles/policy.py``).
 """
 
 from __future__ import annotations
@@ -47,15 +47,9 @@ def softmax(logits: np.ndarray) -> np.ndarray:
     return z / z.sum()
 
 
-def entropy(probabilities: np.ndarray) -> float:
-    """Shannon entropy in nats (log(n) for the uniform policy over n actions)."""
-    p = probabilities[probabilities > 0]
-    return float(-(p * np.log(p)).sum())
-
-
 @numba.njit(cache=True)
 def gibbs(theta: np.ndarray, features: np.ndarray) -> tuple[np.ndarray, float]:
-    """``softmax(theta[features].sum(axis=1))`` and its :func:`entropy`, in one compiled call.
+    """``softmax(theta[features].sum(axis=1))`` and its entropy (nats), in one compiled call.
 
     Equal to the numpy forms up to round-off (sums run in order; numpy's exp and log may
     differ in the last bit). Raises ``IndexError`` for an index outside ``theta``: numba

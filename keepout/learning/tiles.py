@@ -9,8 +9,8 @@ integer arithmetic, so the same point gives the same tiles in every process, wha
 Python's per-process hash seed.
 
 :meth:`TileCoder.tiles` runs at every decision of every robot, so it is a numba kernel;
-:meth:`TileCoder.tiles_reference` is the numpy original, which the tests hold the kernel to,
-index for index.
+The numpy original, which the tests hold the kernel to index for index, is
+``tests/oracles/tiles.py``.
 """
 
 from __future__ import annotations
@@ -39,17 +39,10 @@ def _splitmix64_stream(seed: int, count: int) -> list[int]:
     return out
 
 
-def _finalize(h: np.ndarray) -> np.ndarray:
-    """splitmix64 finalizer on a uint64 array (wrapping arithmetic)."""
-    h = (h ^ (h >> np.uint64(30))) * _M1
-    h = (h ^ (h >> np.uint64(27))) * _M2
-    return h ^ (h >> np.uint64(31))
-
-
 @numba.njit(cache=True)
 def tiles_kernel(x: np.ndarray, ints: np.ndarray, floats: np.ndarray, words: np.ndarray,
                   table_size: np.uint64) -> np.ndarray:
-    """:meth:`TileCoder.tiles_reference` for ``(n_points, n_dims)`` input, point by point.
+    """:meth:`TileCoder.tiles` for ``(n_points, n_dims)`` input, point by point.
 
     Every group's plan is concatenated into one array per dtype (fewer arguments: each costs
     time at every call): ``ints`` is ``[n_groups, dim_start, tiling_start, dims]``, group
@@ -57,7 +50,8 @@ def tiles_kernel(x: np.ndarray, ints: np.ndarray, floats: np.ndarray, words: np.
     ``tiling_start[g]:tiling_start[g + 1]``; ``floats`` is ``[inv_widths, offsets]``, the
     offsets of a group stored dimension-major so the loop over tilings runs along memory;
     ``words`` is ``[multipliers, bases]``. The float operations and the wrapping uint64
-    arithmetic are the reference's, element by element, so the indices are identical.
+    arithmetic are the numpy oracle's (``tests/oracles/tiles.py``), element by element, so
+    the indices are identical.
     """
     n_groups = ints[0]
     dim_start, tiling_start = ints[1:n_groups + 2], ints[n_groups + 2:2 * n_groups + 3]
@@ -116,7 +110,8 @@ class TileCoder:
     ``tiles(x)`` accepts any leading batch shape, e.g. ``(n_actions, n_dims)`` for the
     features of every action of one state, and returns ``(..., n_active)`` int64 indices in
     ``[0, table_size)``. Every point has exactly ``n_active`` (= total tilings) indices.
-    :meth:`tiles_reference` computes the same indices with numpy alone.
+    ``plans`` holds each group's tiling plan ``(dims, inv_widths, offsets (tilings, dims),
+    multipliers, bases)``; ``kernel_plan`` the same packed for :func:`tiles_kernel`.
     """
 
     def __init__(self, groups: Sequence[TilingGroup], table_size: int, seed: int = 0) -> None:
@@ -130,7 +125,7 @@ class TileCoder:
         self.n_dims = 1 + max(d for g in self.groups for d in g.dims)
         self.n_active = sum(g.tilings for g in self.groups)
         stream = iter(_splitmix64_stream(self.seed, sum(len(g.dims) + g.tilings for g in groups)))
-        self._plans = []
+        self.plans = []
         for group in self.groups:
             t = group.tilings
             k = np.arange(t, dtype=np.float64)[:, None]
@@ -140,12 +135,12 @@ class TileCoder:
             multipliers = np.array([next(stream) | 1 for _ in group.dims], dtype=np.uint64)
             bases = np.array([next(stream) for _ in range(t)], dtype=np.uint64)
             inv_widths = 1.0 / np.asarray(group.widths, dtype=np.float64)
-            self._plans.append((np.asarray(group.dims), inv_widths, offsets, multipliers, bases))
+            self.plans.append((np.asarray(group.dims), inv_widths, offsets, multipliers, bases))
         # The same plans packed for the kernel (see tiles_kernel for the layout; ``.T`` puts
         # the offsets dimension-major and leaves the 1-D arrays as they are): compiled
         # callers pass ``tiles_kernel(points, *coder.kernel_plan)``.
         dims, inv_widths, offsets, multipliers, bases = (
-            np.concatenate([np.ravel(plan[i].T) for plan in self._plans]) for i in range(5))
+            np.concatenate([np.ravel(plan[i].T) for plan in self.plans]) for i in range(5))
         dim_start = np.cumsum([0] + [len(g.dims) for g in self.groups])
         tiling_start = np.cumsum([0] + [g.tilings for g in self.groups])
         self.kernel_plan = (
@@ -161,20 +156,6 @@ class TileCoder:
             return tiles_kernel(x, *self.kernel_plan)
         flat = tiles_kernel(x.reshape(-1, self.n_dims), *self.kernel_plan)
         return flat.reshape(x.shape[:-1] + (self.n_active,))
-
-    def tiles_reference(self, x: np.ndarray | Sequence[float]) -> np.ndarray:
-        """:meth:`tiles` in numpy alone: the definition the kernel is tested against."""
-        x = self._points(x)
-        parts = []
-        for dims, inv_widths, offsets, multipliers, bases in self._plans:
-            scaled = x[..., dims] * inv_widths  # (..., d)
-            coords = np.floor(scaled[..., None, :] + offsets)  # (..., T, d)
-            mixed = (coords.astype(np.int64).view(np.uint64) * multipliers).sum(
-                axis=-1, dtype=np.uint64
-            )
-            parts.append(_finalize(mixed + bases))
-        hashed = np.concatenate(parts, axis=-1)
-        return (hashed % np.uint64(self.table_size)).astype(np.int64)
 
     def _points(self, x: np.ndarray | Sequence[float]) -> np.ndarray:
         """``x`` as float64 points, or ``ValueError`` if their dimension is not ``n_dims``."""

@@ -78,7 +78,7 @@ def gather_poses(qpos: np.ndarray, index: np.ndarray) -> np.ndarray:
 
 
 @numba.njit(cache=True)
-def push_command(due: np.ndarray, rows: np.ndarray, state: np.ndarray, at: int, robot: int,
+def push_command(due: np.ndarray, rows: np.ndarray, ring: np.ndarray, at: int, robot: int,
                  wheels: np.ndarray) -> int:
     """Queue ``wheels`` (rad/s) for ``robot`` in the command delay line, due at step ``at``:
     1, or 0 when the line is full, -1 when a speed is not finite (nothing queued)."""
@@ -88,25 +88,25 @@ def push_command(due: np.ndarray, rows: np.ndarray, state: np.ndarray, at: int, 
     values = np.zeros(rows.shape[1])
     values[0] = robot
     values[1:1 + wheels.shape[0]] = wheels
-    return 1 if push_row(due, rows, state, at, values) else 0
+    return 1 if push_row(due, rows, ring, at, values) else 0
 
 
 @numba.njit(cache=True)
-def apply_due_commands(due: np.ndarray, rows: np.ndarray, state: np.ndarray, step: int,
+def apply_due_commands(due: np.ndarray, rows: np.ndarray, ring: np.ndarray, step: int,
                        motors: Motors) -> int:
     """Pop the commands due by ``step`` (rows ``[robot, wheel speeds...]``, zero-padded) into
     the motors' set-points (:func:`~keepout.sim.motors.set_speeds`), oldest first; returns the
     step the next one falls due, or -1 when none waits."""
-    slot = pop_due_row(due, state, step)
+    slot = pop_due_row(due, ring, step)
     while slot >= 0:
         set_speeds(motors, int(rows[slot, 0]), rows[slot, 1:])
-        slot = pop_due_row(due, state, step)
-    return due[state[0]] if state[1] else -1
+        slot = pop_due_row(due, ring, step)
+    return due[ring[0]] if ring[1] else -1
 
 
 @numba.njit(cache=True)
 def advance_steps(mj_step1: int, mj_step2: int, model: int, data: int, due: np.ndarray,
-                  rows: np.ndarray, state: np.ndarray, step: int, n_steps: int,
+                  rows: np.ndarray, ring: np.ndarray, step: int, n_steps: int,
                   motors: Motors, ball: tuple | None = None) -> int:
     """The physics loop, the one every caller steps through (:meth:`World.advance`, a
     soccer world's, the engine's compiled frames): ``n_steps`` physics steps from ``step``
@@ -119,7 +119,7 @@ def advance_steps(mj_step1: int, mj_step2: int, model: int, data: int, due: np.n
     task's parameters) the robots' kickers and dribblers act on the ball; ``None`` (a
     world without ball handling) compiles without it. Returns the step it ends at."""
     end = step + n_steps
-    next_due = apply_due_commands(due, rows, state, step, motors)
+    next_due = apply_due_commands(due, rows, ring, step, motors)
     while step < end:
         stop = end if next_due < 0 else min(next_due, end)
         while step < stop:
@@ -130,7 +130,7 @@ def advance_steps(mj_step1: int, mj_step2: int, model: int, data: int, due: np.n
                                     ball[6])
             call_mj_step(mj_step2, model, data)
             step += 1
-        next_due = apply_due_commands(due, rows, state, step, motors)
+        next_due = apply_due_commands(due, rows, ring, step, motors)
     return step
 
 
@@ -353,10 +353,10 @@ class World:
             wheels = np.asarray(wheels, dtype=float)
             queued = -1
             if wheels.shape == (n_wheels,):
-                queued = push_command(line.due, line.rows, line.state, at, self._row[name], wheels)
+                queued = push_command(line.due, line.rows, line.ring, at, self._row[name], wheels)
                 if queued == 0:
                     line.grow()
-                    queued = push_command(line.due, line.rows, line.state, at, self._row[name],
+                    queued = push_command(line.due, line.rows, line.ring, at, self._row[name],
                                           wheels)
             if queued < 0:
                 kind = self._kinds[name]
@@ -369,7 +369,7 @@ class World:
         """Run the physics ``n_steps`` steps, switching commands at the steps they fall due."""
         line = self.commands
         self.step_count = advance_steps(MJ_STEP1, MJ_STEP2, self.model_address,
-                                        self.data_address, line.due, line.rows, line.state,
+                                        self.data_address, line.due, line.rows, line.ring,
                                         self.step_count, n_steps, self.motors)
 
     def capture(self) -> None:

@@ -166,7 +166,7 @@ class SoccerWorld(World):
         line: DelayLine = self.commands
         self.step_count = advance_steps(
             MJ_STEP1, MJ_STEP2, self.model_address, self.data_address, line.due, line.rows,
-            line.state, self.step_count, n_steps, self.motors,
+            line.ring, self.step_count, n_steps, self.motors,
             (self.qpos, self.data.qvel, self.data.xfrc_applied, self.qpos_index,
              self.ball_qpos, self.record.array, self.task_params))
 

@@ -53,7 +53,7 @@ def test_two_agents_swap_sides_through_dropped_frames():
     # the views are exposed: own prediction, opponent latent estimate, plan and tree
     a = agents["a"]
     assert a.predicted is not None and a.plan is not None
-    assert a.tracker.estimate("b").state.shape == (6,)
+    assert a.tracker.estimate("b").mean.shape == (6,)
     assert a.estimate("b").time <= world.time
 
 

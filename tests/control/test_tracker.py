@@ -62,7 +62,7 @@ def test_filter_beats_camera_noise_on_steady_motion():
     cfg = WorldConfig(position_noise=0.004)
     records, truth, _ = _run(lambda t: (0.6, 0.0, 0.0), cfg, 60)
     errors = [
-        np.hypot(*(latent.state[:2] - truth[round(latent.time, 6)][0][:2]))
+        np.hypot(*(latent.mean[:2] - truth[round(latent.time, 6)][0][:2]))
         for _, _, _, latent in records[20:]
     ]
     raw_rms = cfg.position_noise * np.sqrt(2)
@@ -79,10 +79,10 @@ def test_own_prediction_survives_reversal_opponent_lags():
     for land, own, other, _ in records:
         key = round(land, 6)
         if key in truth:
-            own_err.append(np.hypot(*(own.state[:2] - truth[key][0][:2])))
-            opp_err.append(np.hypot(*(other.state[:2] - truth[key][1][:2])))
-            own_v.append((land, own.state[3]))
-            opp_v.append((land, other.state[3]))
+            own_err.append(np.hypot(*(own.mean[:2] - truth[key][0][:2])))
+            opp_err.append(np.hypot(*(other.mean[:2] - truth[key][1][:2])))
+            own_v.append((land, own.mean[3]))
+            opp_v.append((land, other.mean[3]))
             true_v.append((land, truth[key][2][0]))
 
     def turn(series):
@@ -97,7 +97,7 @@ def test_own_prediction_survives_reversal_opponent_lags():
     assert turn(opp_v) - turn(true_v) >= 0.8 * cfg.total_latency
     # position lag of the opponent estimate while the robots run back at full speed
     back = [
-        np.hypot(*(o.state[:2] - truth[round(t, 6)][1][:2]))
+        np.hypot(*(o.mean[:2] - truth[round(t, 6)][1][:2]))
         for t, _, o, _ in records
         if flip + 0.2 < t < flip + 0.6 and round(t, 6) in truth
     ]
@@ -114,10 +114,10 @@ def test_dropped_frames_prediction_continues_covariance_grows():
         land = round(f / 30 + cfg.command_latency, 6)
         own, other = by_frame[land]
         traces.append(np.trace(other.covariance[:2, :2]))
-        assert np.hypot(*(own.state[:2] - truth[land][0][:2])) < 0.03
+        assert np.hypot(*(own.mean[:2] - truth[land][0][:2])) < 0.03
     assert all(b > a for a, b in zip(traces, traces[1:], strict=False))
     last_land, last_own, _, _ = records[-1]
-    assert np.hypot(*(last_own.state[:2] - truth[round(last_land, 6)][0][:2])) < 0.01
+    assert np.hypot(*(last_own.mean[:2] - truth[round(last_land, 6)][0][:2])) < 0.01
 
 
 def test_compiled_filter_matches_filterpy():
@@ -138,13 +138,13 @@ def test_compiled_filter_matches_filterpy():
             tr.observe(ob)
             tr.record_command(t, np.array([0.6, 0.0, 1.5]))
     for name in ("me", "op"):
-        np.testing.assert_allclose(fast.estimate(name).state, ref.estimate(name).state, atol=1e-9)
+        np.testing.assert_allclose(fast.estimate(name).mean, ref.estimate(name).mean, atol=1e-9)
         np.testing.assert_allclose(
             fast.estimate(name).covariance, ref.estimate(name).covariance, atol=1e-12
         )
-    np.testing.assert_allclose(fast.ball().state, ref.ball().state, atol=1e-9)
+    np.testing.assert_allclose(fast.ball().mean, ref.ball().mean, atol=1e-9)
     # the heading was tracked continuously across the +-pi seam
-    assert fast.estimate("me").state[2] > np.pi
+    assert fast.estimate("me").mean[2] > np.pi
 
 
 @pytest.mark.parametrize("kind_name", ["omni", "diff"])
@@ -185,7 +185,7 @@ def test_own_prediction_is_reused_only_until_a_command_or_frame_changes_it():
     assert tracker.predict_own(0.1) is first  # asked twice for one instant: computed once
     tracker.record_command(0.0, np.array([1.0, 0.0, 0.0]))
     commanded = tracker.predict_own(0.1)
-    assert commanded is not first and commanded.state[0] > first.state[0]
+    assert commanded is not first and commanded.mean[0] > first.mean[0]
     tracker.observe(Frame(1 / 30, 0.01))
     assert tracker.predict_own(0.1) is not commanded
 
@@ -195,10 +195,10 @@ def test_state_only_shortcuts_match_the_estimates():
     the means of ``predict_own`` and ``extrapolate``; the compiled SPD inverse is exact."""
     _, _, tracker = _run(lambda t: (0.7, -0.3, 1.0), WorldConfig(), 30)
     t = tracker.last_observation_time + 0.1
-    np.testing.assert_allclose(tracker.predicted_own_state(t), tracker.predict_own(t).state,
+    np.testing.assert_allclose(tracker.predicted_own_state(t), tracker.predict_own(t).mean,
                                atol=1e-12)
     np.testing.assert_allclose(tracker.extrapolated_state("other", t),
-                               tracker.extrapolate("other", t).state, atol=1e-12)
+                               tracker.extrapolate("other", t).mean, atol=1e-12)
     rng = np.random.default_rng(0)
     for m in (2, 3):
         a = rng.normal(size=(m, m))
@@ -224,7 +224,7 @@ def test_a_missing_own_pose_keeps_the_commands_its_replay_needs():
             ob = type("Ob", (), {"time": t, "names": ("me",), "ball": None,
                                  "poses": np.array([[x, 0.0, 0.0]])})()
             tracker.observe(ob)
-        predictions[missing] = tracker.predict_own(15 * dt + latency).state[0]
+        predictions[missing] = tracker.predict_own(15 * dt + latency).mean[0]
     # 4 mm short when dropped; the filters differ by less than 0.1 mm otherwise (the
     # response model's joint damping slows the robot 0.4 mm/s below this drag-free one's)
     assert abs(predictions[True] - predictions[False]) < 1e-4

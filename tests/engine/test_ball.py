@@ -49,7 +49,7 @@ def test_a_rolling_ball_is_tracked_through_the_latency():
         errors.append(_error(world, engine) if engine.ball(0) is not None else (np.inf, np.inf))
     position, velocity = np.max(errors[15:], axis=0)  # after half a second
     assert position < 0.01 and velocity < 0.08, (position, velocity)  # 5.7 mm, 0.045 m/s
-    assert engine.ball_states[0, 2] == 0  # no restart without a kick
+    assert engine.ball_status[0, 2] == 0  # no restart without a kick
 
 
 @pytest.mark.parametrize("gate", [6.0, 1e6])
@@ -71,6 +71,6 @@ def test_a_kick_restarts_the_estimate_within_frames(gate):
     _, velocity = _error(world, engine)
     if gate < 1e3:
         assert velocity < 0.15, velocity
-        assert engine.ball_states[0, 2] >= 1
+        assert engine.ball_status[0, 2] >= 1
     else:
         assert velocity > 0.3, velocity

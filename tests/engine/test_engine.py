@@ -13,7 +13,6 @@ import numpy as np
 import pytest
 from oracles import controller as oracle_controller
 
-from keepout.control.motion import MotionController
 from keepout.engine import Engine, RobotController, controllers_for
 from keepout.sim import World
 
@@ -79,16 +78,14 @@ def test_compiled_frames_play_the_frames_through_the_objects_bit_for_bit(home, a
         assert np.array_equal(got, expected), (
             f"{name} differ by {np.abs(got - expected).max():.3g}")
     assert compiled[4]._compiled and not objects[4]._compiled
-    assert not ball or compiled[4].ball_states[:, 1].all()  # every view has seen the ball
+    assert not ball or compiled[4].ball_status[:, 1].all()  # every view has seen the ball
 
 
 def _shadow(controller: RobotController) -> RobotController:
     """A copy of ``controller`` that runs the oracles: filterpy's filters, the navigator's and
     motion controller's Python methods, ruckig's Python binding."""
     controller._bundle = controller.tracker._bundle = None  # (compiled bundles do not copy)
-    motion = controller.motion  # (ruckig's binding does not copy; it keeps no state)
-    copy = deepcopy(controller, {id(motion): MotionController(motion.limits, motion.config)})
-    return oracle_controller.install(copy)
+    return oracle_controller.install(deepcopy(controller))
 
 
 @pytest.mark.parametrize(("home", "away", "ball"), TEAMS)

@@ -6,12 +6,12 @@ import math
 
 import numpy as np
 import pytest
+from oracles.policy import entropy
 
 from keepout.learning.policy import (
     GibbsPolicy,
     UniformPolicy,
     as_features,
-    entropy,
     gibbs,
     sample_epsilon_greedy,
     softmax,

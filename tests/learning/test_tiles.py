@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from oracles.tiles import numpy_tiles
 
 from keepout.learning.tiles import TileCoder, TilingGroup
 
@@ -86,7 +87,7 @@ def test_a_diagonal_move_shares_what_both_axes_offsets_allow():
 
 def test_offsets_are_not_all_along_the_diagonal():
     # A uniform (diagonal) offset gives every dimension the same offset per tiling.
-    offsets = keepout_like()._plans[0][2]
+    offsets = keepout_like().plans[0][2]
     assert not np.allclose(offsets[:, 0], offsets[:, 1])
     assert len({tuple(np.round(row, 9)) for row in offsets}) == 16
 
@@ -123,7 +124,7 @@ def test_golden_indices():
     # Regenerate only if the hash is changed on purpose (it invalidates every checkpoint).
     coder = TileCoder([TilingGroup((0, 1), (1.0, 0.5), 4)], table_size=1000, seed=3)
     assert coder.tiles([0.3, -1.2]).tolist() == [459, 568, 617, 628]
-    assert coder.tiles_reference([0.3, -1.2]).tolist() == [459, 568, 617, 628]
+    assert numpy_tiles(coder, [0.3, -1.2]).tolist() == [459, 568, 617, 628]
 
 
 def test_round_trip_through_dict():
@@ -163,7 +164,7 @@ def test_kernel_matches_the_numpy_reference(coder, data):
     n = data.draw(st.integers(0, 6))
     x = np.array(data.draw(st.lists(values, min_size=n * coder.n_dims, max_size=n * coder.n_dims)),
                  dtype=float).reshape(n, coder.n_dims)
-    assert np.array_equal(coder.tiles(x), coder.tiles_reference(x))
+    assert np.array_equal(coder.tiles(x), numpy_tiles(coder, x))
     assert coder.tiles(x).dtype == np.int64 and coder.tiles(x).shape == (n, coder.n_active)
 
 
@@ -171,8 +172,8 @@ def test_kernel_takes_any_batch_shape_and_layout():
     coder = keepout_like()
     x = np.random.default_rng(4).normal(scale=30.0, size=(3, 5, 16))[..., ::2]  # strided
     for points in (x, x[0], x[0, 0], x[:, :0], x.tolist()):
-        want = coder.tiles_reference(points)
+        want = numpy_tiles(coder, points)
         assert np.array_equal(coder.tiles(points), want)
         assert coder.tiles(points).shape == want.shape
-    assert coder.tiles([[1, 2, 3, 4, 5, 6, 7, 8]]).tolist() == coder.tiles_reference(
+    assert coder.tiles([[1, 2, 3, 4, 5, 6, 7, 8]]).tolist() == numpy_tiles(coder,
         np.arange(1.0, 9.0)[None]).tolist()  # integer input is converted

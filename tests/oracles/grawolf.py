@@ -8,7 +8,8 @@ import math
 import numpy as np
 
 from keepout.learning.grawolf import _LOG_FLOOR, GraWoLF, GraWoLFConfig, Variant
-from keepout.learning.policy import Decision, as_features, entropy, sample_epsilon_greedy, softmax
+from keepout.learning.policy import Decision, as_features, sample_epsilon_greedy, softmax
+from oracles.policy import entropy
 
 
 def _row_sums(x: np.ndarray) -> np.ndarray:

@@ -38,7 +38,7 @@ def test_the_robots_ball_estimate_recovers_within_frames_of_a_kick():
     while not world.kicks[0]:
         match.step()
         # the filter at its last frame's capture time (the ball at rest: where it is now)
-        estimate = engine.ball(0, float(engine.ball_states[0, 0]))
+        estimate = engine.ball(0, float(engine.ball_status[0, 0]))
         resting = float(np.hypot(*world.true_ball_velocity())) < 0.01
         if estimate is not None and world.time > 0.5 and resting:
             still.append(float(np.hypot(*(estimate[:2] - world.true_ball()))))
