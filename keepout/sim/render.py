@@ -18,6 +18,8 @@ import mujoco
 import numpy as np
 
 HEADLESS = ("egl", "osmesa")
+#: The environments' render modes (besides None, no rendering).
+RENDER_MODES = ("rgb_array", "human")
 #: Frame size, pixels (the field model's offscreen buffer, ``<global offwidth offheight>``).
 WIDTH, HEIGHT = 640, 480
 CAMERA = "overhead"
@@ -46,11 +48,18 @@ def gl_context_class() -> type:
                        "MUJOCO_GL before importing keepout")
 
 
+def check_render_mode(mode: str | None) -> None:
+    """A ValueError naming the modes unless ``mode`` is one of them or None."""
+    if mode is not None and mode not in RENDER_MODES:
+        raise ValueError(f"render_mode must be one of {', '.join(RENDER_MODES)} or None, "
+                         f"got {mode!r}")
+
+
 class OverheadRenderer:
     """Frames of ``model`` through its overhead camera, drawn from copied positions."""
 
     def __init__(self, model: mujoco.MjModel, mode: str = "rgb_array") -> None:
-        if mode not in ("rgb_array", "human"):
+        if mode not in RENDER_MODES:
             raise ValueError(f"render_mode must be 'rgb_array' or 'human', got {mode!r}")
         self.model, self.mode = model, mode
         self._data = mujoco.MjData(model)

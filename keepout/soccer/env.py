@@ -26,11 +26,18 @@ index          name                   unit    meaning
 
 Rewards: +1 to every robot of the team that scores, -1 to the other's. A goal terminates the
 episode (``end_on_goal``, default) or restarts from kick-off; the time limit truncates.
-``reset(seed=s)`` replays the same episode for the same ``s``.
+
+The conventions are the keepout env's (:class:`keepout.task.env.KeepoutParallelEnv`):
+``reset(seed=s)`` replays the same episode for the same ``s`` and seeds :attr:`np_random`
+(which draws the seeds of later resets without one) and every agent's own spaces;
+``render_mode`` ``"rgb_array"`` or ``"human"`` draws the field through MuJoCo's overhead
+camera; pickling and ``copy.deepcopy`` rebuild the env from its construction arguments and
+replay the episode's seed and actions, so SuperSuit's vector wrappers work on it.
 """
 
 from __future__ import annotations
 
+import copy
 import math
 from typing import Any
 
@@ -39,6 +46,7 @@ from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
 from keepout.sim.config import WorldConfig
+from keepout.sim.render import RENDER_MODES, check_render_mode
 from keepout.soccer.field import field_preset
 from keepout.soccer.match import Match
 from keepout.soccer.referee import Call
@@ -74,12 +82,16 @@ class _Direct(Tactic):
 class SoccerParallelEnv(ParallelEnv):
     """``home`` v. ``away`` robots (counts) on ``field``; every robot is an agent."""
 
-    metadata = {"name": "keepout_soccer_v0", "render_modes": [], "is_parallelizable": True}
+    metadata = {"name": "keepout_soccer_v0", "render_modes": list(RENDER_MODES),
+                "render_fps": 10, "is_parallelizable": True}
 
     def __init__(self, home: int = 2, away: int = 2, *, field: str = "2002",
                  config: WorldConfig | None = None, seconds: float = 20.0,
                  decision_frames: int = 3, action_mode: str = "menu",
-                 end_on_goal: bool = True) -> None:
+                 end_on_goal: bool = True, render_mode: str | None = None) -> None:
+        # every construction argument, by name: what a pickled copy is rebuilt from
+        self._arguments = {k: v for k, v in locals().items() if k not in ("self", "__class__")}
+        check_render_mode(render_mode)
         if action_mode not in ("menu", "direct"):
             raise ValueError(f"action_mode must be 'menu' or 'direct', got {action_mode!r}")
         self.preset = field_preset(field)
@@ -93,7 +105,9 @@ class SoccerParallelEnv(ParallelEnv):
         self.possible_agents = [f"home{i}" for i in range(home)] + \
             [f"away{i}" for i in range(away)]
         self.agents: list[str] = []
-        self.render_mode = None
+        self.render_mode = render_mode
+        self._renderer = None
+        self._history: tuple[int, list[dict[str, Any]]] | None = None
         hl, hw = self.preset.half_length + 0.3, self.preset.half_width + 0.3
         own = [hl, hw, 1, 1, SPEED_BOUND, SPEED_BOUND, hl, hw, SPEED_BOUND, SPEED_BOUND]
         high = np.array(own + [hl, hw, 1] * (2 * n - 1), dtype=np.float32)
@@ -108,10 +122,14 @@ class SoccerParallelEnv(ParallelEnv):
                                SPEED_BOUND, 1.0], dtype=np.float32)
             a_low = np.array([-a_high[0], -a_high[1], -math.pi, 0.0, 0.0], dtype=np.float32)
             self._action_space = spaces.Box(a_low, a_high, dtype=np.float32)
-        self._spaces = {a: (self._observation_space, self._action_space)
-                        for a in self.possible_agents}
+        # each agent its own spaces (its own sampler, seeded by reset)
+        self._spaces = {a: (copy.deepcopy(self._observation_space),
+                            copy.deepcopy(self._action_space)) for a in self.possible_agents}
         self.match: Match | None = None
         self.np_random = np.random.default_rng()
+        frame_dt = 1.0 / (config or WorldConfig()).camera_rate
+        # one rendered frame per step: a step lasts decision_frames camera frames
+        self.metadata = {**self.metadata, "render_fps": round(1 / (decision_frames * frame_dt))}
 
     def observation_space(self, agent: str) -> spaces.Box:
         return self._spaces[agent][0]
@@ -128,7 +146,8 @@ class SoccerParallelEnv(ParallelEnv):
             for k, (obs_space, act_space) in enumerate(self._spaces.values()):
                 obs_space.seed(int(states[2 * k]))
                 act_space.seed(int(states[2 * k + 1]))
-        episode_seed = int(self.np_random.integers(2**31)) if seed is None else seed
+        episode_seed = int(self.np_random.integers(2**31)) if seed is None else int(seed)
+        self._history = (episode_seed, [])
         self.match = Match(["stop"] * self.home, ["stop"] * self.away, field=self.preset,
                            config=self.config, seed=episode_seed, seconds=self.seconds,
                            decision_frames=self.decision_frames)
@@ -145,12 +164,17 @@ class SoccerParallelEnv(ParallelEnv):
         missing = sorted(set(self.agents) - set(actions))
         if missing:
             raise ValueError(f"no action for {', '.join(missing)}")
-        for i, agent in enumerate(self.possible_agents):
+        for agent in self.possible_agents:
             action = actions[agent]
             if not self.action_space(agent).contains(np.asarray(action, dtype=np.float32)
                                                      if self.action_mode == "direct"
                                                      else action):
                 raise ValueError(f"{agent}'s action {action!r} is outside its action space")
+        self._history[1].append({a: int(actions[a]) if self.action_mode == "menu"
+                                 else np.array(actions[a], dtype=float)
+                                 for a in self.possible_agents})
+        for i, agent in enumerate(self.possible_agents):
+            action = actions[agent]
             match.tactics[i] = make_tactic(MENU[int(action)]) if self.action_mode == "menu" \
                 else _Direct(np.asarray(action, dtype=float))
         goals_before = (match.result.home, match.result.away)
@@ -168,11 +192,49 @@ class SoccerParallelEnv(ParallelEnv):
             self.agents = []
         return observations, rewards, terminated, truncated, infos
 
-    def render(self) -> None:
-        """No live rendering: record a match with :mod:`keepout.soccer.match_recording`."""
+    def render(self) -> np.ndarray | None:
+        """The field through the overhead camera: an RGB array (``uint8``, 480 x 640 x 3)
+        with ``render_mode="rgb_array"``, a MuJoCo viewer window with ``"human"``, nothing
+        with None (a rerun recording, :mod:`keepout.soccer.match_recording`, shows more).
+        Rendering never changes the simulation."""
+        if self.render_mode is None:
+            return None
+        if self.match is None:
+            raise RuntimeError("render() needs an episode: call reset() first")
+        world = self.match.world
+        if self._renderer is None or self._renderer.model is not world.model:
+            from keepout.sim.render import OverheadRenderer
+
+            self.close()  # every reset builds a new match, and so a new model
+            self._renderer = OverheadRenderer(world.model, self.render_mode)
+        return self._renderer.render(world.data)
 
     def close(self) -> None:
-        """Nothing to release."""
+        """Release the renderer, if one was made (the match lives in memory)."""
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+    def __getstate__(self) -> dict:
+        """What rebuilds this environment: its arguments, the episode's seed and the actions
+        since, the generators' states and the agents still playing (the match's compiled
+        engine and MuJoCo model cannot be pickled, and need not be)."""
+        return {"arguments": self._arguments, "history": self._history,
+                "np_random": self.np_random.bit_generator.state, "spaces": self._spaces,
+                "agents": list(self.agents)}
+
+    def __setstate__(self, state: dict) -> None:
+        self.__init__(**state["arguments"])
+        history = state["history"]
+        if history is not None and state["agents"]:
+            seed, steps = history
+            self.reset(seed=seed)
+            for actions in steps:
+                self.step(actions)
+        self._history = None if history is None else (history[0], list(history[1]))
+        self.np_random.bit_generator.state = state["np_random"]
+        self._spaces = state["spaces"]
+        self.agents = list(state["agents"])
 
     def _observe(self) -> dict[str, np.ndarray]:
         match, n = self.match, self.preset.robots_per_side

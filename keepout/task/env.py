@@ -48,12 +48,12 @@ from pettingzoo.utils import parallel_to_aec, wrappers
 from keepout.learning.policy import Learner as Player
 from keepout.sim import WorldConfig
 from keepout.sim.config import FieldGeometry
+from keepout.sim.render import RENDER_MODES, check_render_mode
 from keepout.task.config import KeepoutConfig
 from keepout.task.geometry import state_features
 from keepout.task.rules import PAYOFFS, Outcome
 from keepout.task.trial import SIDES, KeepoutMatch, Trial
 
-RENDER_MODES = ("rgb_array", "human")
 _SEED_BOUND = 2**63  # trial seeds drawn after the first reset lie below this
 #: Bound of the velocity features, m/s: about twice the fastest robot's top speed (omni,
 #: 2.7 m/s at its wheels' limit), room for the tracker's overshoot.
@@ -105,9 +105,7 @@ class KeepoutParallelEnv(ParallelEnv):
     def __init__(self, config: KeepoutConfig | None = None,
                  world_config: WorldConfig | None = None, *,
                  side_indicator: bool = False, render_mode: str | None = None) -> None:
-        if render_mode is not None and render_mode not in RENDER_MODES:
-            raise ValueError(f"render_mode must be one of {', '.join(RENDER_MODES)} or None, "
-                             f"got {render_mode!r}")
+        check_render_mode(render_mode)
         self._arguments = (config, world_config, bool(side_indicator), render_mode)
         self._history: tuple[int, list[dict[str, int]]] | None = None
         self._played_by: set[str] = set()
