@@ -17,6 +17,7 @@ from keepout.experiments.files import write_csv_atomic, write_json_atomic, write
 from keepout.experiments.report import Timing, render_report
 from keepout.experiments.runner import RayOptions, Task, run_sweep
 from keepout.experiments.stats import Claim
+from keepout.experiments.thesis import Beside
 from keepout.lock import FolderLock
 
 
@@ -33,6 +34,8 @@ class Experiment:
     full_tasks: the tasks at full size, to extrapolate the wall time from this sweep's.
     notes: paragraphs for the report (protocol, deviations from the thesis).
     unit: what the tasks' costs count (trial, game), for the progress display.
+    thesis: (rows, task results) -> the thesis's numbers beside ours
+        (:mod:`keepout.experiments.thesis`), the report's first table.
     """
 
     game: str
@@ -46,6 +49,7 @@ class Experiment:
     full_tasks: Sequence[Task]
     notes: Sequence[str] = ()
     unit: str = "trial"
+    thesis: Callable[[list[dict], dict[str, dict]], list[Beside]] | None = None
 
 
 def run_experiment(experiment: Experiment, out: Path, options: RayOptions | None = None,
@@ -71,8 +75,9 @@ def _run_locked(experiment: Experiment, out: Path, folder: Path, options: RayOpt
     figures = experiment.figures(rows, folder)
     claims = experiment.claims(rows, results)
     timing = measure_timing(experiment.tasks, results, experiment.full_tasks)
+    thesis = experiment.thesis(rows, results) if experiment.thesis is not None else []
     report = render_report(experiment.title, experiment.config, claims, figures, timing,
-                           experiment.notes, folder)
+                           experiment.notes, folder, thesis)
     path = folder / "report.md"
     write_text_atomic(path, report)
     return path

@@ -39,6 +39,7 @@ from keepout.experiments.experiment import Experiment
 from keepout.experiments.plots import LABEL, Bars, Curves, bar_figure, curve_figure
 from keepout.experiments.runner import Report, Task, input_folder, path_in_result, stored_path
 from keepout.experiments.stats import Claim, Sample, claim, constant, group, sample
+from keepout.experiments.thesis import unstated
 from keepout.settings import check_fields, from_spec, require, require_all
 
 ALGORITHMS = ("wolf", "fast", "slow")
@@ -552,17 +553,21 @@ def experiments(cfg: GoofspielExperimentConfig) -> dict[str, Experiment]:
             "goofspiel", "challengers", "Goofspiel: results against challengers (Figure 6.3)",
             spec, challenges, lambda results: snapshot_rows(challenges, results, "challenge"),
             lambda rows, folder: challenge_figures(cfg, rows, folder),
-            lambda rows, _: challenge_claims(cfg, rows), challenge_tasks(full), NOTES, "game"),
+            lambda rows, _: challenge_claims(cfg, rows), challenge_tasks(full), NOTES, "game",
+            lambda *_: [unstated("6.3", "challengers.png; results.csv")]),
         "improvement": Experiment(
             "goofspiel", "improvement",
             "Goofspiel: improvement over the initial policy (Figures 6.4, 6.5)", spec, versus,
             lambda results: snapshot_rows(versus, results, "versus"),
             lambda rows, folder: versus_figures(cfg, rows, folder),
-            lambda rows, _: versus_claims(cfg, rows), versus_tasks(full), NOTES, "game"),
+            lambda rows, _: versus_claims(cfg, rows), versus_tasks(full), NOTES, "game",
+            lambda *_: [unstated("6.4", "improvement.png; results.csv"),
+                        unstated("6.5", "improvement_over_training.png; results.csv")]),
         "learning-curve": Experiment(
             "goofspiel", "learning-curve",
             "Goofspiel: expected value while learning (Figure 6.6)", spec, curve_tasks(cfg),
             lambda results: curve_rows(cfg, results),
             lambda rows, folder: curve_figures(cfg, rows, folder),
-            lambda rows, _: curve_claims(cfg, rows), curve_tasks(full), NOTES, "game"),
+            lambda rows, _: curve_claims(cfg, rows), curve_tasks(full), NOTES, "game",
+            lambda *_: [unstated("6.6", "learning_curve.png; results.csv")]),
     }

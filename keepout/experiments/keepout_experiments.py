@@ -33,7 +33,15 @@ from keepout.experiments.experiment import Experiment
 from keepout.experiments.files import write_json_atomic
 from keepout.experiments.plots import LABEL, Bars, Curves, bar_figure, curve_figure
 from keepout.experiments.runner import Report, Task, input_folder, path_in_result, stored_path
-from keepout.experiments.stats import Claim, claim, group, paired_claim, sample
+from keepout.experiments.stats import Claim, Sample, claim, group, paired_claim, sample
+from keepout.experiments.thesis import (
+    MOST_PROBABLE_ACTION,
+    WINNING_RATE,
+    Beside,
+    beside,
+    not_measured,
+    unstated,
+)
 from keepout.settings import check_fields, from_spec, require, require_all
 from keepout.task.config import KeepoutConfig
 
@@ -282,10 +290,20 @@ def challenger_rows(cfg: KeepoutExperimentConfig, results: dict[str, dict]) -> l
         if task.params["kind"] != "challenger":
             continue
         p, res = task.params, results[task.key]
+        selfplay = results[p["selfplay"]]
         rows.append({"algorithm": p["algorithm"], "run": p["run"], "side": p["side"],
                      "freeze": p["freeze"], "value": res["value"],
-                     "sd": res["sd"], "n": res["n"], "success": res["success"]})
+                     "sd": res["sd"], "n": res["n"], "success": res["success"],
+                     # the self-play run's final policy of this side (§6.4.2's 92% v. 85%)
+                     "winning_fraction": selfplay["winning_fraction"][p["side"]]})
     return rows
+
+
+def _winning(rows: list[dict], algorithm: str, side: str) -> Sample:
+    """The fraction of updates at the winning rate, one value per self-play run."""
+    by_run = {int(r["run"]): float(r["winning_fraction"]) for r in rows
+              if r["algorithm"] == algorithm and r["side"] == side}
+    return sample(list(by_run.values()))
 
 
 def _per_run(rows: list[dict], **match) -> list[tuple[float, float, int]]:
@@ -315,8 +333,17 @@ def challenger_figures(cfg: KeepoutExperimentConfig, rows: list[dict], folder: P
             values[LABEL[alg]] = [(s.mean, s.half_width)]
         panels.append(Bars(f"{side} policies ({note})", ["v. challenger"], values,
                            "attacker's expected discounted reward", VALUE_RANGE))
-    return [bar_figure(folder / "challengers.png", panels,
-                       "Keepout: results against challengers (cf. Figure 6.8)")]
+    figures = [bar_figure(folder / "challengers.png", panels,
+                          "Keepout: results against challengers (cf. Figure 6.8)")]
+    if "wolf" in cfg.algorithms:
+        summaries = [_winning(rows, "wolf", side) for side in SIDES]
+        panel = Bars(f"WoLF in self-play ({cfg.train_trials:,} trials)", list(SIDES),
+                     {"WoLF": [(s.mean, s.half_width) for s in summaries]},
+                     "fraction of updates at the winning rate δ_w", (0.0, 1.0),
+                     thesis={"WoLF": [WINNING_RATE[side].value for side in SIDES]})
+        figures.append(bar_figure(folder / "winning_rate.png", [panel],
+                                  "Keepout: use of the winning rate (§6.4.2)"))
+    return figures
 
 
 def challenger_claims(cfg: KeepoutExperimentConfig, rows: list[dict]) -> list[Claim]:
@@ -345,6 +372,14 @@ def challenger_claims(cfg: KeepoutExperimentConfig, rows: list[dict]) -> list[Cl
             "challengers", "no significant difference", "WoLF", of("attacker", "wolf"), "~",
             "Slow", of("attacker", "slow")))
     return claims
+
+
+def challenger_thesis(cfg: KeepoutExperimentConfig, rows: list[dict]) -> list[Beside]:
+    """Figure 6.8 (no values stated) and the 92% / 85% use of the winning rate."""
+    out = [unstated("6.8", "challengers.png; results.csv")]
+    if "wolf" in cfg.algorithms:
+        out += [beside(WINNING_RATE[side], _winning(rows, "wolf", side)) for side in SIDES]
+    return out
 
 
 def winning_claims(results: dict[str, dict], cfg: KeepoutExperimentConfig) -> list[Claim]:
@@ -403,6 +438,13 @@ def improvement_claims(cfg: KeepoutExperimentConfig, rows: list[dict]) -> list[C
                   "LL v. R", ll_r, ">", "R v. LL", r_ll),
         ]
     return claims
+
+
+def improvement_thesis() -> list[Beside]:
+    """Figure 6.9 (no values stated), and the learned policies' most probable actions."""
+    why = "the evaluations keep outcomes, not the policies' action probabilities"
+    return [unstated("6.9", "improvement.png; results.csv"),
+            *(not_measured(MOST_PROBABLE_ACTION[side], why) for side in SIDES)]
 
 
 def curve_rows(cfg: KeepoutExperimentConfig, results: dict[str, dict]) -> list[dict]:
@@ -486,17 +528,20 @@ def experiments(cfg: KeepoutExperimentConfig) -> dict[str, Experiment]:
             spec, challenger_tasks(cfg), lambda results: challenger_rows(cfg, results),
             lambda rows, folder: challenger_figures(cfg, rows, folder),
             lambda rows, results: challenger_claims(cfg, rows) + winning_claims(results, cfg),
-            challenger_tasks(full), NOTES),
+            challenger_tasks(full), NOTES,
+            thesis=lambda rows, _: challenger_thesis(cfg, rows)),
         "improvement": Experiment(
             "keepout", "improvement",
             "Keepout: improvement over the initial policy (Figure 6.9)", spec,
             improvement_tasks(cfg), lambda results: improvement_rows(cfg, results),
             lambda rows, folder: improvement_figures(cfg, rows, folder),
-            lambda rows, _: improvement_claims(cfg, rows), improvement_tasks(full), NOTES),
+            lambda rows, _: improvement_claims(cfg, rows), improvement_tasks(full), NOTES,
+            thesis=lambda rows, _: improvement_thesis()),
         "learning-curve": Experiment(
             "keepout", "learning-curve",
             "Keepout: expected value while learning (Figure 6.10)", spec,
             selfplay_tasks(cfg), lambda results: curve_rows(cfg, results),
             lambda rows, folder: curve_figures(cfg, rows, folder),
-            lambda rows, _: curve_claims(cfg, rows), selfplay_tasks(full), NOTES),
+            lambda rows, _: curve_claims(cfg, rows), selfplay_tasks(full), NOTES,
+            thesis=lambda rows, _: [unstated("6.10", "learning_curve.png; results.csv")]),
     }

@@ -3,7 +3,8 @@
 Plain functions of already-summarised numbers (mean, half-width); NaN half-widths (a
 single run) draw no interval. An interval is clipped to the quantity's feasible range
 (``bounds``: an expected discounted reward lies in [0, 1]), and every figure says under it
-what its bars or bands are. Files are rendered in memory and written atomically.
+what its bars or bands are. Where the thesis's text states a value, a bar carries it as a
+black diamond labelled "thesis". Files are rendered in memory and written atomically.
 """
 
 from __future__ import annotations
@@ -27,13 +28,15 @@ COLOURS = {"wolf": "tab:blue", "fast": "tab:red", "slow": "tab:green", "random":
 
 @dataclass(frozen=True)
 class Bars:
-    """One panel of grouped bars: ``values[series][group] = (mean, half_width)``."""
+    """One panel of grouped bars: ``values[series][group] = (mean, half_width)``;
+    ``thesis[series][group]``: the thesis's value for that bar (None where it states none)."""
 
     title: str
     groups: Sequence[str]
     values: dict[str, Sequence[tuple[float, float]]]
     ylabel: str
     bounds: tuple[float, float] | None = None
+    thesis: dict[str, Sequence[float | None]] | None = None
 
 
 @dataclass(frozen=True)
@@ -59,6 +62,7 @@ def _save(figure, path: Path) -> Path:
 
 BAR_CAPTION = ("Bars: means over runs (one run: over its trials). Whiskers: 95% t-intervals "
                "of the mean, clipped to the quantity's range.")
+THESIS_CAPTION = " Black diamonds: the thesis's values, where its text states them."
 CURVE_CAPTION = ("Lines: means over runs at each point. Bands: 95% t-intervals across runs, "
                  "clipped to the quantity's range.")
 
@@ -88,14 +92,23 @@ def bar_figure(path: Path, panels: Sequence[Bars], suptitle: str = "",
         n_series = len(panel.values)
         width = 0.8 / max(n_series, 1)
         x = np.arange(len(panel.groups))
+        marked = False
         for i, (label, values) in enumerate(panel.values.items()):
             means = np.array([m for m, _ in values], dtype=float)
             halves = np.nan_to_num(np.array([h for _, h in values], dtype=float))
             low, high = clipped(means, halves, panel.bounds)
-            ax.bar(x + (i - (n_series - 1) / 2) * width, means, width,
-                   yerr=np.vstack([means - low, high - means]),
+            at = x + (i - (n_series - 1) / 2) * width
+            ax.bar(at, means, width, yerr=np.vstack([means - low, high - means]),
                    capsize=3, label=label, color=_colour(label, i), edgecolor="black",
                    linewidth=0.5)
+            stated = (panel.thesis or {}).get(label)
+            if stated is not None:
+                shown = [(a, v) for a, v in zip(at, stated, strict=True) if v is not None]
+                if shown:
+                    ax.plot(*zip(*shown, strict=True), linestyle="none", marker="D",
+                            color="black", markersize=6, zorder=3,
+                            label=None if marked else "thesis")
+                    marked = True
         ax.set_xticks(x, panel.groups)
         ax.set_title(panel.title)
         ax.set_ylabel(panel.ylabel)
@@ -103,6 +116,8 @@ def bar_figure(path: Path, panels: Sequence[Bars], suptitle: str = "",
         ax.legend(fontsize="small")
     if suptitle:
         figure.suptitle(suptitle)
+    if any(panel.thesis for panel in panels) and caption == BAR_CAPTION:
+        caption += THESIS_CAPTION
     _caption(figure, caption)
     return _save(figure, path)
 

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from keepout.experiments.stats import LEVEL, Claim
+from keepout.experiments.thesis import Beside
 
 
 @dataclass(frozen=True)
@@ -80,11 +81,26 @@ def claims_section(claims: Sequence[Claim]) -> list[str]:
     return lines + [""]
 
 
+def thesis_section(rows: Sequence[Beside]) -> list[str]:
+    """The thesis's numbers beside ours: only values its text states, each with where."""
+    lines = ["## The thesis's numbers beside ours", "",
+             "Only values the thesis's text states are given (none is read off a plot: the "
+             "figures' images are not in the text); where it states none, the row says what "
+             "it does state. Ours: mean [95% interval] over runs.", "",
+             "| quantity | thesis | ours | thesis inside our interval | where the thesis "
+             "states it |", "|---|---|---|---|---|"]
+    lines += [f"| {r.quantity} | {r.thesis} | {r.ours} | {r.inside} | {r.where} |"
+              for r in rows]
+    return lines + [""]
+
+
 def render_report(title: str, config: dict, claims: Sequence[Claim], figures: Sequence[Path],
-                  timing: Timing, notes: Sequence[str], folder: Path) -> str:
+                  timing: Timing, notes: Sequence[str], folder: Path,
+                  thesis: Sequence[Beside] = ()) -> str:
     lines = [f"# {title}", ""]
     for note in notes:
         lines += [note, ""]
+    lines += thesis_section(thesis)
     lines += claims_section(claims)
     lines += ["## Figures", ""]
     for figure in figures:

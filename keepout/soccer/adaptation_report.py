@@ -138,8 +138,9 @@ def draw_figure(study: AdaptationStudy, path: Path) -> Path:
                 c = by_scenario[panel]
                 x = np.arange(1, len(c.esr) + 1)
                 axis.plot(x, c.esr, label=name)
-                axis.fill_between(x, c.esr - c.esr_half_width, c.esr + c.esr_half_width,
-                                  alpha=0.25)
+                # a success rate lies in [0, 1]: the band is clipped to it
+                axis.fill_between(x, np.clip(c.esr - c.esr_half_width, 0.0, 1.0),
+                                  np.clip(c.esr + c.esr_half_width, 0.0, 1.0), alpha=0.25)
             axis.plot(x, c.random_bound, "k:", label="random play")
             axis.plot(x, c.best_bound, "k--", label="best play")
             shown = [c.random_bound, c.best_bound] + [b[panel].esr
@@ -155,6 +156,10 @@ def draw_figure(study: AdaptationStudy, path: Path) -> Path:
                     f"({next(iter(next(iter(study.curves.values())).values())).runs} runs)",
                     fontsize=9)
     figure.tight_layout()
+    figure.text(0.5, -0.02, "Lines: ESR (probability-weighted success rate) averaged over "
+                "runs. Bands: 95% normal intervals of that mean over runs, clipped to [0, 1]. "
+                "Dotted and dashed: the ESR of a uniformly random play and of the best play.",
+                ha="center", va="top", fontsize=7, wrap=True)
     buffer = io.BytesIO()
     figure.savefig(buffer, format="png", dpi=110, bbox_inches="tight")
     plt.close(figure)

@@ -27,9 +27,12 @@ def test_experiments_write_table_figures_and_report(tmp_path, ray_local, game, c
         assert list(folder.glob("*.png"))
         report = (folder / "report.md").read_text()
         assert "## Claims" in report and "| **" not in report.split("## Figures")[1]
+        assert "| quantity | thesis | ours |" in report  # the thesis's numbers beside ours
         assert (folder / "config.json").is_file()
     if game == "keepout":  # the three experiments share the self-play runs
         assert len(list((out / "runs").glob("selfplay-*"))) == 4
+        assert "| 92% |" in (out / "challengers" / "report.md").read_text()
+        assert (out / "challengers" / "winning_rate.png").is_file()
     assert "verdict" in capsys.readouterr().out
 
 
