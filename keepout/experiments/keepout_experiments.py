@@ -160,9 +160,29 @@ def selfplay_task(params: dict, folder: Path, report: Report, inputs: dict) -> d
     }
 
 
+class _Peaks:
+    """A player that notes, at each of its decisions, its policy's largest probability
+    (§6.4.2's "most probable action in any state visited"); the rest is the player's."""
+
+    def __init__(self, player) -> None:  # noqa: ANN001 (any keepout player)
+        self._player, self.peaks = player, []
+
+    def act(self, features: np.ndarray, rng: np.random.Generator) -> int:
+        action = self._player.act(features, rng)
+        decision = self._player.last_decision
+        if decision is not None:
+            self.peaks.append(float(np.max(decision.probabilities)))
+        return action
+
+    def __getattr__(self, name: str):  # noqa: ANN204
+        return getattr(self._player, name)
+
+
 def _evaluate(train: dict, attacker: str, defender: str, trials: int, seed: int,
-              report: Report, offset: int) -> dict:
-    """Frozen players' evaluation as a result dict (mean, sd, n of the attacker's return)."""
+              report: Report, offset: int, peaks: bool = False) -> dict:
+    """Frozen players' evaluation as a result dict (mean, sd, n of the attacker's return);
+    with ``peaks``, also each side's mean largest action probability over its decisions
+    (``most_probable``)."""
     from keepout.task.evaluate import evaluate
     from keepout.task.players import make_player
     from keepout.task.training import TrainConfig
@@ -172,6 +192,8 @@ def _evaluate(train: dict, attacker: str, defender: str, trials: int, seed: int,
     match = KeepoutMatch(config.keepout, config.world_config())
     players = {"attacker": make_player(attacker, "attacker", config.keepout),
                "defender": make_player(defender, "defender", config.keepout)}
+    if peaks:
+        players = {side: _Peaks(player) for side, player in players.items()}
     count = [offset]
 
     def progress(_result) -> None:
@@ -180,8 +202,12 @@ def _evaluate(train: dict, attacker: str, defender: str, trials: int, seed: int,
 
     evaluation = evaluate(match, players, trials, seed, progress)
     returns = np.array([r.attacker_return for r in evaluation.results])
-    return {"value": float(returns.mean()), "sd": float(returns.std(ddof=1)) if trials > 1
-            else 0.0, "n": trials, "success": evaluation.success.mean}
+    out = {"value": float(returns.mean()), "sd": float(returns.std(ddof=1)) if trials > 1
+           else 0.0, "n": trials, "success": evaluation.success.mean}
+    if peaks:
+        out["most_probable"] = {side: float(np.mean(p.peaks)) if p.peaks else None
+                                for side, p in players.items()}
+    return out
 
 
 def challenger_task(params: dict, folder: Path, report: Report, inputs: dict) -> dict:
@@ -226,7 +252,7 @@ def pairing_task(params: dict, folder: Path, report: Report, inputs: dict) -> di
     spec = {side: final[side] if who == "LL" else "random"
             for side, who in zip(SIDES, PAIRINGS[params["pairing"]], strict=True)}
     return _evaluate(params["train"], spec["attacker"], spec["defender"], params["trials"],
-                     params["seed"], report, 0)
+                     params["seed"], report, 0, peaks=params["pairing"] == "LL v. LL")
 
 
 # -- task lists ----------------------------------------------------------------------------
@@ -400,9 +426,11 @@ def improvement_rows(cfg: KeepoutExperimentConfig, results: dict[str, dict]) -> 
         if task.params["kind"] != "pairing":
             continue
         p, res = task.params, results[task.key]
+        peaks = res.get("most_probable") or {}  # (LL v. LL; absent from older sweeps)
         rows.append({"algorithm": p["algorithm"], "run": p["run"], "pairing": p["pairing"],
                      "value": res["value"], "sd": res["sd"], "n": res["n"],
-                     "success": res["success"]})
+                     "success": res["success"],
+                     **{f"most_probable_{side}": peaks.get(side) for side in SIDES}})
     return rows
 
 
@@ -440,11 +468,18 @@ def improvement_claims(cfg: KeepoutExperimentConfig, rows: list[dict]) -> list[C
     return claims
 
 
-def improvement_thesis() -> list[Beside]:
-    """Figure 6.9 (no values stated), and the learned policies' most probable actions."""
-    why = "the evaluations keep outcomes, not the policies' action probabilities"
-    return [unstated("6.9", "improvement.png; results.csv"),
-            *(not_measured(MOST_PROBABLE_ACTION[side], why) for side in SIDES)]
+def improvement_thesis(cfg: KeepoutExperimentConfig, rows: list[dict]) -> list[Beside]:
+    """Figure 6.9 (no values stated), and WoLF's learned policies' most probable action,
+    averaged over the decisions of LL v. LL (one value per run)."""
+    out = [unstated("6.9", "improvement.png; results.csv")]
+    for side in SIDES:
+        values = [float(r[f"most_probable_{side}"]) for r in rows
+                  if r["algorithm"] == "wolf" and r["pairing"] == "LL v. LL"
+                  and r.get(f"most_probable_{side}") is not None]
+        out.append(beside(MOST_PROBABLE_ACTION[side], sample(values)) if values else
+                   not_measured(MOST_PROBABLE_ACTION[side], "no WoLF LL v. LL evaluation "
+                                "recorded its action probabilities"))
+    return out
 
 
 def curve_rows(cfg: KeepoutExperimentConfig, results: dict[str, dict]) -> list[dict]:
@@ -536,7 +571,7 @@ def experiments(cfg: KeepoutExperimentConfig) -> dict[str, Experiment]:
             improvement_tasks(cfg), lambda results: improvement_rows(cfg, results),
             lambda rows, folder: improvement_figures(cfg, rows, folder),
             lambda rows, _: improvement_claims(cfg, rows), improvement_tasks(full), NOTES,
-            thesis=lambda rows, _: improvement_thesis()),
+            thesis=lambda rows, _: improvement_thesis(cfg, rows)),
         "learning-curve": Experiment(
             "keepout", "learning-curve",
             "Keepout: expected value while learning (Figure 6.10)", spec,

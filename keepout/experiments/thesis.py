@@ -53,11 +53,13 @@ WINNING_RATE = {
 
 #: §6.4.2, "Learned Policies": "the most probable action in any state visited has
 #: probability on average around 40% in the attacker's learned policy, and 70% in the
-#: defender's". Not measured by these experiments (listed so the report says so).
+#: defender's". Ours: the mean over the decisions of WoLF's LL v. LL evaluation.
 MOST_PROBABLE_ACTION = {
-    "attacker": Stated("learned attacker: mean probability of its most probable action",
+    "attacker": Stated("WoLF's learned attacker: mean probability of its most probable "
+                       "action (LL v. LL decisions)",
                        0.40, "around 40%", "§6.4.2 Learned Policies (thesis text line 2413)"),
-    "defender": Stated("learned defender: mean probability of its most probable action",
+    "defender": Stated("WoLF's learned defender: mean probability of its most probable "
+                       "action (LL v. LL decisions)",
                        0.70, "around 70%", "§6.4.2 Learned Policies (thesis text line 2413)"),
 }
 

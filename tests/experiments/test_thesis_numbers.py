@@ -9,7 +9,7 @@ import pytest
 
 from keepout.experiments import goofspiel_experiments, keepout_experiments, plots
 from keepout.experiments.report import Timing, render_report
-from keepout.experiments.thesis import FIGURES, WINNING_RATE
+from keepout.experiments.thesis import FIGURES, MOST_PROBABLE_ACTION, WINNING_RATE
 
 THESIS_TEXT = Path("/work/shared/seed/000_c33b1d8e9300b579.txt")
 TIMING = Timing(1.0, {"selfplay": 1}, {"selfplay": 1.0}, 1, 1.0, 1.0)
@@ -105,3 +105,39 @@ def test_the_cited_lines_say_what_is_cited():
         # the statement's paragraph names its figure (6.8's follows the one that does)
         assert f"Figure {number}" in lines[said - 1] or (number == "6.8" and
                                                           "Figure 6.8" in lines[said - 5])
+
+
+def test_the_most_probable_action_is_measured_without_changing_the_evaluation(tmp_path):
+    """§6.4.2's 40% / 70%: each side's largest action probability averaged over its
+    decisions in LL v. LL; noting it leaves the trials as they were."""
+    from keepout.task.training import Run, TrainConfig
+
+    summary = Run(TrainConfig(trials=6, checkpoint_every=3), tmp_path / "run").train()
+    train = TrainConfig(trials=6).to_dict()
+    policies = {side: str(summary.policies[side]) for side in ("attacker", "defender")}
+    args = (train, policies["attacker"], policies["defender"], 3, 5, lambda _k: None, 0)
+    plain = keepout_experiments._evaluate(*args)
+    noted = keepout_experiments._evaluate(*args, peaks=True)
+    assert {k: noted[k] for k in plain} == plain and "most_probable" not in plain
+    n_actions = TrainConfig().keepout.n_actions
+    for side in ("attacker", "defender"):
+        assert 1 / n_actions < noted["most_probable"][side] <= 1.0
+    uniform = keepout_experiments._evaluate(train, "random", "random", 2, 5, lambda _k: None,
+                                            0, peaks=True)
+    np.testing.assert_allclose(list(uniform["most_probable"].values()), 1 / n_actions)
+
+
+def test_the_improvement_report_puts_40_and_70_percent_beside_ours():
+    cfg = keepout_experiments.KeepoutExperimentConfig(algorithms=("wolf",), runs=3)
+    rows = [{"algorithm": "wolf", "run": r, "pairing": pairing, "value": 0.5, "sd": 0.1,
+             "n": 10, "success": 0.5,
+             "most_probable_attacker": a if pairing == "LL v. LL" else None,
+             "most_probable_defender": d if pairing == "LL v. LL" else None}
+            for r, (a, d) in enumerate([(0.41, 0.50), (0.39, 0.52), (0.40, 0.51)])
+            for pairing in keepout_experiments.PAIRINGS]
+    thesis = keepout_experiments.experiments(cfg)["improvement"].thesis(rows, {})
+    by_quantity = {row.quantity: row for row in thesis}
+    attacker = by_quantity[MOST_PROBABLE_ACTION["attacker"].quantity]
+    defender = by_quantity[MOST_PROBABLE_ACTION["defender"].quantity]
+    assert attacker.thesis == "around 40%" and attacker.ours.startswith("40.0% [")
+    assert attacker.inside == "yes" and defender.inside == "no"
