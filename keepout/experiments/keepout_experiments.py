@@ -33,7 +33,15 @@ from keepout.experiments.experiment import Experiment
 from keepout.experiments.files import write_json_atomic
 from keepout.experiments.plots import LABEL, Bars, Curves, bar_figure, curve_figure
 from keepout.experiments.runner import Report, Task, input_folder, path_in_result, stored_path
-from keepout.experiments.stats import Claim, claim, group, paired_claim, sample
+from keepout.experiments.stats import Claim, Sample, claim, group, paired_claim, sample
+from keepout.experiments.thesis import (
+    MOST_PROBABLE_ACTION,
+    WINNING_RATE,
+    Beside,
+    beside,
+    not_measured,
+    unstated,
+)
 from keepout.settings import check_fields, from_spec, require, require_all
 from keepout.task.config import KeepoutConfig
 
@@ -152,9 +160,29 @@ def selfplay_task(params: dict, folder: Path, report: Report, inputs: dict) -> d
     }
 
 
+class _Peaks:
+    """A player that notes, at each of its decisions, its policy's largest probability
+    (§6.4.2's "most probable action in any state visited"); the rest is the player's."""
+
+    def __init__(self, player) -> None:  # noqa: ANN001 (any keepout player)
+        self._player, self.peaks = player, []
+
+    def act(self, features: np.ndarray, rng: np.random.Generator) -> int:
+        action = self._player.act(features, rng)
+        decision = self._player.last_decision
+        if decision is not None:
+            self.peaks.append(float(np.max(decision.probabilities)))
+        return action
+
+    def __getattr__(self, name: str):  # noqa: ANN204
+        return getattr(self._player, name)
+
+
 def _evaluate(train: dict, attacker: str, defender: str, trials: int, seed: int,
-              report: Report, offset: int) -> dict:
-    """Frozen players' evaluation as a result dict (mean, sd, n of the attacker's return)."""
+              report: Report, offset: int, peaks: bool = False) -> dict:
+    """Frozen players' evaluation as a result dict (mean, sd, n of the attacker's return);
+    with ``peaks``, also each side's mean largest action probability over its decisions
+    (``most_probable``)."""
     from keepout.task.evaluate import evaluate
     from keepout.task.players import make_player
     from keepout.task.training import TrainConfig
@@ -164,6 +192,8 @@ def _evaluate(train: dict, attacker: str, defender: str, trials: int, seed: int,
     match = KeepoutMatch(config.keepout, config.world_config())
     players = {"attacker": make_player(attacker, "attacker", config.keepout),
                "defender": make_player(defender, "defender", config.keepout)}
+    if peaks:
+        players = {side: _Peaks(player) for side, player in players.items()}
     count = [offset]
 
     def progress(_result) -> None:
@@ -172,8 +202,12 @@ def _evaluate(train: dict, attacker: str, defender: str, trials: int, seed: int,
 
     evaluation = evaluate(match, players, trials, seed, progress)
     returns = np.array([r.attacker_return for r in evaluation.results])
-    return {"value": float(returns.mean()), "sd": float(returns.std(ddof=1)) if trials > 1
-            else 0.0, "n": trials, "success": evaluation.success.mean}
+    out = {"value": float(returns.mean()), "sd": float(returns.std(ddof=1)) if trials > 1
+           else 0.0, "n": trials, "success": evaluation.success.mean}
+    if peaks:
+        out["most_probable"] = {side: float(np.mean(p.peaks)) if p.peaks else None
+                                for side, p in players.items()}
+    return out
 
 
 def challenger_task(params: dict, folder: Path, report: Report, inputs: dict) -> dict:
@@ -218,7 +252,7 @@ def pairing_task(params: dict, folder: Path, report: Report, inputs: dict) -> di
     spec = {side: final[side] if who == "LL" else "random"
             for side, who in zip(SIDES, PAIRINGS[params["pairing"]], strict=True)}
     return _evaluate(params["train"], spec["attacker"], spec["defender"], params["trials"],
-                     params["seed"], report, 0)
+                     params["seed"], report, 0, peaks=params["pairing"] == "LL v. LL")
 
 
 # -- task lists ----------------------------------------------------------------------------
@@ -282,10 +316,20 @@ def challenger_rows(cfg: KeepoutExperimentConfig, results: dict[str, dict]) -> l
         if task.params["kind"] != "challenger":
             continue
         p, res = task.params, results[task.key]
+        selfplay = results[p["selfplay"]]
         rows.append({"algorithm": p["algorithm"], "run": p["run"], "side": p["side"],
                      "freeze": p["freeze"], "value": res["value"],
-                     "sd": res["sd"], "n": res["n"], "success": res["success"]})
+                     "sd": res["sd"], "n": res["n"], "success": res["success"],
+                     # the self-play run's final policy of this side (§6.4.2's 92% v. 85%)
+                     "winning_fraction": selfplay["winning_fraction"][p["side"]]})
     return rows
+
+
+def _winning(rows: list[dict], algorithm: str, side: str) -> Sample:
+    """The fraction of updates at the winning rate, one value per self-play run."""
+    by_run = {int(r["run"]): float(r["winning_fraction"]) for r in rows
+              if r["algorithm"] == algorithm and r["side"] == side}
+    return sample(list(by_run.values()))
 
 
 def _per_run(rows: list[dict], **match) -> list[tuple[float, float, int]]:
@@ -315,8 +359,17 @@ def challenger_figures(cfg: KeepoutExperimentConfig, rows: list[dict], folder: P
             values[LABEL[alg]] = [(s.mean, s.half_width)]
         panels.append(Bars(f"{side} policies ({note})", ["v. challenger"], values,
                            "attacker's expected discounted reward", VALUE_RANGE))
-    return [bar_figure(folder / "challengers.png", panels,
-                       "Keepout: results against challengers (cf. Figure 6.8)")]
+    figures = [bar_figure(folder / "challengers.png", panels,
+                          "Keepout: results against challengers (cf. Figure 6.8)")]
+    if "wolf" in cfg.algorithms:
+        summaries = [_winning(rows, "wolf", side) for side in SIDES]
+        panel = Bars(f"WoLF in self-play ({cfg.train_trials:,} trials)", list(SIDES),
+                     {"WoLF": [(s.mean, s.half_width) for s in summaries]},
+                     "fraction of updates at the winning rate δ_w", (0.0, 1.0),
+                     thesis={"WoLF": [WINNING_RATE[side].value for side in SIDES]})
+        figures.append(bar_figure(folder / "winning_rate.png", [panel],
+                                  "Keepout: use of the winning rate (§6.4.2)"))
+    return figures
 
 
 def challenger_claims(cfg: KeepoutExperimentConfig, rows: list[dict]) -> list[Claim]:
@@ -347,6 +400,14 @@ def challenger_claims(cfg: KeepoutExperimentConfig, rows: list[dict]) -> list[Cl
     return claims
 
 
+def challenger_thesis(cfg: KeepoutExperimentConfig, rows: list[dict]) -> list[Beside]:
+    """Figure 6.8 (no values stated) and the 92% / 85% use of the winning rate."""
+    out = [unstated("6.8", "challengers.png; results.csv")]
+    if "wolf" in cfg.algorithms:
+        out += [beside(WINNING_RATE[side], _winning(rows, "wolf", side)) for side in SIDES]
+    return out
+
+
 def winning_claims(results: dict[str, dict], cfg: KeepoutExperimentConfig) -> list[Claim]:
     """The thesis's 92% (attacker) v. 85% (defender) of updates at the winning rate."""
     if "wolf" not in cfg.algorithms:
@@ -365,9 +426,11 @@ def improvement_rows(cfg: KeepoutExperimentConfig, results: dict[str, dict]) -> 
         if task.params["kind"] != "pairing":
             continue
         p, res = task.params, results[task.key]
+        peaks = res.get("most_probable") or {}  # (LL v. LL; absent from older sweeps)
         rows.append({"algorithm": p["algorithm"], "run": p["run"], "pairing": p["pairing"],
                      "value": res["value"], "sd": res["sd"], "n": res["n"],
-                     "success": res["success"]})
+                     "success": res["success"],
+                     **{f"most_probable_{side}": peaks.get(side) for side in SIDES}})
     return rows
 
 
@@ -403,6 +466,20 @@ def improvement_claims(cfg: KeepoutExperimentConfig, rows: list[dict]) -> list[C
                   "LL v. R", ll_r, ">", "R v. LL", r_ll),
         ]
     return claims
+
+
+def improvement_thesis(cfg: KeepoutExperimentConfig, rows: list[dict]) -> list[Beside]:
+    """Figure 6.9 (no values stated), and WoLF's learned policies' most probable action,
+    averaged over the decisions of LL v. LL (one value per run)."""
+    out = [unstated("6.9", "improvement.png; results.csv")]
+    for side in SIDES:
+        values = [float(r[f"most_probable_{side}"]) for r in rows
+                  if r["algorithm"] == "wolf" and r["pairing"] == "LL v. LL"
+                  and r.get(f"most_probable_{side}") is not None]
+        out.append(beside(MOST_PROBABLE_ACTION[side], sample(values)) if values else
+                   not_measured(MOST_PROBABLE_ACTION[side], "no WoLF LL v. LL evaluation "
+                                "recorded its action probabilities"))
+    return out
 
 
 def curve_rows(cfg: KeepoutExperimentConfig, results: dict[str, dict]) -> list[dict]:
@@ -486,17 +563,20 @@ def experiments(cfg: KeepoutExperimentConfig) -> dict[str, Experiment]:
             spec, challenger_tasks(cfg), lambda results: challenger_rows(cfg, results),
             lambda rows, folder: challenger_figures(cfg, rows, folder),
             lambda rows, results: challenger_claims(cfg, rows) + winning_claims(results, cfg),
-            challenger_tasks(full), NOTES),
+            challenger_tasks(full), NOTES,
+            thesis=lambda rows, _: challenger_thesis(cfg, rows)),
         "improvement": Experiment(
             "keepout", "improvement",
             "Keepout: improvement over the initial policy (Figure 6.9)", spec,
             improvement_tasks(cfg), lambda results: improvement_rows(cfg, results),
             lambda rows, folder: improvement_figures(cfg, rows, folder),
-            lambda rows, _: improvement_claims(cfg, rows), improvement_tasks(full), NOTES),
+            lambda rows, _: improvement_claims(cfg, rows), improvement_tasks(full), NOTES,
+            thesis=lambda rows, _: improvement_thesis(cfg, rows)),
         "learning-curve": Experiment(
             "keepout", "learning-curve",
             "Keepout: expected value while learning (Figure 6.10)", spec,
             selfplay_tasks(cfg), lambda results: curve_rows(cfg, results),
             lambda rows, folder: curve_figures(cfg, rows, folder),
-            lambda rows, _: curve_claims(cfg, rows), selfplay_tasks(full), NOTES),
+            lambda rows, _: curve_claims(cfg, rows), selfplay_tasks(full), NOTES,
+            thesis=lambda rows, _: [unstated("6.10", "learning_curve.png; results.csv")]),
     }
