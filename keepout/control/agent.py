@@ -340,7 +340,7 @@ class RobotController:
         self.field = field
         self.command_latency = float(config.command_latency)
         tc = tracker_config or TrackerConfig(
-            position_noise=max(config.position_noise, 1e-4),
+            position_noise=max(config.tracking_noise, 1e-4),
             angle_noise=max(config.angle_noise, 1e-3),
         )
         self.tracker = Tracker(name, kind, self.command_latency, tc)

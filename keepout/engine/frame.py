@@ -117,9 +117,10 @@ class EngineArrays(structref.StructRefProxy):
     ``world_row`` (its row in the world), ``ball_means`` / ``ball_covariances`` /
     ``ball_states`` (its ball filter, :mod:`keepout.engine.ball`). The world's: the command
     delay line (``commands_*``), MuJoCo's ``qpos``, ``qvel``, ``xfrc_applied`` and
-    ``sensordata``, the robots' and the ball's qpos addresses, the motors, the camera's noise
-    and scratch frame, the observation delay line (``arrivals_*``). The task's: the command
-    ``record`` and the referee's ``referee_params``."""
+    ``sensordata``, the robots' and the ball's qpos addresses, the motors, the camera's noise,
+    its cameras (``strips``, ``seen``: :mod:`keepout.sim.camera`) and scratch frame, the
+    observation delay line (``arrivals_*``). The task's: the command ``record`` and the
+    referee's ``referee_params``."""
 
 
 _FIELDS = (
@@ -127,8 +128,8 @@ _FIELDS = (
     "ball_means", "ball_covariances", "ball_states", "ball_numbers",
     "commands_due", "commands_rows", "commands_state", "qpos", "qvel", "xfrc_applied",
     "qpos_index", "ball_qpos", "motors", "sensordata", "noise", "drops", "cursor", "sigma",
-    "ball_sigma", "frame", "arrivals_due", "arrivals_rows", "arrivals_state", "record",
-    "referee_params",
+    "ball_sigma", "strips", "seen", "frame", "arrivals_due", "arrivals_rows", "arrivals_state",
+    "record", "referee_params",
 )
 structref.define_proxy(EngineArrays, EngineArraysType, _FIELDS)
 
@@ -137,15 +138,15 @@ structref.define_proxy(EngineArrays, EngineArraysType, _FIELDS)
 def engine_arrays(robots, n_commands, last_seen, refill_after, latency, own_row, world_row,  # noqa: ANN001, PLR0913
                   ball_means, ball_covariances, ball_states, ball_numbers, commands_due,
                   commands_rows, commands_state, qpos, qvel, xfrc_applied, qpos_index,
-                  ball_qpos, motors, sensordata, noise, drops, cursor, sigma, ball_sigma, frame,
-                  arrivals_due, arrivals_rows, arrivals_state, record,
+                  ball_qpos, motors, sensordata, noise, drops, cursor, sigma, ball_sigma, strips,
+                  seen, frame, arrivals_due, arrivals_rows, arrivals_state, record,
                   referee_params) -> EngineArrays:
     return EngineArrays(robots, n_commands, last_seen, refill_after, latency, own_row,
                         world_row, ball_means, ball_covariances, ball_states, ball_numbers,
                         commands_due, commands_rows, commands_state, qpos, qvel, xfrc_applied,
                         qpos_index, ball_qpos, motors, sensordata, noise, drops, cursor, sigma,
-                        ball_sigma, frame, arrivals_due, arrivals_rows, arrivals_state, record,
-                        referee_params)
+                        ball_sigma, strips, seen, frame, arrivals_due, arrivals_rows,
+                        arrivals_state, record, referee_params)
 
 
 @numba.njit(cache=True)
@@ -191,7 +192,7 @@ def capture_into(s: Stepping, e: EngineArrays, time: float, at: int) -> None:
     """The camera's frame of the true state at ``time`` into the observation delay line,
     due at step ``at`` (it has room), unless the frame is lost."""
     if capture_frame(e.qpos, e.qpos_index, e.ball_qpos, e.noise, e.drops, e.cursor, e.sigma,
-                     e.ball_sigma, s.drop_probability, time, e.frame):
+                     e.ball_sigma, s.drop_probability, time, e.frame, e.strips, e.seen):
         push_row(e.arrivals_due, e.arrivals_rows, e.arrivals_state, at, e.frame)
 
 

@@ -92,7 +92,7 @@ class Engine:
         self.referee = no_referee.address if referee is None else int(referee)
         self.referee_params = np.ascontiguousarray(referee_params, dtype=float)
         self.ball_filter = ball_filter if ball_filter is not None else BallFilterConfig()
-        self._ball_numbers = self.ball_filter.numbers(max(world.config.position_noise, 1e-4))
+        self._ball_numbers = self.ball_filter.numbers(max(world.config.tracking_noise, 1e-4))
         self.ball_means = np.zeros((n, 4))
         self.ball_covariances = np.zeros((n, 4, 4))
         self.ball_states = np.zeros((n, 3))  # [time, seen, restarts], :mod:`.ball`
@@ -271,7 +271,7 @@ class Engine:
         line, arrivals = world.commands, world.observations
         self._robot_list()
         robots = self._robots
-        key = (robots, camera.noise, line.due, arrivals.due)
+        key = (robots, camera.noise, camera.seen, line.due, arrivals.due)
         held = self._bundle
         if held is None or any(a is not b for a, b in zip(key, held[1], strict=True)):
             bundle = engine_arrays(
@@ -280,7 +280,8 @@ class Engine:
                 self.ball_states, self._ball_numbers, line.due, line.rows, line.state,
                 world.qpos, world.data.qvel, world.data.xfrc_applied, world.qpos_index,
                 world.ball_qpos, world.motors, world.sensordata, camera.noise, camera.drops,
-                camera.cursor, camera.sigma, camera.ball_sigma, self._frame, arrivals.due,
+                camera.cursor, camera.sigma, camera.ball_sigma, camera.strips, camera.seen,
+                self._frame, arrivals.due,
                 arrivals.rows, arrivals.state, self.record.array, self.referee_params)
             self._bundle = held = (bundle, key)
         return held[0]

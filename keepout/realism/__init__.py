@@ -5,19 +5,15 @@ noise, latency or lost frames) and ``modern`` (recent small-size vision: about 7
 of ms, sub-mm noise per camera, about 2 cm between overlapping cameras, occasional
 outages). Each is a TOML file in this folder: a ``[world]`` table of
 :class:`~keepout.sim.config.WorldConfig` fields and a ``[cameras]`` table of the
-multi-camera effects. ``--realism NAME|FILE`` takes a preset's name or a file's path.
-
-The ``[cameras]`` effects (disagreement, outages) are read and checked, but keepout's camera
-(:mod:`keepout.sim.camera`) simulates one camera with independent noise and drops only: they
-are not applied yet, and :func:`load_realism` says so when a preset sets them.
+multi-camera effects (:data:`CAMERA_KEYS`: the same config's camera fields, simulated by
+:mod:`keepout.sim.camera`). ``--realism NAME|FILE`` takes a preset's name or a file's path.
 """
 
 from __future__ import annotations
 
 import argparse
-import math
+import dataclasses
 import tomllib
-import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -29,39 +25,43 @@ PRESETS = ("thesis", "ideal", "modern")
 DEFAULT_REALISM = "thesis"
 
 
+#: ``[cameras]`` key -> the :class:`WorldConfig` field it sets.
+CAMERA_KEYS = {"count": "cameras", "overlap": "camera_overlap",
+               "disagreement": "disagreement", "outage_rate": "outage_rate",
+               "camera_outage_rate": "camera_outage_rate", "outage_duration": "outage_duration"}
+
+
 @dataclass(frozen=True)
 class Realism:
-    """A preset: its name, the world's sensing, and the multi-camera effects (m, 1/s, s)."""
+    """A preset: its name and the world's sensing (camera effects included)."""
 
     name: str
     world: WorldConfig
-    disagreement: float = 0.0
-    outage_rate: float = 0.0
-    outage_duration: float = 0.0
+
+    @property
+    def disagreement(self) -> float:
+        return self.world.disagreement
+
+    @property
+    def outage_rate(self) -> float:
+        return self.world.outage_rate
+
+    @property
+    def outage_duration(self) -> float:
+        return self.world.outage_duration
 
 
-class CameraEffectsWarning(UserWarning):
-    """A preset asks for camera effects the simulated camera does not have yet."""
-
-
-def _cameras(spec: object, where: str) -> dict[str, float]:
-    keys = ("disagreement", "outage_rate", "outage_duration")
+def _cameras(spec: object, where: str) -> dict[str, object]:
+    """The ``[cameras]`` table as :class:`WorldConfig` fields (checked there)."""
     if spec is None:
-        return dict.fromkeys(keys, 0.0)
+        return {}
     if not isinstance(spec, dict):
         raise ValueError(f"{where}: [cameras] must be a table")
-    unknown = sorted(set(spec) - set(keys))
+    unknown = sorted(set(spec) - set(CAMERA_KEYS))
     if unknown:
-        raise ValueError(f"{where}: unknown [cameras] settings: {', '.join(unknown)}")
-    out = {}
-    for key in keys:
-        value = spec.get(key, 0.0)
-        if isinstance(value, bool) or not isinstance(value, int | float) \
-                or not math.isfinite(value) or value < 0:
-            raise ValueError(f"{where}: cameras.{key} must be a finite number >= 0, "
-                             f"got {value!r}")
-        out[key] = float(value)
-    return out
+        raise ValueError(f"{where}: unknown [cameras] settings: {', '.join(unknown)}; "
+                         f"known: {', '.join(CAMERA_KEYS)}")
+    return {CAMERA_KEYS[key]: value for key, value in spec.items()}
 
 
 def load_realism(name_or_path: str | Path) -> Realism:
@@ -78,14 +78,37 @@ def load_realism(name_or_path: str | Path) -> Realism:
     unknown = sorted(set(spec) - {"name", "world", "cameras"})
     if unknown:
         raise ValueError(f"realism file {path}: unknown settings: {', '.join(unknown)}")
-    world = from_spec(WorldConfig, spec.get("world", {}), "realism world")
-    realism = Realism(str(spec.get("name", path.stem)), world,
-                      **_cameras(spec.get("cameras"), f"realism file {path}"))
-    if realism.disagreement or realism.outage_rate:
-        warnings.warn(f"realism {realism.name!r}: camera disagreement and outages are not "
-                      "simulated yet (one camera, independent noise and drops)",
-                      CameraEffectsWarning, stacklevel=2)
-    return realism
+    world = spec.get("world", {})
+    if not isinstance(world, dict):
+        raise ValueError(f"realism file {path}: [world] must be a table")
+    cameras = _cameras(spec.get("cameras"), f"realism file {path}")
+    clash = sorted(set(world) & set(cameras))
+    if clash:
+        raise ValueError(f"realism file {path}: {', '.join(clash)} set in both [world] and "
+                         "[cameras]")
+    try:
+        config = from_spec(WorldConfig, {**world, **cameras}, "realism world")
+    except ValueError as error:
+        raise ValueError(f"realism file {path}: {error}") from None
+    return Realism(str(spec.get("name", path.stem)), config)
+
+
+def realism_world(name_or_path: str | Path) -> WorldConfig:
+    """The world config of a preset or file (:func:`load_realism`)."""
+    return load_realism(name_or_path).world
+
+
+def realism_name(world: WorldConfig) -> str:
+    """The preset ``world`` is, or ``"custom"``."""
+    for name in PRESETS:
+        if load_realism(name).world == world:
+            return name
+    return "custom"
+
+
+def world_fields() -> tuple[str, ...]:
+    """Every :class:`WorldConfig` field a preset sets."""
+    return tuple(f.name for f in dataclasses.fields(WorldConfig))
 
 
 def add_realism_argument(parser: argparse.ArgumentParser) -> None:
@@ -95,4 +118,5 @@ def add_realism_argument(parser: argparse.ArgumentParser) -> None:
                              f"same layout (default {DEFAULT_REALISM})")
 
 
-__all__ = ["PRESETS", "Realism", "add_realism_argument", "load_realism"]
+__all__ = ["CAMERA_KEYS", "PRESETS", "Realism", "add_realism_argument", "load_realism",
+           "realism_name", "realism_world"]

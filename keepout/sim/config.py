@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from keepout.settings import check_fields
+from keepout.settings import check_fields, from_spec
 
 #: Default physics step: 1/600 s, so one 30 Hz camera frame is exactly 20 steps.
 DEFAULT_PHYSICS_DT = 1.0 / 600.0
@@ -49,6 +49,20 @@ class WorldConfig:
         observation_latency: delay from capture to the observation's arrival, s.
         command_latency: delay from a command being sent to the wheels executing it, s.
             The two latencies add up to the thesis's 100 ms by default (2/3 and 1/3).
+        cameras: cameras tiling the field along x (small-size vision uses several, each
+            covering a strip; keepout's thesis camera is one).
+        camera_overlap: width of the band about each boundary between neighbouring
+            cameras' strips that both see, m.
+        disagreement: distance between two overlapping cameras' views of one object (their
+            systematic calibration offsets, +-disagreement/2 along one random direction), m;
+            an object in an overlap is reported by one of the cameras seeing it, chosen
+            afresh each frame.
+        outage_rate: outages of each robot and of the ball (missing from the frames while
+            the others are seen), per second.
+        camera_outage_rate: outages of each camera (every object only it sees is missing),
+            per second.
+        outage_duration: how long an outage lasts, s (a whole number of frames, at least
+            one). Every camera effect is off by default: the thesis's single camera.
     """
 
     physics_dt: float = DEFAULT_PHYSICS_DT
@@ -58,14 +72,24 @@ class WorldConfig:
     drop_probability: float = 0.0
     observation_latency: float = DEFAULT_TOTAL_LATENCY * 2 / 3
     command_latency: float = DEFAULT_TOTAL_LATENCY / 3
+    cameras: int = 1
+    camera_overlap: float = 0.0
+    disagreement: float = 0.0
+    outage_rate: float = 0.0
+    camera_outage_rate: float = 0.0
+    outage_duration: float = 0.0
 
     def __post_init__(self) -> None:
         check_fields(self)
+        if self.cameras < 1:
+            raise ValueError(f"cameras must be at least 1, got {self.cameras!r}")
         for name in ("physics_dt", "camera_rate"):
             value = getattr(self, name)
             if not np.isfinite(value) or value <= 0:
                 raise ValueError(f"{name} must be a positive number, got {value!r}")
-        for name in ("position_noise", "angle_noise", "observation_latency", "command_latency"):
+        for name in ("position_noise", "angle_noise", "observation_latency", "command_latency",
+                     "camera_overlap", "disagreement", "outage_rate", "camera_outage_rate",
+                     "outage_duration"):
             value = getattr(self, name)
             if not np.isfinite(value) or value < 0:
                 raise ValueError(f"{name} must be finite and non-negative, got {value!r}")
@@ -78,6 +102,28 @@ class WorldConfig:
                 f"{self.physics_dt} s ({steps:.4f} steps per frame); choose physics_dt = "
                 f"1/(camera_rate * k) for a whole number k"
             )
+
+    @property
+    def camera_effects(self) -> bool:
+        """Whether any multi-camera effect (disagreement, outages) is on."""
+        return bool(self.disagreement or self.outage_rate or self.camera_outage_rate)
+
+    @property
+    def tracking_noise(self) -> float:
+        """The position noise a tracker should expect, m: the camera's, widened by half the
+        cameras' disagreement (a robot in an overlap jumps between two offsets)."""
+        if not self.disagreement:
+            return self.position_noise
+        return float(np.hypot(self.position_noise, self.disagreement / 2))
+
+    @property
+    def outage_frames(self) -> int:
+        """Frames an outage lasts (at least one)."""
+        return max(1, round(self.outage_duration * self.camera_rate))
+
+    @classmethod
+    def from_dict(cls, spec: dict) -> WorldConfig:
+        return from_spec(cls, spec, "world")
 
     @property
     def frame_dt(self) -> float:

@@ -200,6 +200,8 @@ class World:
             self.config.drop_probability,
             np.random.default_rng(seed),
             ball=ball,
+            config=self.config,
+            field_length=self.field.length,
         )
         # rows [robot, wheel speeds (rad/s), zero-padded]
         self.commands = DelayLine(self.config.steps(self.config.command_latency),
@@ -370,7 +372,7 @@ class World:
         camera.ready()
         if capture_frame(self.qpos, self.qpos_index, self.ball_qpos, camera.noise,
                          camera.drops, camera.cursor, camera.sigma, camera.ball_sigma,
-                         camera.drop_probability, self.time, frame):
+                         camera.drop_probability, self.time, frame, camera.strips, camera.seen):
             line.push(self.step_count, frame)
 
     def step_frame(self, commands: Mapping[str, np.ndarray] | None = None) -> list[Observation]:

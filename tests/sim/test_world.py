@@ -321,7 +321,7 @@ def test_compiled_camera_and_pose_kernels_match_numpy():
     sigma, cursor, out = np.array([0.002, 0.002, 0.02]), np.zeros(1, dtype=np.int64), np.empty(9)
     for k, kept in enumerate([1, 0, 1]):
         assert capture_frame(qpos, index, 4, noise, drops, cursor, sigma, 0.003, 0.1, 0.25 * k,
-                             out) == kept
+                             out, np.zeros((0, 4)), np.zeros((4, 3, 1))) == kept
         assert cursor[0] == k + 1
         if kept:
             expected = gathered + noise[k, :2] * sigma

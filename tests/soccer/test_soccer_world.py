@@ -6,7 +6,7 @@ import warnings
 import numpy as np
 import pytest
 
-from keepout.realism import CameraEffectsWarning, load_realism
+from keepout.realism import load_realism
 from keepout.sim.config import WorldConfig
 from keepout.soccer.field import FIELDS, field_preset, mirror
 from keepout.soccer.referee import Call
@@ -87,9 +87,9 @@ def test_realism_presets():
     assert load_realism("thesis").world == WorldConfig()
     ideal = load_realism("ideal").world
     assert ideal.position_noise == ideal.angle_noise == ideal.total_latency == 0.0
-    with pytest.warns(CameraEffectsWarning):
-        modern = load_realism("modern")
+    modern = load_realism("modern")
     assert modern.world.camera_rate == 73.0 and modern.disagreement == 0.02
+    assert modern.world.cameras == 2 and modern.world.camera_effects
     assert modern.world.total_latency < 0.1 and modern.world.position_noise < 0.001
 
 
