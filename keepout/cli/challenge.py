@@ -151,7 +151,8 @@ def _keepout(args: argparse.Namespace) -> int:
     train = TrainConfig(attacker=players["attacker"], defender=players["defender"],
                         trials=args.trials, seed=args.seed,
                         checkpoint_every=args.checkpoint_every, keepout=config,
-                        latency=task.latency, position_noise=task.position_noise)
+                        latency=task.latency, position_noise=task.position_noise,
+                        realism=task.realism, sensing=task.sensing)
     from keepout.cli.report import emit, estimate, success, success_line
     from keepout.task.evaluate import Estimate
     from keepout.task.rules import Outcome

@@ -51,6 +51,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--seed", type=numbers.seed, help="base seed of the sweep")
     parser.add_argument("--algorithms", help="comma-separated, of wolf,fast,slow")
     parser.add_argument("--out", help="sweep folder (default: runs/experiments/<game>)")
+    from keepout.realism import add_realism_argument
+
+    add_realism_argument(parser, None, "thesis; keepout only: sets the sensing, and latency "
+                                       "and position_noise unless the file or --set does")
     parser.add_argument("--address", help="join a Ray cluster (auto, ray://host:10001); "
                                           "the folder must be on a shared filesystem")
     parser.add_argument("--num-cpus", type=numbers.count, help="CPUs of the local Ray instance")
@@ -93,6 +97,17 @@ def settings(args: argparse.Namespace) -> dict:
             spec[name] = getattr(args, name)
     if args.algorithms:
         spec["algorithms"] = [a.strip() for a in args.algorithms.split(",") if a.strip()]
+    if args.realism is not None:
+        if args.game != "keepout":
+            raise ValueError(f"--realism: {args.game} builds no world (keepout only)")
+        import dataclasses
+
+        from keepout.realism import load_realism
+
+        realism = load_realism(args.realism)
+        spec["realism"], spec["sensing"] = realism.name, dataclasses.asdict(realism.world)
+        spec.setdefault("latency", realism.world.total_latency)
+        spec.setdefault("position_noise", realism.world.position_noise)
     return spec
 
 
@@ -127,11 +142,8 @@ def run_experiment_command(args: argparse.Namespace) -> int:
     announce(args.quiet)
     if args.game == "keepout":
         from keepout.cli.warmup import warm_up_keepout
-        from keepout.task.saved_policy import TaskSettings
-
         config = keepout_experiments.KeepoutExperimentConfig.from_dict(spec)
-        warm_up_keepout(TaskSettings(config.keepout, config.latency, config.position_noise),
-                        args.quiet)
+        warm_up_keepout(config.task, args.quiet)
     options = RayOptions(address=args.address, num_cpus=args.num_cpus,
                          max_retries=args.max_retries, quiet=args.quiet)
     report = run_experiment(experiment, out, options,

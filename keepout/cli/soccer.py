@@ -145,6 +145,9 @@ def _register_plays(sub: argparse._SubParsersAction) -> None:
     plays.add_argument("--max-retries", type=numbers.count0, default=3)
     plays.add_argument("--quiet", action="store_true", help="no progress bar")
     plays.add_argument("--out", default="soccer-plays", metavar="DIR")
+    from keepout.realism import add_realism_argument
+
+    add_realism_argument(plays)
     plays.set_defaults(func=_plays)
 
 
@@ -166,7 +169,8 @@ def _plays(args: argparse.Namespace) -> int:
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out {out} exists and is not a folder")
     config = EvaluationConfig(trials=args.trials, seed=args.seed, chunk=args.chunk,
-                              time_limit=args.time_limit, trial=args.trial or MATCH_TRIAL)
+                              time_limit=args.time_limit, trial=args.trial or MATCH_TRIAL,
+                              realism=args.realism)
     options = RayOptions(address=args.address, num_cpus=args.num_cpus,
                          max_retries=args.max_retries)
     measured, check, paths = run_evaluation(config, out, options, in_process=args.in_process,

@@ -3,7 +3,8 @@
 An option left out takes the saved policy's setting when the command plays a saved policy
 (``keepout.task.saved_policy``), else the default shown in ``--help``; an option given that
 differs from a policy's setting is refused, naming the difference, unless
-``--allow-mismatch`` is given.
+``--allow-mismatch`` is given. ``--realism NAME|FILE`` sets the world's sensing (and the
+defaults of ``--latency`` and ``--noise``) from a preset (:mod:`keepout.realism`).
 """
 
 from __future__ import annotations
@@ -40,10 +41,14 @@ def add_task_options(parser: argparse.ArgumentParser, seed: bool = True) -> None
                              "zero, as in the thesis (optimistic for the defender) "
                              f"(default: lowest, {_FROM_POLICY})")
     parser.add_argument("--latency", type=numbers.non_negative, default=None,
-                        help=f"total latency, s (default: {d['latency']}, {_FROM_POLICY})")
+                        help=f"total latency, s (default: the realism preset's, {d['latency']} "
+                             f"for thesis, {_FROM_POLICY})")
     parser.add_argument("--noise", type=numbers.non_negative, default=None,
-                        help=f"camera position noise σ, m (default: {d['noise']}, "
-                             f"{_FROM_POLICY})")
+                        help=f"camera position noise σ, m (default: the realism preset's, "
+                             f"{d['noise']} for thesis, {_FROM_POLICY})")
+    from keepout.realism import add_realism_argument
+
+    add_realism_argument(parser, None, f"thesis, {_FROM_POLICY}")
     parser.add_argument("--allow-mismatch", action="store_true",
                         help="play a saved policy under task settings other than its own "
                              "(a warning instead of an error)")
@@ -54,16 +59,23 @@ def add_task_options(parser: argparse.ArgumentParser, seed: bool = True) -> None
 def task_settings(args: argparse.Namespace, policies: list[str]):
     """The TaskSettings the command plays under: the options given, the rest from the saved
     policies among ``policies`` (specs ending in ``.npz``), else the defaults."""
+    from keepout.realism import DEFAULT_REALISM, load_realism
     from keepout.task.config import KeepoutConfig
     from keepout.task.saved_policy import TaskSettings, resolve
 
+    realism = load_realism(args.realism or DEFAULT_REALISM)
     values = {name: getattr(args, name) for name in DEFAULTS}
     explicit = {FIELDS[name] for name, value in values.items() if value is not None}
-    full = {name: DEFAULTS[name] if value is None else value for name, value in values.items()}
+    defaults = {**DEFAULTS, "latency": realism.world.total_latency,
+                "noise": realism.world.position_noise}
+    if args.realism is not None:  # the preset's sensing, latency and noise are given
+        explicit |= set(TaskSettings().flat()) - set(KeepoutConfig().to_dict())
+    full = {name: defaults[name] if value is None else value for name, value in values.items()}
     given = TaskSettings(
         KeepoutConfig(circle_radius=full["radius"], attacker_kind=full["attacker_kind"],
                       defender_kind=full["defender_kind"],
                       collision_rule=full["collision_rule"], critic_start=full["critic_start"]),
-        latency=full["latency"], position_noise=full["noise"])
+        latency=full["latency"], position_noise=full["noise"], realism=realism.name,
+        sensing=realism.world)
     saved = [spec for spec in policies if str(spec).endswith(".npz")]
     return resolve(saved, given, explicit, args.allow_mismatch)

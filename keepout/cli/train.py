@@ -57,7 +57,8 @@ def run_train(args: argparse.Namespace) -> int:
     config = TrainConfig(attacker=args.attacker, defender=args.defender, trials=args.trials,
                          seed=args.seed, checkpoint_every=args.checkpoint_every,
                          keepout=task.keepout, latency=task.latency,
-                         position_noise=task.position_noise)
+                         position_noise=task.position_noise, realism=task.realism,
+                         sensing=task.sensing)
     if args.out is None and args.resume:
         raise ValueError("--resume needs --out, the folder of the run to continue")
     with Run(config, args.out or next_free_folder("runs/keepout"), resume=args.resume) as run:

@@ -35,6 +35,7 @@ from keepout.experiments.plots import LABEL, Bars, Curves, bar_figure, curve_fig
 from keepout.experiments.runner import Report, Task, input_folder, path_in_result, stored_path
 from keepout.experiments.stats import Claim, claim, group, paired_claim, sample
 from keepout.settings import check_fields, from_spec, require, require_all
+from keepout.sim.config import WorldConfig
 from keepout.task.config import KeepoutConfig
 
 SIDES = ("attacker", "defender")
@@ -57,6 +58,8 @@ class KeepoutExperimentConfig:
     keepout: the task's rules and representation.
     latency: total latency, s.
     position_noise: camera position noise, m.
+    realism, sensing: the realism preset's name and world (left out of the files when the
+        thesis's).
     """
 
     algorithms: tuple[str, ...] = ("wolf", "fast", "slow")
@@ -71,6 +74,8 @@ class KeepoutExperimentConfig:
     keepout: KeepoutConfig = field(default_factory=KeepoutConfig)
     latency: float = 0.1
     position_noise: float = 0.002
+    realism: str = "thesis"
+    sensing: WorldConfig = field(default_factory=WorldConfig)
 
     def __post_init__(self) -> None:
         check_fields(self)
@@ -86,10 +91,19 @@ class KeepoutExperimentConfig:
                 f"a list of trial counts in 1..train_trials ({self.train_trials})")
 
     def to_dict(self) -> dict:
-        spec = dataclasses.asdict(self)
-        spec["keepout"] = self.keepout.to_dict()
+        from keepout.task.training import settings_dict
+
+        spec = settings_dict(self)
         spec["algorithms"], spec["freeze_at"] = list(self.algorithms), list(self.freeze_at)
         return spec
+
+    @property
+    def task(self):  # noqa: ANN201
+        """The :class:`~keepout.task.saved_policy.TaskSettings` every run plays under."""
+        from keepout.task.saved_policy import TaskSettings
+
+        return TaskSettings(self.keepout, self.latency, self.position_noise, self.realism,
+                            self.sensing)
 
     @classmethod
     def from_dict(cls, spec: dict) -> KeepoutExperimentConfig:
@@ -101,7 +115,8 @@ class KeepoutExperimentConfig:
 
         return TrainConfig(attacker=attacker, defender=defender, trials=trials, seed=seed,
                            checkpoint_every=self.checkpoint_every, keepout=self.keepout,
-                           latency=self.latency, position_noise=self.position_noise).to_dict()
+                           latency=self.latency, position_noise=self.position_noise,
+                           realism=self.realism, sensing=self.sensing).to_dict()
 
 
 def derive_seed(*parts: int) -> int:
@@ -478,7 +493,8 @@ NOTES = (
 def experiments(cfg: KeepoutExperimentConfig) -> dict[str, Experiment]:
     """The three keepout experiments at ``cfg``'s sizes."""
     full = KeepoutExperimentConfig(keepout=cfg.keepout, latency=cfg.latency,
-                                   position_noise=cfg.position_noise)
+                                   position_noise=cfg.position_noise, realism=cfg.realism,
+                                   sensing=cfg.sensing)
     spec = cfg.to_dict()
     return {
         "challengers": Experiment(

@@ -93,30 +93,37 @@ def load_realism(name_or_path: str | Path) -> Realism:
     return Realism(str(spec.get("name", path.stem)), config)
 
 
-def realism_world(name_or_path: str | Path) -> WorldConfig:
-    """The world config of a preset or file (:func:`load_realism`)."""
-    return load_realism(name_or_path).world
-
-
 def realism_name(world: WorldConfig) -> str:
-    """The preset ``world`` is, or ``"custom"``."""
+    """The preset whose sensing ``world`` has, its latency and position noise aside (the
+    commands' ``--latency`` and ``--noise``), or ``"custom"``."""
+    own = {"position_noise": 0.0, "observation_latency": 0.0, "command_latency": 0.0}
     for name in PRESETS:
-        if load_realism(name).world == world:
+        if dataclasses.replace(load_realism(name).world, **own) == \
+                dataclasses.replace(world, **own):
             return name
     return "custom"
 
 
-def world_fields() -> tuple[str, ...]:
-    """Every :class:`WorldConfig` field a preset sets."""
-    return tuple(f.name for f in dataclasses.fields(WorldConfig))
+def resolve_realism(realism: str | Path | None, world: WorldConfig | None,
+                    what: str = "an environment") -> tuple[str | None, WorldConfig | None]:
+    """A constructor's ``realism=`` and ``world_config=`` as (name, world): the preset's
+    when ``realism`` is given (with ``world_config`` too, an error), else as they were."""
+    if realism is None:
+        return None, world
+    if world is not None:
+        raise ValueError(f"{what} takes realism= or world_config=, not both")
+    preset = load_realism(realism)
+    return preset.name, preset.world
 
 
-def add_realism_argument(parser: argparse.ArgumentParser) -> None:
-    """``--realism NAME|FILE`` on a command that builds a world."""
-    parser.add_argument("--realism", default=DEFAULT_REALISM, metavar="NAME|FILE",
+def add_realism_argument(parser: argparse.ArgumentParser, default: str | None = DEFAULT_REALISM,
+                         default_text: str = DEFAULT_REALISM) -> None:
+    """``--realism NAME|FILE`` on a command that builds a world (``default`` None: the
+    command decides, as ``default_text`` says)."""
+    parser.add_argument("--realism", default=default, metavar="NAME|FILE",
                         help=f"sensing preset ({', '.join(PRESETS)}) or a TOML file of the "
-                             f"same layout (default {DEFAULT_REALISM})")
+                             f"same layout (default {default_text})")
 
 
 __all__ = ["CAMERA_KEYS", "PRESETS", "Realism", "add_realism_argument", "load_realism",
-           "realism_name", "realism_world"]
+           "realism_name", "resolve_realism"]

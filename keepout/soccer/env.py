@@ -32,12 +32,14 @@ episode (``end_on_goal``, default) or restarts from kick-off; the time limit tru
 from __future__ import annotations
 
 import math
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
+from keepout.realism import realism_name, resolve_realism
 from keepout.sim.config import WorldConfig
 from keepout.soccer.field import field_preset
 from keepout.soccer.match import Match
@@ -72,16 +74,21 @@ class _Direct(Tactic):
 
 
 class SoccerParallelEnv(ParallelEnv):
-    """``home`` v. ``away`` robots (counts) on ``field``; every robot is an agent."""
+    """``home`` v. ``away`` robots (counts) on ``field``; every robot is an agent. The
+    world's sensing is ``config``, or the realism preset ``realism`` (a name or a TOML file,
+    :mod:`keepout.realism`)."""
 
     metadata = {"name": "keepout_soccer_v0", "render_modes": [], "is_parallelizable": True}
 
     def __init__(self, home: int = 2, away: int = 2, *, field: str = "2002",
                  config: WorldConfig | None = None, seconds: float = 20.0,
                  decision_frames: int = 3, action_mode: str = "menu",
-                 end_on_goal: bool = True) -> None:
+                 end_on_goal: bool = True, realism: str | Path | None = None) -> None:
         if action_mode not in ("menu", "direct"):
             raise ValueError(f"action_mode must be 'menu' or 'direct', got {action_mode!r}")
+        name, config = resolve_realism(realism, config, "SoccerParallelEnv")
+        #: the realism preset the world's sensing is (:mod:`keepout.realism`), or "custom"
+        self.realism = name or realism_name(config or WorldConfig())
         self.preset = field_preset(field)
         n = self.preset.robots_per_side
         for team, count in (("home", home), ("away", away)):

@@ -114,6 +114,8 @@ class EvaluationConfig:
     time_limit: s, a goal within it is a success (the thesis: 20).
     trial: the trial function, ``"module:function"``.
     plays, defences: play files (paths), rows and columns of the table.
+    realism: the sensing, a realism preset's name or TOML file (:mod:`keepout.realism`;
+        the match's trial only, which gets its world as ``config=``).
     """
 
     trials: int = THESIS_TRIALS
@@ -123,8 +125,14 @@ class EvaluationConfig:
     trial: str = MATCH_TRIAL
     plays: tuple[str, ...] = tuple(str(OFFENSIVE_PLAYS / name) for name in PLAY_FILES)
     defences: tuple[str, ...] = tuple(str(DEFENCES / name) for name in DEFENCE_FILES)
+    realism: str = "thesis"
 
     def __post_init__(self) -> None:
+        if self.realism != "thesis":
+            if self.trial != MATCH_TRIAL:
+                raise ValueError(f"realism {self.realism!r}: only the match's trial "
+                                 f"({MATCH_TRIAL}) builds a world, not {self.trial}")
+            self.world()  # a bad preset or file fails here
         if self.trials < 1 or self.chunk < 1:
             raise ValueError(f"trials and chunk must be at least 1, got {self.trials} and "
                              f"{self.chunk}")
@@ -132,6 +140,16 @@ class EvaluationConfig:
             raise ValueError(f"time_limit must be finite and > 0 s, got {self.time_limit}")
         if len(self.plays) < 2 or not self.defences:
             raise ValueError("need at least two offensive plays and one defence")
+
+
+    def world(self) -> dict | None:
+        """The realism's world as JSON for the tasks' params; None for the thesis's (the
+        trial's own default)."""
+        if self.realism == "thesis":
+            return None
+        from keepout.realism import load_realism
+
+        return asdict(load_realism(self.realism).world)
 
 
 def _chunk_key(play: int, defence: int, first: int) -> str:
@@ -142,10 +160,15 @@ def pairing_chunk(params: dict, folder: Path, report, inputs: dict) -> dict:
     """Runner task: trials ``first .. first + count - 1`` of one pairing."""
     trial = resolve_trial(params["trial"])
     offence, defence = load_play(params["play_file"]), load_play(params["defence_file"])
+    extra = {}
+    if "world" in params:
+        from keepout.sim.config import WorldConfig
+
+        extra["config"] = WorldConfig.from_dict(params["world"])
     outcomes = []
     for i in range(params["first"], params["first"] + params["count"]):
         rng = np.random.default_rng([params["seed"], params["play"], params["defence"], i])
-        outcomes.append(bool(trial(offence, defence, rng, params["time_limit"])))
+        outcomes.append(bool(trial(offence, defence, rng, params["time_limit"], **extra)))
         report(len(outcomes))
     return {"play": params["play"], "defence": params["defence"], "first": params["first"],
             "outcomes": outcomes}
@@ -154,6 +177,7 @@ def pairing_chunk(params: dict, folder: Path, report, inputs: dict) -> dict:
 def evaluation_tasks(config: EvaluationConfig) -> list[Task]:
     """One task per chunk of every pairing."""
     tasks = []
+    world = config.world()
     for p, play_file in enumerate(config.plays):
         for d, defence_file in enumerate(config.defences):
             for first in range(0, config.trials, config.chunk):
@@ -162,6 +186,8 @@ def evaluation_tasks(config: EvaluationConfig) -> list[Task]:
                           "count": count, "seed": config.seed, "trial": config.trial,
                           "time_limit": config.time_limit, "play_file": play_file,
                           "defence_file": defence_file}
+                if world is not None:  # the thesis's: left out, so older sweeps resume
+                    params["world"] = world
                 tasks.append(Task(_chunk_key(p, d, first), pairing_chunk, params, count))
     return tasks
 
@@ -410,7 +436,8 @@ def write_outputs(measured: MeasuredTable, folder: Path, config: EvaluationConfi
               + (" -- a stand-in that resamples Table 7.8: NOT a measurement."
                  if config.trial == STAND_IN_TRIAL else "")
               + f"\n\n{config.trials} trials per pairing, seed {config.seed}, success = a goal "
-                f"within {config.time_limit:g} s; 95% Wilson intervals.\n\n"
+                f"within {config.time_limit:g} s, realism {config.realism}; 95% Wilson "
+                f"intervals.\n\n"
               + render_table(measured) + "\n\n" + render_claims(check, measured.defences)
               + "\n")
     paths["report"] = write_text_atomic(folder / "report.md", report)

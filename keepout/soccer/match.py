@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
@@ -56,7 +57,8 @@ class Match:
     Args:
         home, away: each robot's tactic as play text (``"goalie"``, ``"shoot Aim"``).
         field: a field preset or its name; ``kinds``: the robots' kind (omni or diff).
-        config: the sensing (a realism preset's world); ``seed``: all randomness.
+        config: the sensing (a realism preset's world), or ``realism``: the preset's name
+            or a TOML file (:mod:`keepout.realism`); ``seed``: all randomness.
         decision_frames: camera frames between decisions (1: every frame, 30 Hz).
     """
 
@@ -64,7 +66,10 @@ class Match:
                  field: str | FieldPreset = "2002", config: WorldConfig | None = None,
                  seed: int = 0, kinds: str = "omni", seconds: float = 60.0,
                  poses: dict | None = None, ball: Sequence[float] | None = None,
-                 decision_frames: int = 1) -> None:
+                 decision_frames: int = 1, realism: str | Path | None = None) -> None:
+        from keepout.realism import resolve_realism
+
+        _, config = resolve_realism(realism, config, "Match")
         if decision_frames < 1:
             raise ValueError(f"decision_frames must be at least 1, got {decision_frames}")
         self.home_specs, self.away_specs = _team(home), _team(away)
@@ -200,13 +205,15 @@ class Match:
         return self.result
 
 
-def evaluation_trial(offence, defence, rng: np.random.Generator, time_limit: float) -> bool:
+def evaluation_trial(offence, defence, rng: np.random.Generator, time_limit: float,
+                     config: WorldConfig | None = None) -> bool:
     """The evaluation harness's trial (:data:`keepout.soccer.evaluation.TrialFn`): two
     attackers running ``offence`` against one defender running ``defence`` from the
-    kick-off; True when the attackers score within ``time_limit`` s."""
+    kick-off, seen through ``config`` (default the thesis's sensing); True when the
+    attackers score within ``time_limit`` s."""
     from keepout.soccer.match_plays import play_trial
 
-    return play_trial(offence, defence, rng, time_limit)
+    return play_trial(offence, defence, rng, time_limit, world=config)
 
 
 __all__ = ["Match", "MatchResult", "evaluation_trial"]

@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from keepout.engine.command import CommandRecord
+from keepout.sim.config import WorldConfig
 from keepout.soccer.execution import Decision, ExecutorConfig, PlayExecutor
 from keepout.soccer.match import Match
 from keepout.soccer.play import Play
@@ -54,11 +55,13 @@ class MatchTeam:
 
 
 class PlayMatch(Match):
-    """A match whose teams each run one play, over and over (``plays``: home, away)."""
+    """A match whose teams each run one play, over and over (``plays``: home, away;
+    ``config`` the executors', ``world`` the sensing: :class:`Match`'s ``config``)."""
 
     def __init__(self, plays: tuple[Play, Play], n_home: int, n_away: int,
-                 config: ExecutorConfig | None = None, **kwargs) -> None:
-        super().__init__(["none"] * n_home, ["none"] * n_away, **kwargs)
+                 config: ExecutorConfig | None = None, *, world: WorldConfig | None = None,
+                 **kwargs) -> None:
+        super().__init__(["none"] * n_home, ["none"] * n_away, config=world, **kwargs)
         self.plays = plays
         self.config = config or ExecutorConfig()
         self.teams = (MatchTeam(self, home=True), MatchTeam(self, home=False))

@@ -38,6 +38,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -46,6 +47,7 @@ from pettingzoo import AECEnv, ParallelEnv
 from pettingzoo.utils import parallel_to_aec, wrappers
 
 from keepout.learning.policy import Learner as Player
+from keepout.realism import realism_name, resolve_realism
 from keepout.sim import WorldConfig
 from keepout.sim.config import FieldGeometry
 from keepout.task.config import KeepoutConfig
@@ -89,6 +91,8 @@ class KeepoutParallelEnv(ParallelEnv):
     of later resets without one, and the spaces' samplers. Observations are ``float32``
     (the module docstring's table); actions are action-point indices. ``side_indicator``
     appends the observing side (0 attacker, 1 defender), so one policy can play both.
+    ``realism`` (a preset's name or a TOML file, :mod:`keepout.realism`) sets the world's
+    sensing instead of ``world_config`` (:attr:`realism` names it either way).
 
     Pickling and ``copy.deepcopy`` (SuperSuit's vector wrappers, multiprocessing, RLlib)
     rebuild the environment from its construction arguments and replay what it was told
@@ -104,10 +108,14 @@ class KeepoutParallelEnv(ParallelEnv):
 
     def __init__(self, config: KeepoutConfig | None = None,
                  world_config: WorldConfig | None = None, *,
-                 side_indicator: bool = False, render_mode: str | None = None) -> None:
+                 side_indicator: bool = False, render_mode: str | None = None,
+                 realism: str | Path | None = None) -> None:
         if render_mode is not None and render_mode not in RENDER_MODES:
             raise ValueError(f"render_mode must be one of {', '.join(RENDER_MODES)} or None, "
                              f"got {render_mode!r}")
+        name, world_config = resolve_realism(realism, world_config, "KeepoutParallelEnv")
+        #: the realism preset the world's sensing is (:mod:`keepout.realism`), or "custom"
+        self.realism = name or realism_name(world_config or WorldConfig())
         self._arguments = (config, world_config, bool(side_indicator), render_mode)
         self._history: tuple[int, list[dict[str, int]]] | None = None
         self._played_by: set[str] = set()
@@ -135,13 +143,16 @@ class KeepoutParallelEnv(ParallelEnv):
     @classmethod
     def for_policies(cls, *paths: str, config: KeepoutConfig | None = None,
                      world_config: WorldConfig | None = None, allow_mismatch: bool = False,
-                     side_indicator: bool = False) -> KeepoutParallelEnv:
+                     side_indicator: bool = False,
+                     realism: str | Path | None = None) -> KeepoutParallelEnv:
         """The environment of the task the saved policies at ``paths`` were trained in
-        (a given config that differs from theirs is refused; ``allow_mismatch``: a
-        warning)."""
+        (a given config or realism that differs from theirs is refused; ``allow_mismatch``:
+        a warning)."""
         from keepout.task.saved_policy import configs_for
 
-        config, world_config = configs_for(list(paths), config, world_config, allow_mismatch)
+        name, world_config = resolve_realism(realism, world_config, "for_policies")
+        config, world_config = configs_for(list(paths), config, world_config, allow_mismatch,
+                                           name)
         return cls(config, world_config, side_indicator=side_indicator)
 
     def observation_space(self, agent: str) -> spaces.Box:
@@ -303,14 +314,17 @@ class KeepoutParallelEnv(ParallelEnv):
 
 
 def parallel_env(config: KeepoutConfig | None = None, world_config: WorldConfig | None = None,
-                 *, side_indicator: bool = False) -> KeepoutParallelEnv:
+                 *, side_indicator: bool = False,
+                 realism: str | Path | None = None) -> KeepoutParallelEnv:
     """The parallel environment (PettingZoo's usual factory name)."""
-    return KeepoutParallelEnv(config, world_config, side_indicator=side_indicator)
+    return KeepoutParallelEnv(config, world_config, side_indicator=side_indicator,
+                              realism=realism)
 
 
 def env(config: KeepoutConfig | None = None, world_config: WorldConfig | None = None, *,
-        side_indicator: bool = False) -> AECEnv:
+        side_indicator: bool = False, realism: str | Path | None = None) -> AECEnv:
     """The environment as a PettingZoo AEC env (agents act in turn: attacker, defender),
     with PettingZoo's usual wrappers (action checks, call order)."""
-    aec = parallel_to_aec(parallel_env(config, world_config, side_indicator=side_indicator))
+    aec = parallel_to_aec(parallel_env(config, world_config, side_indicator=side_indicator,
+                                       realism=realism))
     return wrappers.OrderEnforcingWrapper(wrappers.AssertOutOfBoundsWrapper(aec))

@@ -16,11 +16,13 @@ learns as it plays, a saved policy (``.npz``) plays frozen.
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
 import gymnasium
 import numpy as np
 
+from keepout.realism import resolve_realism
 from keepout.sim import WorldConfig
 from keepout.task.config import KeepoutConfig
 from keepout.task.env import KeepoutParallelEnv
@@ -39,7 +41,9 @@ class KeepoutGymEnv(gymnasium.Env):
     ``side_indicator`` appends the side to the observation (0 attacker, 1 defender), so one
     policy can be trained on both environments. A saved policy as opponent plays under the
     task it was trained in: ``config`` and ``world_config`` default to its own, and a given
-    one that differs is refused (``allow_mismatch``: a warning).
+    one that differs is refused (``allow_mismatch``: a warning). ``realism`` (a preset's
+    name or a TOML file, :mod:`keepout.realism`) sets the world's sensing instead of
+    ``world_config``.
     """
 
     metadata = KeepoutParallelEnv.metadata
@@ -47,14 +51,17 @@ class KeepoutGymEnv(gymnasium.Env):
     def __init__(self, side: str = ATTACKER, opponent: str = "random",
                  config: KeepoutConfig | None = None,
                  world_config: WorldConfig | None = None, *, side_indicator: bool = False,
-                 render_mode: str | None = None, allow_mismatch: bool = False) -> None:
+                 render_mode: str | None = None, allow_mismatch: bool = False,
+                 realism: str | Path | None = None) -> None:
         if side not in SIDES:
             raise ValueError(f"side must be attacker or defender, got {side!r}")
         if opponent.endswith(".npz"):  # its own task, unless told otherwise
+            name, world_config = resolve_realism(realism, world_config, "KeepoutGymEnv")
             config, world_config = configs_for([opponent], config, world_config,
-                                               allow_mismatch)
+                                               allow_mismatch, name)
+            realism = None
         self.parallel = KeepoutParallelEnv(config, world_config, side_indicator=side_indicator,
-                                           render_mode=render_mode)
+                                           render_mode=render_mode, realism=realism)
         self.metadata = self.parallel.metadata
         self.config = self.parallel.config
         self.side = side

@@ -41,6 +41,16 @@ STATE_FORMAT = "keepout.training"
 STATE_VERSION = 1
 
 
+def settings_dict(config) -> dict:  # noqa: ANN001
+    """A config with ``keepout``, ``realism`` and ``sensing`` fields as JSON, the two
+    sensing fields left out when they are the thesis's."""
+    spec = dataclasses.asdict(config)
+    spec["keepout"] = config.keepout.to_dict()
+    if config.realism == "thesis" and config.sensing == WorldConfig():
+        del spec["realism"], spec["sensing"]
+    return spec
+
+
 @dataclass(frozen=True)
 class TrainConfig:
     """Attributes:
@@ -52,6 +62,8 @@ class TrainConfig:
     keepout: the task's rules and representation.
     latency: total latency, s (split 2/3 observation, 1/3 command).
     position_noise: camera position noise, m.
+    realism, sensing: the realism preset's name and world (:class:`TaskSettings`; left out
+        of :meth:`to_dict` when the thesis's, so older runs' files read the same).
     """
 
     attacker: str = "wolf"
@@ -62,6 +74,8 @@ class TrainConfig:
     keepout: KeepoutConfig = field(default_factory=KeepoutConfig)
     latency: float = 0.1
     position_noise: float = 0.002
+    realism: str = "thesis"
+    sensing: WorldConfig = field(default_factory=WorldConfig)
 
     def __post_init__(self) -> None:
         check_fields(self)
@@ -73,15 +87,14 @@ class TrainConfig:
     @property
     def task(self) -> TaskSettings:
         """The task and world settings, as a saved policy records them."""
-        return TaskSettings(self.keepout, self.latency, self.position_noise)
+        return TaskSettings(self.keepout, self.latency, self.position_noise, self.realism,
+                            self.sensing)
 
     def world_config(self) -> WorldConfig:
         return self.task.world_config()
 
     def to_dict(self) -> dict:
-        spec = dataclasses.asdict(self)
-        spec["keepout"] = self.keepout.to_dict()
-        return spec
+        return settings_dict(self)
 
     @classmethod
     def from_dict(cls, spec: dict) -> TrainConfig:
