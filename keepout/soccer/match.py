@@ -14,6 +14,7 @@ A goal restarts from kick-off, the conceding team kicking.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -23,7 +24,7 @@ import numpy as np
 from keepout.engine import BallFilterConfig, Engine, controllers_for
 from keepout.engine.command import CommandRecord
 from keepout.sim.config import WorldConfig
-from keepout.soccer.field import FieldPreset, mirror
+from keepout.soccer.field import FieldPreset
 from keepout.soccer.referee import Call, restart_spot, soccer_referee
 from keepout.soccer.tactics import Order, RobotView, Status, Tactic, make_tactic
 from keepout.soccer.world import SoccerWorld
@@ -89,6 +90,10 @@ class Match:
         if self.engine.referee_params is not self.world.task_params:
             raise AssertionError("the engine copied the task's parameter array")
         self.world.use_record(self.engine.record)
+        #: each robot's name, whether it plays away, and its index in its team
+        self._who = [(name, i >= self.world.n_home,
+                      i if i < self.world.n_home else i - self.world.n_home)
+                     for i, name in enumerate(self.world.robot_names)]
         self.statuses = [Status.RUNNING] * len(self.tactics)
         self.orders = [Order() for _ in self.tactics]
         self.result = MatchResult()
@@ -98,41 +103,45 @@ class Match:
         """Robot ``i``'s view from its own tracker (team frame), None before it sees
         itself and the ball."""
         world = self.world
-        name = world.robot_names[i]
+        name, away, index = self._who[i]
         tracker = self.controllers[i].tracker
         ball = self.engine.ball(i, time)
-        if not tracker.has(name) or ball is None:
+        if ball is None or not tracker.has(name):
             return None
-        away = i >= world.n_home
+        n_home = world.n_home
         own = tracker.predicted_own_state(time)
         rows = tracker.layout(world.robot_names)
         if rows is None:  # not every robot seen yet: one at a time
             xy = np.array([tracker.extrapolated_state(n, time)[:2] if tracker.has(n)
                            else np.full(2, np.nan) for n in world.robot_names])
         else:  # every robot's mean at constant velocity, as extrapolated_state does
+            means = tracker.means[rows]
             dt = np.maximum(time - tracker.times[rows], 0.0)[:, None]
-            xy = tracker.means[rows, :2] + dt * tracker.means[rows, 3:5]
+            xy = means[:, :2] + dt * means[:, 3:5]
         xy[i] = own[:2]
-        home = xy[:world.n_home]
-        mates, opponents = (xy[world.n_home:], home) if away else (home, xy[world.n_home:])
-        opponents = opponents[np.isfinite(opponents).all(axis=1)]
-        team = world.names_away if away else world.names_home
-        pose, velocity = own[:3].copy(), own[3:5].copy()
-        ball_xy, ball_v = ball[:2].copy(), ball[2:4].copy()
-        if away:
-            pose, mates, opponents = mirror(pose), mirror(mates), mirror(opponents)
-            velocity, ball_xy, ball_v = -velocity, mirror(ball_xy), -ball_v
-        return RobotView(pose, velocity, ball_xy, ball_v, mates, opponents,
-                         team.index(name), int(world.kicks[i]), world.preset, time)
+        home, rest = xy[:n_home], xy[n_home:]
+        mates, opponents = (rest, home) if away else (home, rest)
+        if rows is None:  # (a tracked mean is finite)
+            opponents = opponents[np.isfinite(opponents).all(axis=1)]
+        if away:  # the field turned half round (:func:`~keepout.soccer.field.mirror`)
+            pose = -own[:3]
+            pose[2] = math.pi - np.mod(-own[2], 2 * math.pi)
+            return RobotView(pose, -own[3:5], -ball[:2], -ball[2:4], -mates, -opponents,
+                             index, int(world.kicks[i]), world.preset, time)
+        if rows is not None:
+            opponents = opponents.copy()
+        return RobotView(own[:3].copy(), own[3:5].copy(), ball[:2].copy(), ball[2:4].copy(),
+                         mates, opponents, index, int(world.kicks[i]), world.preset, time)
 
     def _write(self, i: int, order: Order, record: CommandRecord | None = None) -> None:
         record = self.engine.record if record is None else record
-        away = i >= self.world.n_home
+        away = self._who[i][1]
         if order.mode == "pose":
             x, y, heading = order.x, order.y, order.heading
-            if away:
+            if away:  # as :func:`~keepout.soccer.field.mirror` turns a heading
                 x, y = -x, -y
-                heading = None if heading is None else float(mirror([0, 0, heading])[2])
+                heading = None if heading is None else float(
+                    np.pi - np.mod(-np.float64(heading), 2 * np.pi))
             record.go_to(i, x, y, heading)
         elif order.mode == "velocity":
             sign = -1.0 if away else 1.0

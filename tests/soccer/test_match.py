@@ -62,3 +62,40 @@ def test_same_seed_same_match():
 
     (ball_a, poses_a), (ball_b, poses_b) = run(3), run(3)
     assert np.array_equal(ball_a, ball_b) and np.array_equal(poses_a, poses_b)
+
+
+def test_each_robots_view_is_its_own_trackers_estimates_in_its_teams_frame():
+    """The match's view (built from the stacked tracker arrays at once) is what the
+    tracker's own methods say, mirrored for the away team: own pose and velocity predicted,
+    every other robot extrapolated, the ball its own filter's."""
+    from keepout.soccer.field import mirror
+
+    match = Match(["goalie", "shoot Aim"], ["goalie", "shoot Aim"], seed=2, seconds=5.0)
+    world, checked = match.world, 0
+    while world.time < 1.5:
+        match.step()
+        time = world.time
+        for i, name in enumerate(world.robot_names):
+            view, tracker = match.view(i, time), match.controllers[i].tracker
+            if view is None:
+                continue
+            away = i >= world.n_home
+            turn = mirror if away else np.asarray
+            sign = -1.0 if away else 1.0
+            own = tracker.predicted_own_state(time)
+            np.testing.assert_allclose(view.pose, turn(own[:3]), atol=1e-12)
+            np.testing.assert_allclose(view.velocity, sign * own[3:5], atol=1e-12)
+            ball = match.engine.ball(i, time)
+            np.testing.assert_allclose(view.ball, turn(ball[:2]), atol=1e-12)
+            np.testing.assert_allclose(view.ball_velocity, sign * ball[2:4], atol=1e-12)
+            names = world.names_away if away else world.names_home
+            others = world.names_home if away else world.names_away
+            mates = [own[:2] if n == name else tracker.extrapolated_state(n, time)[:2]
+                     for n in names]
+            np.testing.assert_allclose(view.teammates, turn(np.array(mates)), atol=1e-12)
+            seen = [tracker.extrapolated_state(n, time)[:2] for n in others if tracker.has(n)]
+            np.testing.assert_allclose(view.opponents, turn(np.array(seen).reshape(-1, 2)),
+                                       atol=1e-12)
+            assert view.index == names.index(name) and view.time == time
+            checked += 1
+    assert checked > 100
