@@ -14,17 +14,19 @@ A goal restarts from kick-off, the conceding team kicking.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numba
 import numpy as np
 
+from keepout.control.tracker import predict_mean_into
 from keepout.engine import BallFilterConfig, Engine, controllers_for
+from keepout.engine.ball import ball_extrapolate_into
 from keepout.engine.command import CommandRecord
 from keepout.sim.config import WorldConfig
-from keepout.soccer.field import FieldPreset
+from keepout.soccer.field import FieldPreset, mirror
 from keepout.soccer.referee import Call, restart_spot, soccer_referee
 from keepout.soccer.tactics import Order, RobotView, Status, Tactic, make_tactic
 from keepout.soccer.world import SoccerWorld
@@ -46,6 +48,39 @@ class MatchResult:
 
     def __str__(self) -> str:
         return f"home {self.home} - {self.away} away after {self.duration:.1f} s"
+
+
+@numba.njit(cache=True)
+def view_arrays(means: np.ndarray, times: np.ndarray, own_row: int, rows: np.ndarray,
+                time: float, command_times: np.ndarray, commands: np.ndarray, n_commands: int,
+                response: np.ndarray, ball_mean: np.ndarray, ball_state: np.ndarray,
+                deceleration: float, i: int, n_home: int, away: bool) -> tuple:
+    """A robot's view arrays from its tracker's stacked arrays (every robot seen, ``rows``
+    their rows in the world's order) and its ball filter, in one compiled call (a decision
+    builds ten of them): ``(pose, velocity, ball, ball_velocity, teammates, opponents)``
+    in its team's frame -- its own state predicted through the commands in flight
+    (:meth:`Tracker.predicted_own_state`), every other robot's mean at constant velocity
+    (:meth:`Tracker.extrapolated_state`), the ball rolled (:meth:`Engine.ball`), all
+    mirrored (:func:`~keepout.soccer.field.mirror`) for the away team."""
+    own = np.empty(6)
+    predict_mean_into(means, times, own_row, time, command_times, commands, n_commands,
+                      response, own)
+    ball = np.empty(4)
+    ball_extrapolate_into(ball_mean, ball_state, time, deceleration, ball)
+    n = rows.shape[0]
+    xy = np.empty((n, 2))
+    for k in range(n):
+        r = rows[k]
+        dt = max(time - times[r], 0.0)
+        xy[k, 0] = means[r, 0] + dt * means[r, 3]
+        xy[k, 1] = means[r, 1] + dt * means[r, 4]
+    xy[i, 0], xy[i, 1] = own[0], own[1]
+    if not away:
+        return (own[:3].copy(), own[3:5].copy(), ball[:2].copy(), ball[2:4].copy(),
+                xy[:n_home], xy[n_home:].copy())
+    pose = -own[:3]
+    pose[2] = np.pi - np.mod(-own[2], 2 * np.pi)
+    return pose, -own[3:5], -ball[:2], -ball[2:4], -xy[n_home:], -xy[:n_home]
 
 
 def _team(specs: Sequence[str]) -> list[str]:
@@ -102,36 +137,42 @@ class Match:
     def view(self, i: int, time: float) -> RobotView | None:
         """Robot ``i``'s view from its own tracker (team frame), None before it sees
         itself and the ball."""
+        world, engine = self.world, self.engine
+        name, away, index = self._who[i]
+        tracker = self.controllers[i].tracker
+        if not engine.ball_states[i, 1] or not tracker.has(name):
+            return None
+        rows = tracker.layout(world.robot_names)
+        if rows is None:  # not every robot seen yet: one at a time
+            return self._first_view(i, time)
+        arrays = view_arrays(
+            tracker.means, tracker.times, tracker.row(name), rows, time,
+            tracker.command_times, tracker.commands, tracker.n_commands,
+            tracker.response_numbers, engine.ball_means[i], engine.ball_states[i],
+            engine.ball_filter.rolling_deceleration, i, world.n_home, away)
+        return RobotView(*arrays, index, int(world.kicks[i]), world.preset, time)
+
+    def _first_view(self, i: int, time: float) -> RobotView:
+        """:meth:`view` while the robot's tracker has not seen every robot yet (those it
+        has not seen are left out)."""
         world = self.world
         name, away, index = self._who[i]
         tracker = self.controllers[i].tracker
-        ball = self.engine.ball(i, time)
-        if ball is None or not tracker.has(name):
-            return None
-        n_home = world.n_home
         own = tracker.predicted_own_state(time)
-        rows = tracker.layout(world.robot_names)
-        if rows is None:  # not every robot seen yet: one at a time
-            xy = np.array([tracker.extrapolated_state(n, time)[:2] if tracker.has(n)
-                           else np.full(2, np.nan) for n in world.robot_names])
-        else:  # every robot's mean at constant velocity, as extrapolated_state does
-            means = tracker.means[rows]
-            dt = np.maximum(time - tracker.times[rows], 0.0)[:, None]
-            xy = means[:, :2] + dt * means[:, 3:5]
+        ball = self.engine.ball(i, time)
+        xy = np.array([tracker.extrapolated_state(n, time)[:2] if tracker.has(n)
+                       else np.full(2, np.nan) for n in world.robot_names])
         xy[i] = own[:2]
-        home, rest = xy[:n_home], xy[n_home:]
+        home, rest = xy[:world.n_home], xy[world.n_home:]
         mates, opponents = (rest, home) if away else (home, rest)
-        if rows is None:  # (a tracked mean is finite)
-            opponents = opponents[np.isfinite(opponents).all(axis=1)]
-        if away:  # the field turned half round (:func:`~keepout.soccer.field.mirror`)
-            pose = -own[:3]
-            pose[2] = math.pi - np.mod(-own[2], 2 * math.pi)
-            return RobotView(pose, -own[3:5], -ball[:2], -ball[2:4], -mates, -opponents,
-                             index, int(world.kicks[i]), world.preset, time)
-        if rows is not None:
-            opponents = opponents.copy()
-        return RobotView(own[:3].copy(), own[3:5].copy(), ball[:2].copy(), ball[2:4].copy(),
-                         mates, opponents, index, int(world.kicks[i]), world.preset, time)
+        opponents = opponents[np.isfinite(opponents).all(axis=1)]
+        pose, velocity = own[:3].copy(), own[3:5].copy()
+        ball_xy, ball_v = ball[:2].copy(), ball[2:4].copy()
+        if away:
+            pose, mates, opponents = mirror(pose), mirror(mates), mirror(opponents)
+            velocity, ball_xy, ball_v = -velocity, mirror(ball_xy), -ball_v
+        return RobotView(pose, velocity, ball_xy, ball_v, mates, opponents, index,
+                         int(world.kicks[i]), world.preset, time)
 
     def _write(self, i: int, order: Order, record: CommandRecord | None = None) -> None:
         record = self.engine.record if record is None else record
