@@ -27,14 +27,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("--seconds", type=numbers.positive, default=6.0,
                         help="simulated time per drive, s")
-    parser.add_argument("--noise", type=numbers.non_negative, default=0.002,
-                        help="camera position noise σ, m")
-    parser.add_argument(
-        "--latency", type=numbers.non_negative, default=0.1,
-        help="total latency, s (2/3 observation, 1/3 command)"
-    )
-    parser.add_argument("--drop", type=numbers.probability, default=0.0,
-                        help="frame-drop probability")
+    from keepout.realism import world_options
+
+    world_options(parser)
     parser.add_argument("--seed", type=numbers.seed, default=0)
     parser.add_argument("--quiet", action="store_true",
                         help="no progress bar, no compile message")
@@ -42,23 +37,21 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    import numpy as np
+    import dataclasses
+
     from tqdm import tqdm
 
     from keepout.cli.warmup import warm_up
     from keepout.control.drive import drive_around
-    from keepout.sim import WorldConfig
+    from keepout.realism import world_from_options
 
-    config = WorldConfig(
-        position_noise=args.noise,
-        angle_noise=float(np.deg2rad(1.0)) if args.noise > 0 else 0.0,
-        drop_probability=args.drop,
-        observation_latency=args.latency * 2 / 3,
-        command_latency=args.latency / 3,
-    )
+    config = world_from_options(args)
+    if args.noise == 0:  # no noise asked: none in the angle either
+        config = dataclasses.replace(config, angle_noise=0.0)
     print(
-        f"noise {args.noise * 1000:.1f} mm, latency {args.latency * 1000:.0f} ms, "
-        f"drop {args.drop:.2f}; from (-1, 0) to (1, 0) past a robot parked at (0, 0)"
+        f"noise {config.position_noise * 1000:.1f} mm, latency "
+        f"{config.total_latency * 1000:.0f} ms, drop {config.drop_probability:.2f}; from "
+        f"(-1, 0) to (1, 0) past a robot parked at (0, 0)"
     )
     print(
         f"{'kind':<6}{'arrival error':>15}{'arrival time':>14}{'min clearance':>15}"

@@ -28,12 +28,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help="hold these wheel speeds (rad/s) for NAME; others get random ones")
     parser.add_argument("--hold", type=numbers.positive, default=0.5,
                         help="how long each random command is held, s")
-    parser.add_argument("--noise", type=numbers.non_negative, default=0.002,
-                        help="camera position noise σ, m")
-    parser.add_argument("--latency", type=numbers.non_negative, default=0.1,
-                        help="total latency, s")
-    parser.add_argument("--drop", type=numbers.probability, default=0.0,
-                        help="frame-drop probability")
+    from keepout.realism import world_options
+
+    world_options(parser)
     parser.add_argument("--seed", type=numbers.seed, default=0)
     parser.add_argument("--quiet", action="store_true", help="no compile message")
     parser.set_defaults(func=run)
@@ -45,19 +42,15 @@ def run(args: argparse.Namespace) -> int:
     import numpy as np
 
     from keepout.cli.warmup import announce
-    from keepout.sim import World, WorldConfig
+    from keepout.realism import world_from_options
+    from keepout.sim import World
     from keepout.sim.scenarios import parse_robot, teams
 
     if args.teams is not None:
         robots = teams(args.teams)
     else:
         robots = [parse_robot(r) for r in (args.robot or ["attacker:omni", "defender:diff"])]
-    config = WorldConfig(
-        position_noise=args.noise,
-        observation_latency=args.latency * 2 / 3,
-        command_latency=args.latency / 3,
-        drop_probability=args.drop,
-    )
+    config = world_from_options(args)
     announce(args.quiet)
     world = World(robots, config=config, ball=not args.no_ball, seed=args.seed)
     held = {}

@@ -116,6 +116,37 @@ def resolve_realism(realism: str | Path | None, world: WorldConfig | None,
     return preset.name, preset.world
 
 
+def world_options(parser: argparse.ArgumentParser) -> None:
+    """``--realism``, and ``--noise``, ``--latency``, ``--drop`` over it, on a command that
+    builds a bare world (:func:`world_from_options`)."""
+    from keepout.cli import numbers
+
+    add_realism_argument(parser)
+    parser.add_argument("--noise", type=numbers.non_negative, default=None,
+                        help="camera position noise σ, m (default: the realism preset's, "
+                             "0.002 for thesis)")
+    parser.add_argument("--latency", type=numbers.non_negative, default=None,
+                        help="total latency, s, 2/3 observation and 1/3 command (default: "
+                             "the realism preset's, 0.1 for thesis)")
+    parser.add_argument("--drop", type=numbers.probability, default=None,
+                        help="frame-drop probability (default: the realism preset's, 0 for "
+                             "thesis)")
+
+
+def world_from_options(args: argparse.Namespace) -> WorldConfig:
+    """The world of :func:`world_options`: the preset's, with the options given."""
+    world = load_realism(args.realism).world
+    changes: dict[str, float] = {}
+    if args.noise is not None:
+        changes["position_noise"] = args.noise
+    if args.latency is not None:
+        changes["observation_latency"] = args.latency * 2 / 3
+        changes["command_latency"] = args.latency / 3
+    if args.drop is not None:
+        changes["drop_probability"] = args.drop
+    return dataclasses.replace(world, **changes)
+
+
 def add_realism_argument(parser: argparse.ArgumentParser, default: str | None = DEFAULT_REALISM,
                          default_text: str = DEFAULT_REALISM) -> None:
     """``--realism NAME|FILE`` on a command that builds a world (``default`` None: the

@@ -89,7 +89,8 @@ BAD = [["train", "--trials", "1", "--record", "0", *OUT], ["eval", "--trials", "
        ["record", "--trials", "1", *OUT], ["challenge", "x.npz", "--side", "attacker", *OUT],
        ["experiment", "challengers", "--preset", "smoke", *OUT],
        ["soccer", "match", "--seconds", "1", "--record", "out.rrd"],
-       ["soccer", "plays", "--trials", "1", *OUT]]
+       ["soccer", "plays", "--trials", "1", *OUT], ["world", "--seconds", "0.1"],
+       ["drive", "--seconds", "0.1"]]
 
 
 @pytest.mark.parametrize("command", BAD, ids=lambda c: " ".join(c[:2]))
@@ -105,6 +106,17 @@ def test_a_bad_realism_is_one_line_before_anything_is_written(command, realism, 
     code, _, err = run(capsys, *command, "--realism", realism)
     assert code == 2 and "\n" not in err and message in err, err
     assert [p.name for p in tmp_path.iterdir()] == ["broken.toml"]  # nothing written
+
+
+def test_world_and_drive_take_a_realism_and_their_options_over_it(capsys):
+    code, out, _ = run(capsys, "world", "--teams", "1", "--seconds", "0.2", "--quiet",
+                       "--realism", "modern")
+    assert code == 0 and "camera 73 Hz, latency 25 + 15 ms" in out
+    code, out, _ = run(capsys, "world", "--teams", "1", "--seconds", "0.2", "--quiet",
+                       "--realism", "modern", "--latency", "0.06")
+    assert code == 0 and "camera 73 Hz, latency 40 + 20 ms" in out
+    code, out, _ = run(capsys, "world", "--teams", "1", "--seconds", "0.2", "--quiet")
+    assert code == 0 and "camera 30 Hz, latency 67 + 33 ms" in out
 
 
 def test_the_keepout_environments_take_a_realism():
