@@ -39,12 +39,14 @@ from __future__ import annotations
 
 import copy
 import math
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
+from keepout.realism import realism_name, resolve_realism
 from keepout.sim.config import WorldConfig
 from keepout.sim.render import RENDER_MODES, check_render_mode
 from keepout.soccer.field import field_preset
@@ -80,7 +82,9 @@ class _Direct(Tactic):
 
 
 class SoccerParallelEnv(ParallelEnv):
-    """``home`` v. ``away`` robots (counts) on ``field``; every robot is an agent."""
+    """``home`` v. ``away`` robots (counts) on ``field``; every robot is an agent. The
+    world's sensing is ``config``, or the realism preset ``realism`` (a name or a TOML file,
+    :mod:`keepout.realism`)."""
 
     metadata = {"name": "keepout_soccer_v0", "render_modes": list(RENDER_MODES),
                 "render_fps": 10, "is_parallelizable": True}
@@ -88,12 +92,16 @@ class SoccerParallelEnv(ParallelEnv):
     def __init__(self, home: int = 2, away: int = 2, *, field: str = "2002",
                  config: WorldConfig | None = None, seconds: float = 20.0,
                  decision_frames: int = 3, action_mode: str = "menu",
-                 end_on_goal: bool = True, render_mode: str | None = None) -> None:
+                 end_on_goal: bool = True, render_mode: str | None = None,
+                 realism: str | Path | None = None) -> None:
         # every construction argument, by name: what a pickled copy is rebuilt from
         self._arguments = {k: v for k, v in locals().items() if k not in ("self", "__class__")}
         check_render_mode(render_mode)
         if action_mode not in ("menu", "direct"):
             raise ValueError(f"action_mode must be 'menu' or 'direct', got {action_mode!r}")
+        name, config = resolve_realism(realism, config, "SoccerParallelEnv")
+        #: the realism preset the world's sensing is (:mod:`keepout.realism`), or "custom"
+        self.realism = name or realism_name(config or WorldConfig())
         self.preset = field_preset(field)
         n = self.preset.robots_per_side
         for team, count in (("home", home), ("away", away)):

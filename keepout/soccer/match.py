@@ -16,10 +16,14 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 
+import numba
 import numpy as np
 
+from keepout.control.tracker import predict_mean_into
 from keepout.engine import BallFilterConfig, Engine, controllers_for
+from keepout.engine.ball import ball_extrapolate_into
 from keepout.engine.command import CommandRecord
 from keepout.sim.config import WorldConfig
 from keepout.soccer.field import FieldPreset, mirror
@@ -46,6 +50,39 @@ class MatchResult:
         return f"home {self.home} - {self.away} away after {self.duration:.1f} s"
 
 
+@numba.njit(cache=True)
+def view_arrays(means: np.ndarray, times: np.ndarray, own_row: int, rows: np.ndarray,
+                time: float, command_times: np.ndarray, commands: np.ndarray, n_commands: int,
+                response: np.ndarray, ball_mean: np.ndarray, ball_state: np.ndarray,
+                deceleration: float, i: int, n_home: int, away: bool) -> tuple:
+    """A robot's view arrays from its tracker's stacked arrays (every robot seen, ``rows``
+    their rows in the world's order) and its ball filter, in one compiled call (a decision
+    builds ten of them): ``(pose, velocity, ball, ball_velocity, teammates, opponents)``
+    in its team's frame -- its own state predicted through the commands in flight
+    (:meth:`Tracker.predicted_own_state`), every other robot's mean at constant velocity
+    (:meth:`Tracker.extrapolated_state`), the ball rolled (:meth:`Engine.ball`), all
+    mirrored (:func:`~keepout.soccer.field.mirror`) for the away team."""
+    own = np.empty(6)
+    predict_mean_into(means, times, own_row, time, command_times, commands, n_commands,
+                      response, own)
+    ball = np.empty(4)
+    ball_extrapolate_into(ball_mean, ball_state, time, deceleration, ball)
+    n = rows.shape[0]
+    xy = np.empty((n, 2))
+    for k in range(n):
+        r = rows[k]
+        dt = max(time - times[r], 0.0)
+        xy[k, 0] = means[r, 0] + dt * means[r, 3]
+        xy[k, 1] = means[r, 1] + dt * means[r, 4]
+    xy[i, 0], xy[i, 1] = own[0], own[1]
+    if not away:
+        return (own[:3].copy(), own[3:5].copy(), ball[:2].copy(), ball[2:4].copy(),
+                xy[:n_home], xy[n_home:].copy())
+    pose = -own[:3]
+    pose[2] = np.pi - np.mod(-own[2], 2 * np.pi)
+    return pose, -own[3:5], -ball[:2], -ball[2:4], -xy[n_home:], -xy[:n_home]
+
+
 def _team(specs: Sequence[str]) -> list[str]:
     return [s.strip() for s in specs if s.strip()]
 
@@ -56,7 +93,8 @@ class Match:
     Args:
         home, away: each robot's tactic as play text (``"goalie"``, ``"shoot Aim"``).
         field: a field preset or its name; ``kinds``: the robots' kind (omni or diff).
-        config: the sensing (a realism preset's world); ``seed``: all randomness.
+        config: the sensing (a realism preset's world), or ``realism``: the preset's name
+            or a TOML file (:mod:`keepout.realism`); ``seed``: all randomness.
         decision_frames: camera frames between decisions (1: every frame, 30 Hz).
     """
 
@@ -64,7 +102,10 @@ class Match:
                  field: str | FieldPreset = "2002", config: WorldConfig | None = None,
                  seed: int = 0, kinds: str = "omni", seconds: float = 60.0,
                  poses: dict | None = None, ball: Sequence[float] | None = None,
-                 decision_frames: int = 1) -> None:
+                 decision_frames: int = 1, realism: str | Path | None = None) -> None:
+        from keepout.realism import resolve_realism
+
+        _, config = resolve_realism(realism, config, "Match")
         if decision_frames < 1:
             raise ValueError(f"decision_frames must be at least 1, got {decision_frames}")
         self.home_specs, self.away_specs = _team(home), _team(away)
@@ -84,6 +125,10 @@ class Match:
         if self.engine.referee_params is not self.world.task_params:
             raise AssertionError("the engine copied the task's parameter array")
         self.world.use_record(self.engine.record)
+        #: each robot's name, whether it plays away, and its index in its team
+        self._who = [(name, i >= self.world.n_home,
+                      i if i < self.world.n_home else i - self.world.n_home)
+                     for i, name in enumerate(self.world.robot_names)]
         self.statuses = [Status.RUNNING] * len(self.tactics)
         self.orders = [Order() for _ in self.tactics]
         self.result = MatchResult()
@@ -92,42 +137,52 @@ class Match:
     def view(self, i: int, time: float) -> RobotView | None:
         """Robot ``i``'s view from its own tracker (team frame), None before it sees
         itself and the ball."""
-        world = self.world
-        name = world.robot_names[i]
+        world, engine = self.world, self.engine
+        name, away, index = self._who[i]
         tracker = self.controllers[i].tracker
-        ball = self.engine.ball(i, time)
-        if not tracker.has(name) or ball is None:
+        if not engine.ball_states[i, 1] or not tracker.has(name):
             return None
-        away = i >= world.n_home
-        own = tracker.predicted_own_state(time)
         rows = tracker.layout(world.robot_names)
         if rows is None:  # not every robot seen yet: one at a time
-            xy = np.array([tracker.extrapolated_state(n, time)[:2] if tracker.has(n)
-                           else np.full(2, np.nan) for n in world.robot_names])
-        else:  # every robot's mean at constant velocity, as extrapolated_state does
-            dt = np.maximum(time - tracker.times[rows], 0.0)[:, None]
-            xy = tracker.means[rows, :2] + dt * tracker.means[rows, 3:5]
+            return self._first_view(i, time)
+        arrays = view_arrays(
+            tracker.means, tracker.times, tracker.row(name), rows, time,
+            tracker.command_times, tracker.commands, tracker.n_commands,
+            tracker.response_numbers, engine.ball_means[i], engine.ball_states[i],
+            engine.ball_filter.rolling_deceleration, i, world.n_home, away)
+        return RobotView(*arrays, index, int(world.kicks[i]), world.preset, time)
+
+    def _first_view(self, i: int, time: float) -> RobotView:
+        """:meth:`view` while the robot's tracker has not seen every robot yet (those it
+        has not seen are left out)."""
+        world = self.world
+        name, away, index = self._who[i]
+        tracker = self.controllers[i].tracker
+        own = tracker.predicted_own_state(time)
+        ball = self.engine.ball(i, time)
+        xy = np.array([tracker.extrapolated_state(n, time)[:2] if tracker.has(n)
+                       else np.full(2, np.nan) for n in world.robot_names])
         xy[i] = own[:2]
-        home = xy[:world.n_home]
-        mates, opponents = (xy[world.n_home:], home) if away else (home, xy[world.n_home:])
+        home, rest = xy[:world.n_home], xy[world.n_home:]
+        mates, opponents = (rest, home) if away else (home, rest)
         opponents = opponents[np.isfinite(opponents).all(axis=1)]
-        team = world.names_away if away else world.names_home
         pose, velocity = own[:3].copy(), own[3:5].copy()
         ball_xy, ball_v = ball[:2].copy(), ball[2:4].copy()
         if away:
             pose, mates, opponents = mirror(pose), mirror(mates), mirror(opponents)
             velocity, ball_xy, ball_v = -velocity, mirror(ball_xy), -ball_v
-        return RobotView(pose, velocity, ball_xy, ball_v, mates, opponents,
-                         team.index(name), int(world.kicks[i]), world.preset, time)
+        return RobotView(pose, velocity, ball_xy, ball_v, mates, opponents, index,
+                         int(world.kicks[i]), world.preset, time)
 
     def _write(self, i: int, order: Order, record: CommandRecord | None = None) -> None:
         record = self.engine.record if record is None else record
-        away = i >= self.world.n_home
+        away = self._who[i][1]
         if order.mode == "pose":
             x, y, heading = order.x, order.y, order.heading
-            if away:
+            if away:  # as :func:`~keepout.soccer.field.mirror` turns a heading
                 x, y = -x, -y
-                heading = None if heading is None else float(mirror([0, 0, heading])[2])
+                heading = None if heading is None else float(
+                    np.pi - np.mod(-np.float64(heading), 2 * np.pi))
             record.go_to(i, x, y, heading)
         elif order.mode == "velocity":
             sign = -1.0 if away else 1.0
@@ -200,13 +255,15 @@ class Match:
         return self.result
 
 
-def evaluation_trial(offence, defence, rng: np.random.Generator, time_limit: float) -> bool:
+def evaluation_trial(offence, defence, rng: np.random.Generator, time_limit: float,
+                     config: WorldConfig | None = None) -> bool:
     """The evaluation harness's trial (:data:`keepout.soccer.evaluation.TrialFn`): two
     attackers running ``offence`` against one defender running ``defence`` from the
-    kick-off; True when the attackers score within ``time_limit`` s."""
+    kick-off, seen through ``config`` (default the thesis's sensing); True when the
+    attackers score within ``time_limit`` s."""
     from keepout.soccer.match_plays import play_trial
 
-    return play_trial(offence, defence, rng, time_limit)
+    return play_trial(offence, defence, rng, time_limit, world=config)
 
 
 __all__ = ["Match", "MatchResult", "evaluation_trial"]
