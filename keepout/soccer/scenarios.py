@@ -17,7 +17,7 @@ import numpy as np
 from scipy.stats import binomtest
 
 from keepout.soccer.match import Match
-from keepout.soccer.tactics import TOUCH
+from keepout.soccer.tactics import TOUCH, make_tactic
 
 
 @dataclass(frozen=True)
@@ -60,17 +60,26 @@ def shoot_trial(seed: int, defence: tuple[str, ...] = ()) -> bool:
     return bool(match.result.home)
 
 
-def midfield_shot_stopped(seed: int, defence: tuple[str, ...]) -> bool:
-    """A ``shoot Aim`` from midfield against ``defence``: stopped when no goal in 6 s."""
+def midfield_shot_stopped(seed: int, defence: tuple[str, ...], settle: float = 0.0) -> bool:
+    """A ``shoot Aim`` from midfield against ``defence`` (the away tactics; a ``goalie``
+    starts on its goal line, the others 0.5 m out): stopped when no goal in 6 s.
+    ``settle`` (s): the shooter first stands still that long while the defence takes up
+    its positions (a shot against a settled defence, not one caught on its line)."""
     rng = np.random.default_rng([seed, 13])
     ball = (rng.uniform(-0.1, 0.1), rng.uniform(-0.4, 0.4))
     poses = {"home0": (ball[0] - 0.3, ball[1], 0.0)}
-    places = [(1.28, 0.0), (0.9, 0.0), (0.9, 0.4)]
-    for k, _ in enumerate(defence):
-        poses[f"away{k}"] = (*places[k], math.pi)
-    match = Match(["shoot Aim"], list(defence), seed=seed, poses=poses, ball=ball,
-                  seconds=6.0)
-    match.play(stop_when=_goal)
+    places = iter([(0.9, 0.0), (0.9, 0.4), (0.9, -0.4)])
+    for k, tactic in enumerate(defence):
+        poses[f"away{k}"] = (*((1.28, 0.0) if tactic == "goalie" else next(places)), math.pi)
+    match = Match(["stop" if settle > 0 else "shoot Aim"], list(defence), seed=seed,
+                  poses=poses, ball=ball, seconds=6.0 + settle)
+
+    def goal_or_shoot(m: Match) -> bool:
+        if settle > 0 and m.tactics[0].name == "stop" and m.world.time >= settle:
+            m.tactics[0] = make_tactic("shoot Aim")
+        return _goal(m)
+
+    match.play(stop_when=goal_or_shoot)
     return match.result.home == 0
 
 

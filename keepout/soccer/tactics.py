@@ -31,6 +31,7 @@ BALL_RADIUS = 0.0215  # m
 TOUCH = ROBOT_RADIUS + BALL_RADIUS  # robot centre to ball centre when touching, m
 AT_POSITION = 0.05  # a position counts as reached within this, m
 KICK_ALIGNMENT = math.radians(8)  # kick only when the heading is this close to the aim
+KICKED_SPEED = 0.5  # a ball this fast (m/s) is taken as kicked, m/s
 
 
 class Status(enum.Enum):
@@ -422,15 +423,52 @@ class DefendLane(Tactic):
         return Status.RUNNING
 
 
+def _intercept(view: RobotView, slack: float = 0.1) -> np.ndarray | None:
+    """Where to meet a ball kicked at our goal: the point of its tracked path nearest the
+    robot, kept in front of our goal line; None unless it is moving fast enough towards our
+    goal that its path crosses the goal line within ``slack`` of the mouth."""
+    ball, v = view.ball, view.ball_velocity
+    speed = float(np.hypot(*v))
+    line = -view.field.half_length
+    if speed < KICKED_SPEED or v[0] >= -0.1 * speed:
+        return None
+    t = (line - float(ball[0])) / float(v[0])  # s to the goal line
+    y_line = float(ball[1] + v[1] * t)
+    if abs(y_line) > view.field.goal_width / 2 + slack:
+        return None
+    u = v / speed
+    along = float((view.position - ball) @ u)
+    front = line + ROBOT_RADIUS + 0.02
+    reach = (front - float(ball[0])) / float(u[0])  # along the path to where x = front
+    along = min(max(along, 0.0), max(reach, 0.0))
+    return ball + u * along
+
+
+def _ball_goal_line(view: RobotView, lo: float, hi: float) -> np.ndarray:
+    """On the ball's line to our goal's centre, ``lo``..``hi`` from the centre but never at
+    or beyond the ball (a ball inside ``lo``: half-way between it and the goal)."""
+    goal = view.our_goal
+    d = float(np.hypot(*(view.ball - goal)))
+    if d - TOUCH - 0.05 < lo:
+        out = max(d / 2, ROBOT_RADIUS + 0.03)
+    else:
+        out = min(d - TOUCH - 0.05, hi)
+    return goal + _unit(view.ball - goal) * out
+
+
 class Block(Tactic):
-    """On the ball's line to our goal, ``min_dist``..``max_dist`` from the goal, offset to the
-    preferred side by a robot radius."""
+    """On the ball's line to our goal's centre, ``min_dist``..``max_dist`` from the goal,
+    offset to the preferred side by a robot radius; a ball kicked at our goal is met on its
+    tracked path."""
 
     name = "block"
 
     def step(self, view: RobotView, order: Order) -> Status:
-        point = _on_segment_towards(view.our_goal, view.ball, float(self.arg("min_dist")),
-                                    float(self.arg("max_dist")))
+        meet = _intercept(view)
+        if meet is not None:
+            order.go_to(_inside(view, meet), _angle(view.ball - meet))
+            return Status.RUNNING
+        point = _ball_goal_line(view, float(self.arg("min_dist")), float(self.arg("max_dist")))
         side = int(self.arg("side_pref"))
         if side:
             normal = _unit(view.ball - view.our_goal)
@@ -496,25 +534,76 @@ class ActiveDef(Tactic):
         return Steal().step(view, order)
 
 
+def guard_point(view: RobotView, step_out: float) -> np.ndarray:
+    """The goalie's point: on the bisector of the angle the goal mouth makes at the ball,
+    stepped out from the goal line towards the ball until the robot covers the whole
+    mouth, but no more than ``step_out`` (m) and never nearer the ball than a robot's
+    reach (the angle narrowed as far as is safe). A goalie off that line heads for it
+    first, square to it (the quickest way to cover the ball's straight line), and steps
+    out along it as it arrives."""
+    f = view.field
+    ball = view.ball
+    line = -f.half_length
+    posts = np.array([[line, f.goal_width / 2], [line, -f.goal_width / 2]])
+    to_posts = [_unit(p - ball) for p in posts]
+    bisector = _unit(to_posts[0] + to_posts[1])
+    half = 0.5 * math.acos(float(np.clip(to_posts[0] @ to_posts[1], -1.0, 1.0)))
+    front = line + ROBOT_RADIUS + 0.02
+    if bisector[0] > -1e-3 or ball[0] <= front:  # the ball level with or behind our line
+        return np.array([front, float(np.clip(ball[1], -f.goal_width / 2, f.goal_width / 2))])
+    to_line = (front - float(ball[0])) / float(bisector[0])  # ball to the front line, m
+    cover = TOUCH / max(math.sin(half), 1e-6)  # at this distance from the ball it covers all
+    distance = min(max(cover, to_line - step_out, TOUCH + 0.12), to_line)
+    rel = view.position - ball
+    along = float(rel @ bisector)
+    off = abs(float(rel[0] * bisector[1] - rel[1] * bisector[0]))
+    distance = min(max(distance, along - 0.1 - 2 * off), to_line)
+    point = ball + bisector * distance
+    if point[0] < front + 0.1:  # on the goal line: between the posts
+        point[1] = min(max(point[1], -f.goal_width / 2), f.goal_width / 2)
+    return _inside(view, point)
+
+
 class Goalie(Tactic):
-    """On our goal line where the ball would cross it (its path, or its y when slow),
-    facing it; clears a slow ball in front of the goal."""
+    """Keeps goal: on the bisector of the ball's angle on the mouth, stepped out to narrow
+    it (:func:`guard_point`); a ball kicked at the goal is met on its tracked path; a ball
+    at rest in the defence area, with no opponent nearer, is cleared."""
 
     name = "goalie"
+    #: how far (m) the goalie may step out from its goal line (keepout's choice)
+    STEP_OUT = 0.45
+    #: the defence area, from our goal line (m): depth and half-width
+    AREA = (0.5, 0.55)
+
+    def __init__(self, call: TacticCall | None = None) -> None:
+        super().__init__(call)
+        self._clear: Clear | None = None
+
+    def _should_clear(self, view: RobotView) -> bool:
+        ball = view.ball
+        depth, half_width = self.AREA
+        inside = ball[0] < -view.field.half_length + depth and abs(ball[1]) < half_width
+        if not inside or float(np.hypot(*view.ball_velocity)) > 0.3:
+            return False
+        mine = float(np.hypot(*(view.position - ball)))
+        rel = view.opponents - ball
+        theirs = float(np.min(np.hypot(rel[:, 0], rel[:, 1]))) if len(rel) else math.inf
+        return theirs > max(mine, 0.35)
 
     def step(self, view: RobotView, order: Order) -> Status:
-        f = view.field
-        x_line = -f.half_length + ROBOT_RADIUS + 0.03
-        ball, v = view.ball, view.ball_velocity
-        y = float(ball[1]) * 0.5
-        if v[0] < -0.3:  # coming at our goal: where it crosses our line
-            t = (x_line - ball[0]) / v[0]
-            if t > 0:
-                y = float(ball[1] + v[1] * t)
-        reach = f.goal_width / 2
-        y = min(max(y, -reach), reach)
-        point = np.array([x_line, y])
-        order.go_to(point, _angle(ball - point))
+        meet = _intercept(view)
+        if meet is not None:
+            self._clear = None
+            order.go_to(_inside(view, meet), _angle(view.ball - meet))
+            return Status.RUNNING
+        if self._should_clear(view):
+            self._clear = self._clear or Clear()
+            if self._clear.step(view, order) is Status.SUCCEEDED:
+                self._clear = None
+            return Status.RUNNING
+        self._clear = None
+        point = guard_point(view, self.STEP_OUT)
+        order.go_to(point, _angle(view.ball - point))
         return Status.RUNNING
 
 
