@@ -12,9 +12,10 @@ def test_shoot_aim_scores_from_the_penalty_spot_on_a_few_seeds():
     assert all(scenarios.shoot_trial(seed) for seed in range(2))
 
 
-def test_a_goalie_saves_a_midfield_shot_that_scores_without_it():
-    assert not scenarios.midfield_shot_stopped(0, ())
-    assert scenarios.midfield_shot_stopped(0, ("goalie", "block 300 900 0"))
+def test_a_settled_goalie_or_block_saves_a_midfield_shot_that_scores_without_them():
+    assert not scenarios.midfield_shot_stopped(0, (), settle=1.0)
+    assert scenarios.midfield_shot_stopped(0, ("goalie",), settle=1.0)
+    assert scenarios.midfield_shot_stopped(0, ("block 300 900 0",), settle=1.0)
 
 
 def test_the_rate_interval_is_wilson():
