@@ -25,11 +25,17 @@ from keepout.sim.config import WorldConfig
 from keepout.soccer.field import FieldPreset, mirror
 from keepout.soccer.referee import Call, restart_spot, soccer_referee
 from keepout.soccer.tactics import Order, RobotView, Status, Tactic, make_tactic
+from keepout.soccer.view import GameState
 from keepout.soccer.world import SoccerWorld
 
 #: The ball's rolling deceleration on the floor (``ball.xml``), m/s^2, which the views' ball
 #: filters predict with: the engine's measured default.
 ROLLING_DECELERATION = BallFilterConfig().rolling_deceleration
+#: A kick-off ends, and play begins, once the true ball is this far (m) from the centre spot
+#: (the kicker has touched it) or this long (s) after the kick-off was set (keepout's
+#: choices: the referee's "ball in play" once it has moved, and a limit for a kick never
+#: taken).
+KICKOFF_MOVED, KICKOFF_LIMIT = 0.05, 10.0
 
 
 @dataclass
@@ -87,6 +93,20 @@ class Match:
         self.statuses = [Status.RUNNING] * len(self.tactics)
         self.orders = [Order() for _ in self.tactics]
         self.result = MatchResult()
+        #: the team taking the kick-off under way ("home", "away"), None in play; a match
+        #: set up from given poses or ball starts in play
+        self.kicking: str | None = "home" if poses is None and ball is None else None
+        self.kickoff_time = 0.0
+        self.last_call = int(Call.NONE)
+
+    def game_state(self, home: bool) -> GameState:
+        """The referee's state from one team's side: a kick-off until the ball has moved,
+        then play (the referee calls no free kicks or penalties: a ball out or stuck is put
+        back in play at once)."""
+        if self.kicking is None:
+            return GameState.PLAY
+        ours = (self.kicking == "home") == home
+        return GameState.OUR_KICKOFF if ours else GameState.THEIR_KICKOFF
 
     # -- views and orders --------------------------------------------------------------------
     def view(self, i: int, time: float) -> RobotView | None:
@@ -100,14 +120,7 @@ class Match:
             return None
         away = i >= world.n_home
         own = tracker.predicted_own_state(time)
-        rows = tracker.layout(world.robot_names)
-        if rows is None:  # not every robot seen yet: one at a time
-            xy = np.array([tracker.extrapolated_state(n, time)[:2] if tracker.has(n)
-                           else np.full(2, np.nan) for n in world.robot_names])
-        else:  # every robot's mean at constant velocity, as extrapolated_state does
-            dt = np.maximum(time - tracker.times[rows], 0.0)[:, None]
-            xy = tracker.means[rows, :2] + dt * tracker.means[rows, 3:5]
-        xy[i] = own[:2]
+        xy = self.tracked_positions(i, time)
         home = xy[:world.n_home]
         mates, opponents = (xy[world.n_home:], home) if away else (home, xy[world.n_home:])
         opponents = opponents[np.isfinite(opponents).all(axis=1)]
@@ -119,6 +132,21 @@ class Match:
             velocity, ball_xy, ball_v = -velocity, mirror(ball_xy), -ball_v
         return RobotView(pose, velocity, ball_xy, ball_v, mates, opponents,
                          team.index(name), int(world.kicks[i]), world.preset, time)
+
+    def tracked_positions(self, i: int, time: float) -> np.ndarray:
+        """(n_robots, 2) every robot's position (field frame, m) as robot ``i``'s tracker
+        has it at ``time``, NaN for a robot it has not seen; its own row its own prediction."""
+        world, tracker = self.world, self.controllers[i].tracker
+        rows = tracker.layout(world.robot_names)
+        if rows is None:  # not every robot seen yet: one at a time
+            xy = np.array([tracker.extrapolated_state(n, time)[:2] if tracker.has(n)
+                           else np.full(2, np.nan) for n in world.robot_names])
+        else:  # every robot's mean at constant velocity, as extrapolated_state does
+            dt = np.maximum(time - tracker.times[rows], 0.0)[:, None]
+            xy = tracker.means[rows, :2] + dt * tracker.means[rows, 3:5]
+        if tracker.has(world.robot_names[i]):
+            xy[i] = tracker.predicted_own_state(time)[:2]
+        return xy
 
     def _write(self, i: int, order: Order, record: CommandRecord | None = None) -> None:
         record = self.engine.record if record is None else record
@@ -157,6 +185,11 @@ class Match:
         world.prepare_ball_handling()
         _, call = engine.advance(self.decision_frames)
         self._act(call, world.time)
+        if self.kicking is not None and call not in (Call.GOAL_WEST, Call.GOAL_EAST) and (
+                float(np.hypot(*world.true_ball()[:2])) > KICKOFF_MOVED
+                or world.time - self.kickoff_time >= KICKOFF_LIMIT):
+            self.kicking = None  # the ball is in play
+        self.last_call = int(call)
         return call
 
     def _act(self, call: int, time: float) -> None:
@@ -180,6 +213,7 @@ class Match:
         start afresh (the robots were carried there)."""
         world = self.world
         world.place(world.kickoff_poses(kicking_home), ball=(0.0, 0.0), time=time)
+        self.kicking, self.kickoff_time = ("home" if kicking_home else "away"), time
         seeds = np.random.SeedSequence([self.seed, 5, len(self.result.goals)]).spawn(
             len(self.controllers))
         for controller, seed in zip(self.controllers, seeds, strict=True):
