@@ -152,12 +152,13 @@ def pairing_chunk(params: dict, folder: Path, report, inputs: dict) -> dict:
 
 
 def evaluation_tasks(config: EvaluationConfig) -> list[Task]:
-    """One task per chunk of every pairing."""
+    """One task per chunk of every pairing, the first chunk of every pairing before any
+    second one (a run stopped part way has every pairing's first chunks)."""
     tasks = []
-    for p, play_file in enumerate(config.plays):
-        for d, defence_file in enumerate(config.defences):
-            for first in range(0, config.trials, config.chunk):
-                count = min(config.chunk, config.trials - first)
+    for first in range(0, config.trials, config.chunk):
+        count = min(config.chunk, config.trials - first)
+        for p, play_file in enumerate(config.plays):
+            for d, defence_file in enumerate(config.defences):
                 params = {"kind": "soccer-trial", "play": p, "defence": d, "first": first,
                           "count": count, "seed": config.seed, "trial": config.trial,
                           "time_limit": config.time_limit, "play_file": play_file,

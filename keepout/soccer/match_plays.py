@@ -17,7 +17,7 @@ and over (:class:`RepeatedPlay`: what the evaluation's trial asks) or from a pla
 (:class:`~keepout.soccer.strategy.TeamStrategy`: select, execute, adapt). Goals reach the
 running plays as referee events (succeeded for the scorers, failed for the others), and each
 team's robots take quick, likely shots opportunistically (:class:`~keepout.soccer.
-opportunism.MatchShots`) unless ``opportunism=False``.
+opportunism.MatchShots`) unless ``opportunism`` is False (for both, or per team: home, away).
 """
 
 from __future__ import annotations
@@ -138,14 +138,16 @@ class PlayMatch(Match):
     away). ``results`` keeps every play that ended: (time, team, play, result, reason)."""
 
     def __init__(self, plays: tuple[TeamPlan, TeamPlan], n_home: int, n_away: int,
-                 config: ExecutorConfig | None = None, *, opportunism: bool = True,
-                 **kwargs) -> None:
+                 config: ExecutorConfig | None = None, *,
+                 opportunism: bool | tuple[bool, bool] = True, **kwargs) -> None:
         super().__init__(["none"] * n_home, ["none"] * n_away, **kwargs)
         self.plays = plays
         self.config = config or ExecutorConfig()
         self.teams = (MatchTeam(self, home=True), MatchTeam(self, home=False))
         self.factories = tuple(real_factory(team) for team in self.teams)
-        self.shots = tuple(MatchShots(team) if opportunism else None for team in self.teams)
+        takes = (opportunism, opportunism) if isinstance(opportunism, bool) else opportunism
+        self.shots = tuple(MatchShots(team) if take else None
+                           for team, take in zip(self.teams, takes, strict=True))
         self.strategies = [self._strategy(k) for k in range(2)]
         self.decisions: list[Decision | None] = [None, None]
         self.results: list[tuple[float, str, str, Result, str]] = []
@@ -189,10 +191,13 @@ class PlayMatch(Match):
 def play_trial(offence: Play, defence: Play, rng: np.random.Generator, time_limit: float,
                **kwargs) -> bool:
     """Two attackers (home, kicking off) running ``offence`` against one defender running
-    ``defence``; True when home scores within ``time_limit`` s."""
+    ``defence``; True when home scores within ``time_limit`` s. The attackers take
+    opportunistic shots; the defender does not (Table 7.7's defences are fixed behaviours:
+    ``brick`` "does not move")."""
     if not time_limit > 0:
         raise ValueError(f"time_limit must be > 0 s, got {time_limit}")
     seed = int(rng.integers(2 ** 31))
+    kwargs.setdefault("opportunism", (True, False))
     match = PlayMatch((offence, defence), 2, 1, seed=seed, seconds=time_limit, **kwargs)
     while True:
         call = match.step()
