@@ -3,9 +3,9 @@
 ``show FILE`` parses a play and prints its structure; ``adapt`` computes the expected
 success rate of playbook adaptation on a success table (Table 7.8 by default, or a measured
 one as CSV, e.g. the ``table.csv`` that ``plays`` writes) and draws Figure 7.5; ``plays``
-runs the play evaluation of §7.3.2 with a pluggable trial function; ``match`` plays two
-teams of tactics on the soccer world and prints the score (and writes a rerun recording
-with ``--record``).
+runs the play evaluation of §7.3.2 with a pluggable trial function; ``record`` writes one
+of its trials to a rerun recording; ``match`` plays two teams of tactics on the soccer world
+and prints the score (and writes a rerun recording with ``--record``).
 """
 
 from __future__ import annotations
@@ -54,6 +54,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     adapt.add_argument("--out", default="soccer-adapt", metavar="DIR")
     adapt.set_defaults(func=_adapt)
     _register_plays(sub)
+    _register_record(sub)
 
     from keepout.realism import add_realism_argument
 
@@ -179,6 +180,52 @@ def _plays(args: argparse.Namespace) -> int:
     print(render_claims(check_claims(thesis, bootstrap=args.bootstrap, seed=args.seed),
                         thesis.defences))
     print(f"\nwrote {paths['table']}, {paths['pairings']} and {paths['report']}")
+
+
+def _register_record(sub: argparse._SubParsersAction) -> None:
+    record = sub.add_parser(
+        "record", help="record one play-evaluation trial to a rerun .rrd file",
+        description="Run one trial of the play evaluation (two attackers running OFFENCE "
+                    "from the kick-off against one defender running DEFENCE) and write it "
+                    "to FILE.rrd: every robot's role and tactic, the plays' names and "
+                    "results, and the trial's outcome. A play is a Table 7.7 name ('Shoot "
+                    "1', 'brick') or a play file.")
+    record.add_argument("--offence", default="Shoot 1", help="play name or file")
+    record.add_argument("--defence", default="block", help="play name or file")
+    record.add_argument("--seed", type=numbers.seed, default=0)
+    record.add_argument("--time-limit", type=numbers.positive, default=20.0, metavar="S")
+    record.add_argument("--out", default="soccer-trial.rrd", metavar="FILE.rrd")
+    record.set_defaults(func=_record)
+
+
+def evaluation_play(text: str):
+    """A play of Table 7.7 by name, or a play file."""
+    from pathlib import Path
+
+    from keepout.soccer.evaluation import evaluation_plays
+    from keepout.soccer.play_language import load_play
+
+    offences, defences = evaluation_plays()
+    by_name = {play.name: play for play in offences + defences}
+    if text in by_name:
+        return by_name[text]
+    if Path(text).is_file():
+        return load_play(text)
+    raise ValueError(f"no play {text!r}: not a file, nor one of {', '.join(by_name)}")
+
+
+def _record(args: argparse.Namespace) -> int:
+    from keepout.soccer.match_recording import record_play_trial
+    from keepout.task.recording import check_output_path
+
+    offence, defence = evaluation_play(args.offence), evaluation_play(args.defence)
+    check_output_path(args.out)
+    scored = record_play_trial(offence, defence, args.out, seed=args.seed,
+                               time_limit=args.time_limit)
+    print(f"{offence.name} v {defence.name}, seed {args.seed}: "
+          + ("goal (success)" if scored else f"no goal in {args.time_limit:g} s (failure)"))
+    print(f"wrote {args.out}")
+    return 0
 
 
 #: The default line-ups, by team size: a goalie, then the rest of the team.

@@ -22,7 +22,7 @@ opportunism.MatchShots`) unless ``opportunism`` is False (for both, or per team:
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
@@ -188,20 +188,34 @@ class PlayMatch(Match):
             team._views_time = None  # the trackers started afresh
 
 
-def play_trial(offence: Play, defence: Play, rng: np.random.Generator, time_limit: float,
-               **kwargs) -> bool:
-    """Two attackers (home, kicking off) running ``offence`` against one defender running
-    ``defence``; True when home scores within ``time_limit`` s. The attackers take
-    opportunistic shots; the defender does not (Table 7.7's defences are fixed behaviours:
-    ``brick`` "does not move")."""
+def trial_match(offence: Play, defence: Play, rng: np.random.Generator, time_limit: float,
+                **kwargs) -> PlayMatch:
+    """The match of one evaluation trial: two attackers (home, kicking off) running
+    ``offence`` against one defender running ``defence``. The attackers take opportunistic
+    shots; the defender does not (Table 7.7's defences are fixed behaviours: ``brick``
+    "does not move")."""
     if not time_limit > 0:
         raise ValueError(f"time_limit must be > 0 s, got {time_limit}")
     seed = int(rng.integers(2 ** 31))
     kwargs.setdefault("opportunism", (True, False))
-    match = PlayMatch((offence, defence), 2, 1, seed=seed, seconds=time_limit, **kwargs)
+    return PlayMatch((offence, defence), 2, 1, seed=seed, seconds=time_limit, **kwargs)
+
+
+def run_trial(match: PlayMatch,
+              on_frame: Callable[[PlayMatch], None] | None = None) -> bool:
+    """Step ``match`` to the first goal or the time limit (``on_frame(match)`` after each
+    step); True when home scored."""
     while True:
         call = match.step()
+        if on_frame is not None:
+            on_frame(match)
         if call in (Call.GOAL_EAST, Call.GOAL_WEST):
             return call == Call.GOAL_EAST
         if call == Call.TIME_UP:
             return False
+
+
+def play_trial(offence: Play, defence: Play, rng: np.random.Generator, time_limit: float,
+               **kwargs) -> bool:
+    """One trial (:func:`trial_match`); True when home scores within ``time_limit`` s."""
+    return run_trial(trial_match(offence, defence, rng, time_limit, **kwargs))

@@ -1,6 +1,12 @@
 """A rerun recording of a soccer match: the field and goals once; per frame every robot's true
 pose with its tactic as text, the ball's true position, and the ball as each team's first
-robot tracks it; both ball paths as trails."""
+robot tracks it; both ball paths as trails.
+
+A match of plays (:class:`~keepout.soccer.match_plays.PlayMatch`, :class:`PlayLogger`) adds,
+per frame, each robot's role and tactic (``roles/<robot>``: "role 1: shoot [running]",
+"opportunistic shot", "no role"), each team's play and its step (``plays/<team>``), every
+play's result as it ends (``plays/<team>/results``, a text log) and, at the end of a trial
+(:func:`record_play_trial`), the trial's outcome (``trial/result``)."""
 
 from __future__ import annotations
 
@@ -11,6 +17,8 @@ import numpy as np
 import rerun as rr
 
 from keepout.soccer.match import Match
+from keepout.soccer.match_plays import PlayMatch, run_trial, trial_match
+from keepout.soccer.play import Play
 from keepout.task.recording import check_output_path
 
 HOME_COLOR, AWAY_COLOR = (60, 120, 230), (230, 200, 40)
@@ -42,7 +50,7 @@ class MatchLogger:
         for i, name in enumerate(world.robot_names):
             color = HOME_COLOR if i < world.n_home else AWAY_COLOR
             pose = poses[i]
-            label = f"{name}: {match.tactics[i].text()} [{match.statuses[i].value}]"
+            label = f"{name}: {self.label(i)}"
             rec.log(f"robots/{name}", rr.Ellipses2D(
                 centers=[pose[:2]], half_sizes=[[world.radii[i]] * 2], colors=[color],
                 labels=[label]))
@@ -63,6 +71,50 @@ class MatchLogger:
                                                          colors=[TRACKED_COLOR]))
         rec.log("score", rr.TextDocument(f"{match.result.home} - {match.result.away}"))
 
+    def label(self, i: int) -> str:
+        """Robot ``i``'s tactic and its status, as its label shows them."""
+        return f"{self.match.tactics[i].text()} [{self.match.statuses[i].value}]"
+
+
+class PlayLogger(MatchLogger):
+    """Logs a :class:`~keepout.soccer.match_plays.PlayMatch`: what :class:`MatchLogger`
+    does, with each robot's role and tactic from its team's last decision, the teams'
+    plays and the plays' results (entities in the module docstring)."""
+
+    def __init__(self, recording: rr.RecordingStream, match: PlayMatch) -> None:
+        super().__init__(recording, match)
+        self.logged_results = 0
+
+    def label(self, i: int) -> str:
+        match = self.match
+        k, robot = (0, i) if i < match.world.n_home else (1, i - match.world.n_home)
+        decision = match.decisions[k]
+        if decision is None:
+            return "waiting to see"
+        roles = {r: n for n, r in decision.roles.items()}
+        status = decision.statuses.get(robot)
+        state = f" [{status.value}]" if status is not None else ""
+        if robot == decision.opportunist:
+            return "opportunistic shot" + state
+        if robot not in roles:
+            return "no role"
+        return f"role {roles[robot]}: {decision.tactics.get(robot, '?')}" + state
+
+    def __call__(self, match: PlayMatch) -> None:
+        super().__call__(match)
+        rec, world = self.recording, match.world
+        for i, name in enumerate(world.robot_names):
+            rec.log(f"roles/{name}", rr.TextDocument(self.label(i)))
+        for k, team in enumerate(("home", "away")):
+            decision = match.decisions[k]
+            if decision is not None:
+                rec.log(f"plays/{team}", rr.TextDocument(
+                    f"{decision.play}: step {decision.step + 1}"))
+        for time, team, play, result, reason in match.results[self.logged_results:]:
+            rec.log(f"plays/{team}/results", rr.TextLog(
+                f"{play}: {result.value} ({reason}) at {time:.2f} s"))
+        self.logged_results = len(match.results)
+
 
 def record_match(match: Match, path: str | Path):
     """Play ``match`` to the end, writing the ``.rrd`` file ``path``; its result."""
@@ -77,4 +129,26 @@ def record_match(match: Match, path: str | Path):
         recording.disconnect()
 
 
-__all__ = ["MatchLogger", "record_match"]
+def record_play_trial(offence: Play, defence: Play, path: str | Path, *, seed: int = 0,
+                      time_limit: float = 20.0) -> bool:
+    """One evaluation trial (:func:`~keepout.soccer.match_plays.trial_match`, its generator
+    seeded with ``seed``) written to the ``.rrd`` file ``path``; True when the offense
+    scored."""
+    out = check_output_path(path)
+    match = trial_match(offence, defence, np.random.default_rng(seed), time_limit)
+    recording = rr.RecordingStream("keepout-soccer")
+    recording.save(out)
+    logger = PlayLogger(recording, match)
+    try:
+        scored = run_trial(match, on_frame=logger)
+        outcome = (f"{offence.name} v {defence.name}: "
+                   + (f"goal at {match.world.time:.2f} s: success" if scored else
+                      f"no goal for the offense in {time_limit:g} s: failure"))
+        recording.log("trial/result", rr.TextDocument(outcome))
+        return scored
+    finally:
+        recording.flush()
+        recording.disconnect()
+
+
+__all__ = ["MatchLogger", "PlayLogger", "record_match", "record_play_trial"]
