@@ -179,7 +179,8 @@ def _plays(args: argparse.Namespace) -> int:
     print("\nthesis Table 7.8:")
     print(render_claims(check_claims(thesis, bootstrap=args.bootstrap, seed=args.seed),
                         thesis.defences))
-    print(f"\nwrote {paths['table']}, {paths['pairings']} and {paths['report']}")
+    print(f"\nwrote {paths['table']}, {paths['pairings']}, {paths['report']} and "
+          f"{paths['json']}")
 
 
 def _register_record(sub: argparse._SubParsersAction) -> None:

@@ -390,7 +390,8 @@ def render_claims(check: ClaimCheck, defences: Sequence[str]) -> str:
 def write_outputs(measured: MeasuredTable, folder: Path, config: EvaluationConfig,
                   check: ClaimCheck) -> dict[str, Path]:
     """``table.csv`` (``play,<defence>...``, what ``adapt --table`` reads),
-    ``pairings.csv`` (counts, intervals, the thesis's), ``report.md``, all atomic."""
+    ``pairings.csv`` (counts, intervals, the thesis's), ``report.md`` and ``table.json``
+    (the pairings and both tables' claims, machine-readable), all atomic."""
     from keepout.atomic import write_json_atomic, write_text_atomic
 
     out = io.StringIO()
@@ -415,6 +416,13 @@ def write_outputs(measured: MeasuredTable, folder: Path, config: EvaluationConfi
               + render_table(measured) + "\n\n" + render_claims(check, measured.defences)
               + "\n")
     paths["report"] = write_text_atomic(folder / "report.md", report)
+    thesis_check = check_claims(thesis_counts(), bootstrap=200 if check.bootstrap_support
+                                else 0, seed=config.seed)
+    paths["json"] = write_json_atomic(folder / "table.json", {
+        "format": "keepout.soccer-play-evaluation", "trial": config.trial,
+        "trials": config.trials, "seed": config.seed, "time_limit": config.time_limit,
+        "plays": list(measured.plays), "defences": list(measured.defences),
+        "pairings": rows, "claims": asdict(check), "thesis_claims": asdict(thesis_check)})
     paths["config"] = write_json_atomic(folder / "config.json", {
         **asdict(config), "plays": list(config.plays), "defences": list(config.defences)})
     return paths

@@ -8,6 +8,7 @@ synthetic tables and on the thesis's Table 7.8. Nothing here is a measured resul
 from __future__ import annotations
 
 import csv
+import json
 import math
 from pathlib import Path
 
@@ -187,6 +188,12 @@ def test_harness_runs_every_pairing_and_chunking_changes_no_trial(tmp_path):
     assert np.allclose(table.rates, measured.rates, atol=1e-6)
     assert "NOT a measurement" not in paths["report"].read_text()
     assert "| Shoot 1 |" in render_table(measured)
+    saved = json.loads(paths["json"].read_text())
+    assert [(r["play"], r["defence"], r["successes"], r["trials"]) for r in saved["pairings"]] \
+        == [(p, d, int(measured.successes[i, j]), 24) for i, p in enumerate(measured.plays)
+            for j, d in enumerate(measured.defences)]
+    assert saved["claims"]["no_single_best"] == check.no_single_best
+    assert saved["thesis_claims"]["every_play_a_best_response"] is True
 
 
 def test_harness_resumes_only_the_missing_chunks(tmp_path):
