@@ -4,7 +4,7 @@ For each seed a learner (``--variant``) trains ``--train-games`` in self-play on
 learners' coder (Table 6.2's groups, the thesis's tilings); its frozen policy is then
 challenged by the thesis's challenger (GraWoLF at delta_l) with each number of tilings in
 ``--tilings``, evaluated after each count of ``--games`` (cumulative training of one
-challenger). For n <= 5 each value is exact (the game tree enumerated against both frozen
+challenger). For n <= 6 each value is exact (the game tree enumerated against both frozen
 policies, so no sampling noise) and set beside the exact best response; above, it is the
 mean of ``--eval-games`` games.
 

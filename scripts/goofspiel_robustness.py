@@ -5,8 +5,8 @@ run r of every variant shares its seed) and freezes player one. Its worst-case v
 then measured three ways: the thesis's challenger as the thesis sized it (GraWoLF at
 delta_l, 10,000 games, on the learners' own coder), the full-strength challenger (its own
 coder with more tilings, :data:`CHALLENGER_GAMES`), the deep challenger (PPO through
-``keepout/Goofspiel-v0``, ``--deep-steps``; 0 leaves it out) and, for n <= 5, the exact
-best response. Learned challengers are scored exactly for n <= 5 (the tree enumerated against
+``keepout/Goofspiel-v0``, ``--deep-steps``; 0 leaves it out) and, for n <= 6, the exact
+best response. Learned challengers are scored exactly for n <= 6 (the tree enumerated against
 both frozen policies), else over ``--eval-games``. Means with 95% intervals over runs, and
 one-sided Welch tests of WoLF above Fast and above Slow.
 

@@ -29,7 +29,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--challenger", action="append", choices=["grawolf", "exact", "deep"],
                         help="challenger kind(s), repeatable: grawolf, the thesis's learned "
                              "challenger (GraWoLF at delta_l; Q-learning in grid soccer); "
-                             "exact, the exact best response (goofspiel up to 5 cards, grid "
+                             "exact, the exact best response (goofspiel up to 6 cards, grid "
                              "soccer); deep, a PPO challenger through the game's Gymnasium "
                              "environment (needs the deep extra: torch). Default: every kind "
                              "the game offers except deep (keepout: grawolf)")

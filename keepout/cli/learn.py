@@ -44,7 +44,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "goofspiel", help="GraWoLF self-play, then v. random and challenger",
         description="A GraWoLF learner plays goofspiel with N cards against itself, then is "
                     "frozen and evaluated against the random player, a GraWoLF challenger "
-                    "and (up to 5 cards) the exact best response (§4.4.4, Figure 4.8).")
+                    "and (up to 6 cards) the exact best response (§4.4.4, Figure 4.8).")
     goof.add_argument("--cards", type=numbers.at_least(2), default=4)
     goof.add_argument("--learner", "--variant", dest="learner", default="wolf",
                       choices=["wolf", "fast", "slow"],
@@ -125,6 +125,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     validate.add_argument("--only", choices=["matrix", "gridnav", "goofspiel", "gridsoccer",
                                              "restricted"],
                           action="append", help="restrict to these families")
+    validate.add_argument("--deep-steps", type=numbers.count0, default=None,
+                          help="steps of the deep (PPO) challenger, a column of its own in "
+                               "goofspiel and grid soccer; 0 leaves it out. Default: where "
+                               "torch is installed (the deep extra), the calibrated sizes with "
+                               "--full, a tenth of them otherwise; without torch, left out")
     add_quiet(validate)
     validate.set_defaults(func=_validate)
 
@@ -313,11 +318,27 @@ def _restricted(args: argparse.Namespace) -> int:
     return 0
 
 
+def _validate_deep_steps(steps: int | None, full: bool) -> dict[str, int]:
+    """The deep challenger's steps per game for ``validate`` (0: left out); asked for
+    explicitly without torch, a one-line error before any work."""
+    from keepout.learning.challengers import DEEP_STEPS
+    from keepout.learning.deep import available, check_available
+
+    if steps is None:
+        if not available():
+            return {"goofspiel": 0, "gridsoccer": 0}
+        return {g: DEEP_STEPS[g] // (1 if full else 10) for g in ("goofspiel", "gridsoccer")}
+    if steps > 0:
+        check_available()
+    return {"goofspiel": steps, "gridsoccer": steps}
+
+
 def _validate(args: argparse.Namespace) -> int:
     from keepout.learning import validation as v
     from keepout.learning.games.goofspiel import CHALLENGER_GAMES
 
     seeds = tuple(range(args.seeds))
+    deep = _validate_deep_steps(args.deep_steps, args.full)
     families = args.only or ["matrix", "gridnav", "goofspiel", "gridsoccer", "restricted"]
     rows = []
     if "matrix" in families:
@@ -328,15 +349,17 @@ def _validate(args: argparse.Namespace) -> int:
     if "goofspiel" in families:
         if args.full:
             rows += v.validate_goofspiel((4, 8, 13), 40_000, CHALLENGER_GAMES, 1_000, seeds,
-                                         not args.quiet)
+                                         not args.quiet, deep["goofspiel"])
         else:
-            rows += v.validate_goofspiel((4,), 4_000, 4_000, 1_000, seeds, not args.quiet)
+            rows += v.validate_goofspiel((4,), 4_000, 4_000, 1_000, seeds, not args.quiet,
+                                         deep["goofspiel"])
     if "gridsoccer" in families:
         if args.full:
-            rows += v.validate_gridsoccer(seeds=seeds, progress=not args.quiet)
+            rows += v.validate_gridsoccer(seeds=seeds, progress=not args.quiet,
+                                          deep_steps=deep["gridsoccer"])
         else:
             rows += v.validate_gridsoccer(100_000, 50_000, 25_000, 100_000, 30_000, seeds,
-                                          not args.quiet)
+                                          not args.quiet, deep["gridsoccer"])
     if "restricted" in families:
         sizes = (100_000, 1_000_000) if args.full else (20_000, 100_000)
         rows += v.validate_restricted(sizes[0], sizes[1], seeds, progress=not args.quiet)

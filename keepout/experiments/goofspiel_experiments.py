@@ -8,7 +8,7 @@ Task kinds:
   resumes from. Snapshot 0 is the initial, random policy.
 * ``challenge``: a challenger (GraWoLF at the fixed rate δ_l, as keepout's, on its own
   coder with ``challenger_tilings`` tilings) trained for ``challenger_games`` against player
-  one's frozen snapshot, then ``eval_games`` between them; for n <= 5 also the exact best
+  one's frozen snapshot, then ``eval_games`` between them; for n <= 6 also the exact best
   response (the game tree enumerated against the frozen policy).
 * ``versus``: a snapshot's player one against the random policy (LL v. R) and against its
   own opponent (LL v. LL), ``eval_games`` each.
@@ -201,7 +201,7 @@ def selfplay_task(params: dict, folder: Path, report: Report, inputs: dict) -> d
 
 
 def challenge_task(params: dict, folder: Path, report: Report, inputs: dict) -> dict:
-    """A challenger for player one's snapshot, then the pair's evaluation; for n <= 5 also
+    """A challenger for player one's snapshot, then the pair's evaluation; for n <= 6 also
     the exact best response's value."""
     from keepout.learning import GraWoLF
     from keepout.learning.games.goofspiel import challenger_coder, goofspiel_coder
@@ -537,7 +537,7 @@ NOTES = (
     "parameters'. It trains 40,000 games (not 10,000) on its own coder with 16 tilings (the "
     "learners have 4 or 8) and its own hand tiled with its bid (Table 6.2's groups leave "
     "its own hand out of its bid features); for "
-    "n <= 5 the exact best response is measured too (pairing 'LL v. exact'), and each "
+    "n <= 6 the exact best response is measured too (pairing 'LL v. exact'), and each "
     "claim compares R under the same kind of challenger.",
 )
 

@@ -2,7 +2,7 @@
 
 Kinds: ``grawolf``, the thesis's learned challenger (goofspiel: GraWoLF at the fixed rate
 delta_l on its own coder, §6.4.1; grid soccer: Q-learning with optimistic Q, §4.4.3);
-``exact``, the exact best response (goofspiel n <= 5, grid soccer); ``deep``, a PPO
+``exact``, the exact best response (goofspiel n <= 6, grid soccer); ``deep``, a PPO
 challenger trained through the game's Gymnasium environment (:mod:`keepout.learning.deep`,
 the optional torch extra). Each result is the frozen policy's value against that
 challenger; the worst case is the lowest (goofspiel: fraction of the points; grid soccer:
@@ -71,9 +71,11 @@ def check_kinds(kinds: Sequence[str], exact_possible: bool, game: str) -> None:
 
             check_available()
         if kind == "exact" and not exact_possible:
+            from keepout.learning.games.goofspiel_exact import MAX_CARDS
+
             raise ValueError(f"no exact best response for {game}: the game is too large to "
-                             "enumerate (exact is offered for goofspiel up to 5 cards and "
-                             "grid soccer)")
+                             f"enumerate (exact is offered for goofspiel up to {MAX_CARDS} "
+                             "cards and grid soccer)")
 
 
 def _interval(values: np.ndarray) -> float:
@@ -84,7 +86,7 @@ def goofspiel_challenges(n: int, policy, coder, kinds: Sequence[str], challenger
                          eval_games: int, seed: int, deep_steps: int | None = None
                          ) -> list[ChallengeResult]:
     """A frozen goofspiel policy (seat one, seen through ``coder``) against each kind;
-    a deep challenger's value is exact for n <= 5, else sampled over ``eval_games``."""
+    a deep challenger's value is exact for n <= 6, else sampled over ``eval_games``."""
     from keepout.learning.games.goofspiel import challenger_coder, play_agents
     from keepout.learning.games.goofspiel_exact import MAX_CARDS, agent_bidder, best_response
     from keepout.learning.validation import train_goofspiel_challenger
@@ -104,7 +106,7 @@ def goofspiel_challenges(n: int, policy, coder, kinds: Sequence[str], challenger
                                        f"{ch_coder.groups[0].tilings} tilings; "
                                        f"{eval_games} evaluation games"))
         elif kind == "deep":
-            out.append(_deep_goofspiel(n, agent_bidder(policy, coder), eval_games, seed,
+            out.append(deep_goofspiel(n, agent_bidder(policy, coder), eval_games, seed,
                                        deep_steps or DEEP_STEPS["goofspiel"]))
         else:
             value = best_response(n, agent_bidder(policy, coder)).value
@@ -112,7 +114,9 @@ def goofspiel_challenges(n: int, policy, coder, kinds: Sequence[str], challenger
     return out
 
 
-def _deep_goofspiel(n: int, one, eval_games: int, seed: int, steps: int) -> ChallengeResult:
+def deep_goofspiel(n: int, one, eval_games: int, seed: int, steps: int) -> ChallengeResult:
+    """A deep challenger trained ``steps`` against the bidder ``one``: its value exact for
+    n <= 6, else sampled over ``eval_games``."""
     from keepout.learning.deep import goofspiel_challenger
     from keepout.learning.games.goofspiel_exact import exact_value
     from keepout.learning.validation import EXACT_CARDS

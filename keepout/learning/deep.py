@@ -29,9 +29,14 @@ MISSING = ("the deep challenger needs torch and stable-baselines3 (the deep extr
            "pip install -e \".[deep]\"")
 
 
+def available() -> bool:
+    """Whether torch and Stable-Baselines3 (the deep extra) are installed."""
+    return all(importlib.util.find_spec(m) is not None for m in ("torch", "stable_baselines3"))
+
+
 def check_available() -> None:
     """A one-line error, before any work, if torch or Stable-Baselines3 is missing."""
-    if any(importlib.util.find_spec(m) is None for m in ("torch", "stable_baselines3")):
+    if not available():
         raise ValueError(MISSING)
 
 
@@ -39,7 +44,8 @@ def check_available() -> None:
 class PPOSettings:
     """PPO's hyperparameters (Stable-Baselines3's names); ``hidden`` the two layers' widths.
 
-    ``n_envs`` copies of the environment collect ``n_steps`` steps each per update.
+    ``n_envs`` copies of the environment collect ``n_steps`` steps each per update;
+    ``anneal`` lowers the learning rate and the entropy bonus linearly to 0 over a run.
     """
 
     n_envs: int = 8
@@ -51,6 +57,7 @@ class PPOSettings:
     learning_rate: float = 1e-3
     ent_coef: float = 0.01
     hidden: tuple[int, int] = (128, 128)
+    anneal: bool = False
 
 
 GOOFSPIEL = PPOSettings()
@@ -87,9 +94,11 @@ def device() -> str:
 
 
 def train_ppo(make_env: Callable[[], object], steps: int, seed: int,
-              settings: PPOSettings = GOOFSPIEL, progress: bool = False):
+              settings: PPOSettings = GOOFSPIEL, progress: bool = False,
+              make_vec: Callable[[int, int], object] | None = None):
     """A PPO model trained ``steps`` environment steps on ``settings.n_envs`` copies of
-    ``make_env()`` (seeded from ``seed``); returns the Stable-Baselines3 model."""
+    ``make_env()`` (seeded from ``seed``), or on ``make_vec(n_envs, seed)``, an SB3 VecEnv
+    that steps them together; returns the Stable-Baselines3 model."""
     check_available()
     if steps < 1:
         raise ValueError(f"deep challenger steps must be at least 1, got {steps}")
@@ -97,16 +106,36 @@ def train_ppo(make_env: Callable[[], object], steps: int, seed: int,
     from stable_baselines3.common.env_util import make_vec_env
 
     spec = asdict(settings)
-    hidden, n_envs = spec.pop("hidden"), spec.pop("n_envs")
+    hidden, n_envs, anneal = spec.pop("hidden"), spec.pop("n_envs"), spec.pop("anneal")
+    if anneal:
+        rate = spec["learning_rate"]
+        spec["learning_rate"] = lambda remaining: rate * remaining
     # a run shorter than one rollout trains on what it asked for, not a whole rollout
     spec["n_steps"] = min(spec["n_steps"], max(-(-int(steps) // n_envs), 2))
     spec["batch_size"] = min(spec["batch_size"], spec["n_steps"] * n_envs)
     with one_thread():
-        env = make_vec_env(make_env, n_envs=n_envs, seed=int(seed))
+        env = (make_vec_env(make_env, n_envs=n_envs, seed=int(seed)) if make_vec is None
+               else make_vec(n_envs, int(seed)))
         model = PPO("MlpPolicy", env, seed=int(seed), device=device(), verbose=0,
                     policy_kwargs={"net_arch": list(hidden)}, **spec)
-        model.learn(int(steps), progress_bar=False)
+        model.learn(int(steps), progress_bar=False, callback=_annealing(settings))
     return model
+
+
+def _annealing(settings: PPOSettings):
+    """A callback lowering the entropy bonus with the learning rate (``anneal``), else None."""
+    if not settings.anneal:
+        return None
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class Anneal(BaseCallback):
+        def _on_rollout_end(self) -> None:
+            self.model.ent_coef = settings.ent_coef * self.model._current_progress_remaining
+
+        def _on_step(self) -> bool:
+            return True
+
+    return Anneal()
 
 
 def greedy_actions(model, observations: np.ndarray) -> np.ndarray:
@@ -219,3 +248,58 @@ def keepout_challenger(policy: str, side: str, steps: int, eval_trials: int, see
         scored.append(outcome is Outcome.SCORED)
     env.close()
     return KeepoutChallenge(np.array(returns), np.array(scored, dtype=float))
+
+
+def gridsoccer_vec(opponent) -> Callable[[int, int], object]:
+    """A maker of :class:`~keepout.learning.games.gridsoccer_batch.BatchGridSoccer` as a
+    Stable-Baselines3 VecEnv (``make_vec`` of :func:`train_ppo`)."""
+    from gymnasium import spaces
+    from stable_baselines3.common.vec_env import VecEnv
+
+    from keepout.learning.games.gridsoccer import N_ACTIONS
+    from keepout.learning.games.gridsoccer_batch import OBSERVATIONS, BatchGridSoccer
+
+    class GridSoccerVec(VecEnv):
+        def __init__(self, copies: int, seed: int) -> None:
+            self.game = BatchGridSoccer(opponent, copies, seed)
+            super().__init__(copies, spaces.Box(0.0, 1.0, OBSERVATIONS.shape[1:], np.float32),
+                             spaces.Discrete(N_ACTIONS))
+            self.actions = np.zeros(copies, dtype=np.int64)
+
+        def seed(self, seed: int | None = None):
+            if seed is not None:
+                self.game.rng = np.random.default_rng(seed)
+            return [seed] * self.num_envs
+
+        def reset(self):
+            return self.game.reset()
+
+        def step_async(self, actions: np.ndarray) -> None:
+            self.actions = np.asarray(actions)
+
+        def step_wait(self):
+            out = self.game.step(self.actions)
+            done = out.terminated | out.truncated
+            infos = [{} for _ in range(self.num_envs)]
+            for k in np.flatnonzero(done):
+                infos[k] = {"terminal_observation": out.final_obs[k],
+                            "TimeLimit.truncated": bool(out.truncated[k])}
+            return out.obs, out.reward.astype(np.float32), done, infos
+
+        def close(self) -> None:
+            pass
+
+        def get_attr(self, attr_name, indices=None):
+            return [getattr(self, attr_name)] * len(self._get_indices(indices))
+
+        def set_attr(self, attr_name, value, indices=None) -> None:
+            setattr(self, attr_name, value)
+
+        def env_method(self, method_name, *args, indices=None, **kwargs):
+            return [getattr(self, method_name)(*args, **kwargs)
+                    for _ in self._get_indices(indices)]
+
+        def env_is_wrapped(self, wrapper_class, indices=None):
+            return [False] * len(self._get_indices(indices))
+
+    return GridSoccerVec

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from keepout.learning.games.goofspiel import challenger_coder, goofspiel_coder, play_agents
-from keepout.learning.games.goofspiel_exact import agent_bidder, best_response
+from keepout.learning.games.goofspiel_exact import MAX_CARDS, agent_bidder, best_response
 from keepout.learning.games.gridnav import self_play as gridnav_self_play
 from keepout.learning.games.gridsoccer import (
     CHALLENGER_STEPS,
@@ -36,8 +36,9 @@ from keepout.learning.phc import PHCVariant, PolicyHillClimber
 from keepout.learning.policy import UniformPolicy
 from keepout.learning.tiles import TileCoder
 
-EXACT_CARDS = 5
-"""Goofspiel sizes up to which validation also computes the exact best response."""
+EXACT_CARDS = MAX_CARDS
+"""Goofspiel sizes up to which validation also computes the exact best response: all that
+the enumeration offers (:data:`~keepout.learning.games.goofspiel_exact.MAX_CARDS`)."""
 
 
 @dataclass(frozen=True)
@@ -120,13 +121,15 @@ class GoofspielResult:
         vs_random: the learnt policy's mean score difference against R (Fig 6.4).
         vs_challenger: its mean score difference against a trained challenger (Fig 6.3).
         winning_fraction: fraction of the learner's updates that used delta_w.
-        vs_exact: its value against the exact best response (n <= 5, else None).
+        vs_exact: its value against the exact best response (n <= EXACT_CARDS, else None).
+        vs_deep: its value against the deep (PPO) challenger, or None when not run.
     """
 
     vs_random: float
     vs_challenger: float
     winning_fraction: float
     vs_exact: float | None = None
+    vs_deep: float | None = None
 
 
 def train_goofspiel_challenger(n: int, frozen, coder: TileCoder, games: int,
@@ -147,9 +150,11 @@ def train_goofspiel_challenger(n: int, frozen, coder: TileCoder, games: int,
 
 
 def goofspiel_run(n: int, variant: Variant, train_games: int, challenger_games: int,
-                  eval_games: int, seed: int, progress: bool = False) -> GoofspielResult:
+                  eval_games: int, seed: int, progress: bool = False,
+                  deep_steps: int = 0) -> GoofspielResult:
     """Self-play for ``train_games``, then the policy frozen against R, the thesis's
-    challenger and (n <= 5) the exact best response."""
+    challenger, (n <= EXACT_CARDS) the exact best response and (``deep_steps`` > 0) the
+    deep challenger trained that many steps."""
     from tqdm import tqdm
 
     rng = np.random.default_rng(seed)
@@ -172,13 +177,26 @@ def goofspiel_run(n: int, variant: Variant, train_games: int, challenger_games: 
     exact = (best_response(n, agent_bidder(frozen, coder)).value if n <= EXACT_CARDS
              else None)
     return GoofspielResult(float(vs_random), float(vs_challenger),
-                           one.stats().winning_fraction, exact)
+                           one.stats().winning_fraction, exact,
+                           _deep_value(n, frozen, coder, eval_games, seed, deep_steps))
+
+
+def _deep_value(n: int, frozen, coder: TileCoder, eval_games: int, seed: int,
+                steps: int) -> float | None:
+    """The frozen policy's value against a deep challenger (None when ``steps`` is 0)."""
+    if not steps:
+        return None
+    from keepout.learning.challengers import deep_goofspiel
+
+    return deep_goofspiel(n, agent_bidder(frozen, coder), eval_games, seed, steps).value
 
 
 def random_policy_challenges(n: int, challenger_games: int, eval_games: int,
-                             seed: int) -> tuple[float, float | None]:
+                             seed: int, deep_steps: int = 0
+                             ) -> tuple[float, float | None, float | None]:
     """R under the same challengers as the learners: (v. the thesis's challenger, v. the
-    exact best response or None), the like-for-like baseline of Fig 6.3."""
+    exact best response or None, v. the deep challenger or None), the like-for-like
+    baseline of Fig 6.3."""
     rng = np.random.default_rng([seed, 99])
     coder, ch_coder = goofspiel_coder(n, seed=seed), challenger_coder(n, seed=seed)
     random = UniformPolicy()
@@ -188,29 +206,35 @@ def random_policy_challenges(n: int, challenger_games: int, eval_games: int,
                      for _ in range(eval_games)]) / (n * (n + 1) / 2)
     exact = (best_response(n, agent_bidder(random, coder)).value if n <= EXACT_CARDS
              else None)
-    return float(value), exact
+    return float(value), exact, _deep_value(n, random, coder, eval_games, seed, deep_steps)
 
 
 def validate_goofspiel(sizes: Sequence[int] = (4,), train_games: int = 40_000,
                        challenger_games: int = 10_000, eval_games: int = 1_000,
-                       seeds: Sequence[int] = (0,), progress: bool = False) -> list[Row]:
-    """Fig 6.4 (LL v. R > 0) and Fig 6.3 (WoLF beats Fast and Slow against challengers)."""
+                       seeds: Sequence[int] = (0,), progress: bool = False,
+                       deep_steps: int = 0) -> list[Row]:
+    """Fig 6.4 (LL v. R > 0) and Fig 6.3 (WoLF beats Fast and Slow against challengers);
+    ``deep_steps`` > 0 adds the deep challenger's rows."""
     rows = []
     for n in sizes:
         results = {v: [goofspiel_run(n, v, train_games, challenger_games, eval_games, s,
-                                     progress) for s in seeds] for v in Variant}
+                                     progress, deep_steps) for s in seeds] for v in Variant}
         wolf_random = np.array([r.vs_random for r in results[Variant.WOLF]])
         rows.append(Row(
             f"goofspiel n={n}, GraWoLF self-play", "LL v. R, fraction of points",
             f"{wolf_random.mean():+.3f}", "Fig 6.4: positive, significant for n = 4, 8, 13",
             bool(wolf_random.mean() > 0),
             f"{train_games} games, {eval_games} eval, seeds {list(seeds)}"))
-        random = [random_policy_challenges(n, challenger_games, eval_games, s) for s in seeds]
+        random = [random_policy_challenges(n, challenger_games, eval_games, s, deep_steps)
+                  for s in seeds]
         kinds = {"grawolf": ({v: np.mean([r.vs_challenger for r in results[v]])
                               for v in Variant}, np.mean([r[0] for r in random]))}
         if n <= EXACT_CARDS:
             kinds["exact"] = ({v: np.mean([r.vs_exact for r in results[v]]) for v in Variant},
                               np.mean([r[1] for r in random]))
+        if deep_steps:
+            kinds["deep"] = ({v: np.mean([r.vs_deep for r in results[v]]) for v in Variant},
+                             np.mean([r[2] for r in random]))
         for kind, (values, r_value) in kinds.items():
             rows.append(Row(
                 f"goofspiel n={n}, v. {kind} challenger", "value, WoLF / Fast / Slow (R)",
@@ -218,7 +242,8 @@ def validate_goofspiel(sizes: Sequence[int] = (4,), train_games: int = 40_000,
                 "Fig 6.3: WoLF above Fast and Slow, all above R",
                 bool(values[Variant.WOLF] > max(values[Variant.FAST], values[Variant.SLOW])
                      and min(values.values()) > r_value),
-                f"challenger {challenger_games} games, seeds {list(seeds)}"))
+                (f"PPO {deep_steps} steps" if kind == "deep"
+                 else f"challenger {challenger_games} games") + f", seeds {list(seeds)}"))
         worst = {v: min((vals[v], kind) for kind, (vals, _) in kinds.items()) for v in Variant}
         r_worst = min((r_value, kind) for kind, (_, r_value) in kinds.items())
         rows.append(Row(
@@ -238,9 +263,10 @@ SOCCER_PLAYERS = {"WoLF": (PHCVariant.WOLF, False), "PHC(L)": (PHCVariant.PHC, T
 
 def gridsoccer_run(player: str, train_steps: int, extra_steps: int, every: int,
                    challenger_steps: int, eval_steps: int, seed: int,
-                   progress: bool = False) -> dict[str, float]:
+                   progress: bool = False, deep_steps: int = 0) -> dict[str, float]:
     """§4.4.3: self-play, then the worst % won over the checkpoints, against the Q-learning
-    challenger (``grawolf``, the thesis's kind) and against the exact best response."""
+    challenger (``grawolf``, the thesis's kind), the exact best response and (``deep_steps``
+    > 0) the deep challenger trained that many steps."""
     from tqdm import tqdm
 
     variant, losing = SOCCER_PLAYERS[player]
@@ -254,9 +280,17 @@ def gridsoccer_run(player: str, train_steps: int, extra_steps: int, every: int,
         soccer_train(game, a, b, chunk)
 
     def checkpoint() -> dict[str, float]:
-        return {"grawolf": percent_won_against_challenger(a, rng, challenger_steps,
-                                                          eval_steps),
-                "exact": soccer_best_response(behaviour_table(a)).percent_won}
+        table = behaviour_table(a)
+        out = {"grawolf": percent_won_against_challenger(a, rng, challenger_steps,
+                                                         eval_steps),
+               "exact": soccer_best_response(table).percent_won}
+        if deep_steps:
+            from keepout.learning.deep import gridsoccer_challenger
+            from keepout.learning.games.gridsoccer_exact import induced_model, percent_won
+
+            out["deep"] = percent_won(induced_model(table),
+                                      gridsoccer_challenger(table, deep_steps, seed))
+        return out
 
     worst = checkpoint()
     for _ in range(0, extra_steps, every):
@@ -268,21 +302,27 @@ def gridsoccer_run(player: str, train_steps: int, extra_steps: int, every: int,
 def validate_gridsoccer(train_steps: int = 1_000_000, extra_steps: int = 250_000,
                         every: int = 50_000, challenger_steps: int = CHALLENGER_STEPS,
                         eval_steps: int = 100_000, seeds: Sequence[int] = (0,),
-                        progress: bool = False) -> list[Row]:
+                        progress: bool = False, deep_steps: int = 0) -> list[Row]:
     """Fig 4.6: % of games won v. challenger, WoLF > PHC(L), PHC(W); Minimax-Q 37.5%; the
-    same against the exact best response, and which kind found each worst case."""
+    same against the exact best response (and the deep challenger, ``deep_steps`` > 0),
+    and which kind found each worst case."""
     runs = {p: [gridsoccer_run(p, train_steps, extra_steps, every, challenger_steps,
-                               eval_steps, s, progress) for s in seeds]
+                               eval_steps, s, progress, deep_steps) for s in seeds]
             for p in SOCCER_PLAYERS}
+    deep = f", PPO {deep_steps}" if deep_steps else ""
     return gridsoccer_rows(runs, f"{train_steps}+{extra_steps} steps, challenger "
-                                 f"{challenger_steps}+{eval_steps}, seeds {list(seeds)}")
+                                 f"{challenger_steps}+{eval_steps}{deep}, seeds {list(seeds)}")
 
 
 def gridsoccer_rows(runs: dict[str, list[dict[str, float]]], size: str) -> list[Row]:
     """:func:`validate_gridsoccer`'s rows from its runs (per player, one
     :func:`gridsoccer_run` result per seed); ``size`` describes them."""
     rows = []
-    for kind, name in (("grawolf", "Q challenger"), ("exact", "exact best response")):
+    names = {"grawolf": "Q challenger", "exact": "exact best response",
+             "deep": "deep (PPO) challenger"}
+    kinds = [k for k in names if k in next(iter(runs.values()))[0]]
+    for kind in kinds:
+        name = names[kind]
         won = {p: np.mean([r[kind] for r in runs[p]]) for p in SOCCER_PLAYERS}
         rows.append(Row(
             f"grid soccer, self-play + {name}",
@@ -290,14 +330,14 @@ def gridsoccer_rows(runs: dict[str, list[dict[str, float]]], size: str) -> list[
             " / ".join(f"{won[p]:.1f}" for p in SOCCER_PLAYERS),
             "Fig 4.6: WoLF highest (near Minimax-Q's 37.5%), both PHC lower",
             bool(won["WoLF"] > max(won["PHC(L)"], won["PHC(W)"])), size))
-    worst = {p: min((np.mean([r[k] for r in runs[p]]), k) for k in ("grawolf", "exact"))
+    worst = {p: min((np.mean([r[k] for r in runs[p]]), k) for k in kinds)
              for p in SOCCER_PLAYERS}
     rows.append(Row(
         "grid soccer, worst case", "lowest % won over challenger kinds (found by)",
         " / ".join(f"{worst[p][0]:.1f} ({worst[p][1]})" for p in SOCCER_PLAYERS),
         "Fig 4.6: WoLF highest", bool(worst["WoLF"][0] > max(worst["PHC(L)"][0],
                                                               worst["PHC(W)"][0])),
-        "kinds grawolf (Q-learning), exact"))
+        "kinds " + ", ".join(kinds).replace("grawolf", "grawolf (Q-learning)")))
     return rows
 
 

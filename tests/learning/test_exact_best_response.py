@@ -142,3 +142,21 @@ def test_validation_sets_each_kind_and_r_under_the_same_challenger_side_by_side(
     r_exact = float(exact_row.ours.split("(")[1].rstrip(")"))
     assert r_exact == pytest.approx(best_response(3, uniform).value, abs=5e-4)
     assert worst_row.ours.count("(exact)") + worst_row.ours.count("(grawolf)") == 4
+
+
+def test_exact_goofspiel_is_offered_up_to_max_cards_everywhere():
+    """One bound (MAX_CARDS = 6) for the enumeration, validation and the challenge kinds:
+    at 6 cards R's exact best response is found (and is no better for R than the card
+    matcher), at 7 every entry point refuses it with the bound named."""
+    from keepout.learning.challengers import goofspiel_challenges
+    from keepout.learning.games.goofspiel_env import named_bidder
+    from keepout.learning.games.goofspiel_exact import MAX_CARDS
+    from keepout.learning.validation import EXACT_CARDS
+
+    assert EXACT_CARDS == MAX_CARDS == 6
+    random = named_bidder("random", 6)
+    assert best_response(6, random).value <= exact_value(6, random, named_bidder("matcher", 6))
+    with pytest.raises(ValueError, match="1 to 6 cards"):
+        best_response(7, named_bidder("random", 7))
+    with pytest.raises(ValueError, match="goofspiel up to 6 cards"):
+        goofspiel_challenges(7, UniformPolicy(), goofspiel_coder(7), ["exact"], 1, 1, 0)
