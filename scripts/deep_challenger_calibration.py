@@ -1,25 +1,31 @@
 """How much of a policy's exact exploitability does the deep (PPO) challenger recover?
 
-Goofspiel (``--game goofspiel``, n = ``--cards`` <= 5): a learner (``--variant``) trains
+Goofspiel (``--game goofspiel``, n = ``--cards`` <= 6): a learner (``--variant``) trains
 ``--train-games`` in self-play on the learners' coder and is frozen in seat one; PPO trains
 in seat two through ``keepout/Goofspiel-v0`` and is scored exactly (the tree enumerated
 against both) after each count of ``--steps`` (one challenger trained on), set beside the
 exact best response: share = value / exact value. Grid soccer (``--game gridsoccer``):
-WoLF-PHC trains ``--train-steps`` in self-play, A is frozen (its ε-projected behaviour) and
-PPO trains as B through ``keepout/GridSoccer-v0``, scored exactly on the induced MDP;
-share = (50 - A's percent won) / (50 - A's percent against the exact best response).
+WoLF-PHC trains ``--train-steps`` in self-play from each of ``--seeds`` seeds, A is frozen
+(its ε-projected behaviour) and ``--ppo-seeds`` PPO runs each train as B through
+``keepout/GridSoccer-v0`` (its games stepped together, ``gridsoccer_batch``), scored exactly
+on the induced MDP at each checkpoint of ``--steps``; share = (50 - A's percent won) /
+(50 - A's percent against the exact best response). Shares are summarised with 95%
+intervals over the runs.
 
     python scripts/deep_challenger_calibration.py --game goofspiel --steps 25000 50000 100000
-    python scripts/deep_challenger_calibration.py --game gridsoccer --steps 200000 600000
+    python scripts/deep_challenger_calibration.py --game gridsoccer --seeds 2 --ppo-seeds 2 \
+        --steps 100000 200000 400000
 """
 
 from __future__ import annotations
 
 import argparse
 import time
+from dataclasses import replace
 
 import numpy as np
 
+from keepout.experiments.stats import sample
 from keepout.learning import deep
 
 
@@ -52,27 +58,28 @@ def goofspiel(args: argparse.Namespace, seed: int) -> list[tuple[int, float, flo
 
 
 def gridsoccer(args: argparse.Namespace, seed: int) -> list[tuple[int, float, float]]:
+    """Policy ``seed // --ppo-seeds`` (WoLF self-play from that seed), PPO seed
+    ``seed % --ppo-seeds``: A's exact percent won at each checkpoint of one PPO run."""
     from keepout.learning.games.gridsoccer import GridSoccer, behaviour_table, soccer_config, train
-    from keepout.learning.games.gridsoccer_env import GridSoccerEnv
     from keepout.learning.games.gridsoccer_exact import best_response, induced_model, percent_won
     from keepout.learning.phc import PHCVariant, PolicyHillClimber
 
+    policy, ppo_seed = divmod(seed, args.ppo_seeds)
     a, b = (PolicyHillClimber(soccer_config(PHCVariant.WOLF)) for _ in "ab")
-    train(GridSoccer(np.random.default_rng(seed)), a, b, args.train_steps)
+    train(GridSoccer(np.random.default_rng(policy)), a, b, args.train_steps)
     table = behaviour_table(a)
     model_a = induced_model(table)
     exact = best_response(table).percent_won
-    print(f"seed {seed}: WoLF after {args.train_steps} steps, exact best response leaves A "
-          f"{exact:.2f}%", flush=True)
-    model, done, out = None, 0, []
-    for steps in sorted(args.steps):
-        if model is None:
-            model = deep.train_ppo(lambda: GridSoccerEnv(table), steps, seed, deep.GRIDSOCCER)
-        else:
-            deep.train_more(model, steps - done)
-        done = steps
+    print(f"policy {policy}: WoLF after {args.train_steps} steps, exact best response leaves "
+          f"A {exact:.2f}%; PPO seed {ppo_seed}", flush=True)
+    out = []
+
+    def report(model) -> None:
         won = percent_won(model_a, deep.gridsoccer_table(model))
-        out.append((steps, won, (50.0 - won) / max(50.0 - exact, 1e-12)))
+        out.append((model.num_timesteps, won, (50.0 - won) / max(50.0 - exact, 1e-12)))
+
+    settings = replace(deep.GRIDSOCCER, **({"gamma": args.gamma} if args.gamma else {}))
+    deep.gridsoccer_model(table, max(args.steps), ppo_seed, settings, args.steps, report)
     return out
 
 
@@ -81,13 +88,20 @@ def main() -> None:
     parser.add_argument("--game", choices=("goofspiel", "gridsoccer"), default="goofspiel")
     parser.add_argument("--cards", type=int, default=4)
     parser.add_argument("--variant", default="fast", choices=("wolf", "fast", "slow"))
-    parser.add_argument("--seeds", type=int, default=1)
+    parser.add_argument("--seeds", type=int, default=1,
+                        help="runs (grid soccer: policies x --ppo-seeds)")
+    parser.add_argument("--ppo-seeds", type=int, default=1,
+                        help="grid soccer: PPO seeds per frozen policy")
+    parser.add_argument("--gamma", type=float, default=None,
+                        help="grid soccer: PPO's discount (default deep.GRIDSOCCER's)")
     parser.add_argument("--train-games", type=int, default=20_000)
     parser.add_argument("--train-steps", type=int, default=200_000)
     parser.add_argument("--steps", type=int, nargs="+", default=[25_000, 50_000, 100_000])
     args = parser.parse_args()
     start = time.time()
     rows: dict[int, list[float]] = {}
+    if args.game == "gridsoccer":
+        args.seeds *= args.ppo_seeds
     for seed in range(args.seeds):
         for steps, value, share in (goofspiel if args.game == "goofspiel" else gridsoccer)(
                 args, seed):
@@ -95,8 +109,8 @@ def main() -> None:
             print(f"seed {seed}, PPO {steps} steps: value {value:+.4f}, share of exact "
                   f"{100 * share:.1f}% ({time.time() - start:.0f} s)", flush=True)
     for steps, shares in rows.items():
-        print(f"PPO {steps} steps: mean share {100 * np.mean(shares):.1f}% over "
-              f"{len(shares)} seed(s), min {100 * min(shares):.1f}%")
+        print(f"PPO {steps} steps: share of exact {sample(100 * np.array(shares))}, min "
+              f"{100 * min(shares):.1f}%")
 
 
 if __name__ == "__main__":

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import contextlib
 import importlib.util
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import asdict, dataclass, replace
 
 import numpy as np
@@ -93,12 +93,14 @@ def device() -> str:
     return "cuda" if torch.cuda.is_available() else "cpu"
 
 
-def train_ppo(make_env: Callable[[], object], steps: int, seed: int,
+def train_ppo(make_env: Callable[[], object] | None, steps: int, seed: int,
               settings: PPOSettings = GOOFSPIEL, progress: bool = False,
-              make_vec: Callable[[int, int], object] | None = None):
+              make_vec: Callable[[int, int], object] | None = None,
+              at_steps: Sequence[int] = (), report: Callable[[object], None] | None = None):
     """A PPO model trained ``steps`` environment steps on ``settings.n_envs`` copies of
     ``make_env()`` (seeded from ``seed``), or on ``make_vec(n_envs, seed)``, an SB3 VecEnv
-    that steps them together; returns the Stable-Baselines3 model."""
+    that steps them together; ``report(model)`` is called after the first update past each
+    count in ``at_steps`` (checkpoints of one run). Returns the Stable-Baselines3 model."""
     check_available()
     if steps < 1:
         raise ValueError(f"deep challenger steps must be at least 1, got {steps}")
@@ -118,24 +120,37 @@ def train_ppo(make_env: Callable[[], object], steps: int, seed: int,
                else make_vec(n_envs, int(seed)))
         model = PPO("MlpPolicy", env, seed=int(seed), device=device(), verbose=0,
                     policy_kwargs={"net_arch": list(hidden)}, **spec)
-        model.learn(int(steps), progress_bar=False, callback=_annealing(settings))
+        pending = sorted(at_steps)
+        model.learn(int(steps), progress_bar=False, callback=_callback(settings, pending,
+                                                                       report))
+        if pending and report is not None:  # the last checkpoint: the trained model
+            report(model)
     return model
 
 
-def _annealing(settings: PPOSettings):
-    """A callback lowering the entropy bonus with the learning rate (``anneal``), else None."""
-    if not settings.anneal:
-        return None
+def _callback(settings: PPOSettings, at_steps: list[int],
+              report: Callable[[object], None] | None):
+    """Lowers the entropy bonus with the learning rate (``anneal``) and reports checkpoints
+    once training steps pass each of ``at_steps``."""
     from stable_baselines3.common.callbacks import BaseCallback
 
-    class Anneal(BaseCallback):
+    class Checkpoints(BaseCallback):
         def _on_rollout_end(self) -> None:
-            self.model.ent_coef = settings.ent_coef * self.model._current_progress_remaining
+            if settings.anneal:
+                self.model.ent_coef = (settings.ent_coef
+                                       * self.model._current_progress_remaining)
+
+        def _on_rollout_start(self) -> None:  # after the update that followed a rollout
+            passed = [k for k in at_steps if self.model.num_timesteps >= k]
+            for k in passed:
+                at_steps.remove(k)
+            if passed and report is not None:
+                report(self.model)
 
         def _on_step(self) -> bool:
             return True
 
-    return Anneal()
+    return Checkpoints()
 
 
 def greedy_actions(model, observations: np.ndarray) -> np.ndarray:
@@ -184,9 +199,18 @@ def gridsoccer_challenger(pi_a: np.ndarray, steps: int, seed: int,
                           settings: PPOSettings = GRIDSOCCER) -> np.ndarray:
     """A PPO challenger in grid soccer's B seat against A's behaviour table ``pi_a``; its
     greedy policy as a deterministic table ``(N_STATES, N_ACTIONS)``."""
-    from keepout.learning.games.gridsoccer_env import GridSoccerEnv
+    return gridsoccer_table(gridsoccer_model(pi_a, steps, seed, settings))
 
-    return gridsoccer_table(train_ppo(lambda: GridSoccerEnv(pi_a), steps, seed, settings))
+
+def gridsoccer_model(pi_a: np.ndarray, steps: int, seed: int,
+                     settings: PPOSettings = GRIDSOCCER, at_steps: Sequence[int] = (),
+                     report: Callable[[object], None] | None = None):
+    """The PPO model behind :func:`gridsoccer_challenger`, trained on ``settings.n_envs``
+    games of ``keepout/GridSoccer-v0`` stepped together
+    (:class:`~keepout.learning.games.gridsoccer_batch.BatchGridSoccer`); ``at_steps`` and
+    ``report`` as :func:`train_ppo`'s."""
+    return train_ppo(None, steps, seed, settings, make_vec=gridsoccer_vec(pi_a),
+                     at_steps=at_steps, report=report)
 
 
 def gridsoccer_table(model) -> np.ndarray:

@@ -170,3 +170,53 @@ def test_the_game_envs_and_challenge_command_never_import_torch():
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                             check=True, cwd=Path(__file__).parents[2])
     assert result.stdout.strip() == "False False"
+
+
+def test_deep_gridsoccer_challenger_learns_against_random_a_and_reports_checkpoints():
+    """PPO through the batched grid soccer, 16,384 steps against a random A: its greedy
+    policy holds A well below what a random B allows (exact shares), and ``report`` sees
+    one checkpoint per count passed, the last the trained model."""
+    from keepout.learning.deep import PPOSettings, gridsoccer_model, gridsoccer_table
+    from keepout.learning.games.gridsoccer_exact import induced_model, percent_won
+
+    table = np.full((N_STATES, N_ACTIONS), 1.0 / N_ACTIONS)
+    model_a = induced_model(table)
+    seen = []
+    settings = PPOSettings(n_envs=32, n_steps=64, batch_size=512, n_epochs=4, gamma=0.999,
+                           anneal=True)
+    model = gridsoccer_model(table, 16_384, 0, settings, (4096, 16_384),
+                             lambda m: seen.append(m.num_timesteps))
+    assert seen == [4096, 16_384]
+    assert model.ent_coef < 0.2 * settings.ent_coef  # annealed with the learning rate
+    random_b = percent_won(model_a, table)
+    assert percent_won(model_a, gridsoccer_table(model)) < random_b - 20.0
+
+
+def test_validation_adds_the_deep_challenger_where_torch_is_installed(monkeypatch):
+    """``keepout games validate``'s goofspiel rows gain the deep kind (never below the
+    exact best response), grid soccer's rows name it, and without torch the default
+    leaves it out while asking for it is a one-line error."""
+    import importlib.util
+
+    from keepout.cli.learn import _validate_deep_steps
+    from keepout.learning.grawolf import Variant
+    from keepout.learning.validation import goofspiel_run, gridsoccer_rows, validate_goofspiel
+
+    run = goofspiel_run(3, Variant.FAST, 200, 100, 50, 0, deep_steps=512)
+    assert run.vs_exact <= run.vs_deep + 1e-12
+    rows = validate_goofspiel((3,), 200, 100, 50, (0,), deep_steps=512)
+    assert [r.note.split(",")[0] for r in rows if "v. deep" in r.experiment] == ["PPO 512 steps"]
+    assert "deep" in rows[-1].note
+    runs = {p: [{"grawolf": w, "exact": w - 5, "deep": w - 1}] for p, w in
+            (("WoLF", 30.0), ("PHC(L)", 20.0), ("PHC(W)", 25.0))}
+    soccer = gridsoccer_rows(runs, "tiny")
+    assert [r.experiment for r in soccer][2] == "grid soccer, self-play + deep (PPO) challenger"
+    assert "(exact)" in soccer[-1].ours and "deep" in soccer[-1].note
+
+    assert _validate_deep_steps(None, False)["goofspiel"] > 0
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec",
+                        lambda name, *a: None if name == "torch" else real(name, *a))
+    assert _validate_deep_steps(None, True) == {"goofspiel": 0, "gridsoccer": 0}
+    with pytest.raises(ValueError, match="pip install"):
+        _validate_deep_steps(1000, False)
