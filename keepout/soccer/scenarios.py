@@ -141,12 +141,12 @@ def main(trials: int = 50) -> None:
     print(measure("shoot Aim, penalty spot, against a goalie",
                   lambda s: shoot_trial(s, ("goalie",)), trials))
     print(measure("pass -> receive_pass, 1.5 m", pass_trial, trials))
-    print(measure("midfield shot stopped by goalie + block",
-                  lambda s: midfield_shot_stopped(s, ("goalie", "block 300 900 0")), trials))
-    print(measure("midfield shot stopped by a goalie alone",
-                  lambda s: midfield_shot_stopped(s, ("goalie",)), trials))
-    print(measure("midfield shot stopped by nobody",
-                  lambda s: midfield_shot_stopped(s, ()), trials))
+    for settle, when in ((0.0, "from the start"), (1.0, "settled 1 s")):
+        for defence in (("goalie", "block 300 900 0"), ("goalie",), ("block 300 900 0",), ()):
+            label = " + ".join(defence) or "nobody"
+            print(measure(f"midfield shot stopped by {label}, defence {when}",
+                          lambda s, d=defence, t=settle: midfield_shot_stopped(s, d, t),
+                          trials))
     fractions = [mark_fraction(k) for k in range(trials)]
     print(f"mark 0 from_ball: between opponent and ball in {np.mean(fractions):.2f} of frames "
           f"(sd {np.std(fractions, ddof=1):.2f}, n={trials} trials)")

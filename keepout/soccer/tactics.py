@@ -573,7 +573,7 @@ class Goalie(Tactic):
     #: how far (m) the goalie may step out from its goal line (keepout's choice)
     STEP_OUT = 0.45
     #: the defence area, from our goal line (m): depth and half-width
-    AREA = (0.5, 0.55)
+    AREA = (0.4, 0.5)
 
     def __init__(self, call: TacticCall | None = None) -> None:
         super().__init__(call)
@@ -607,11 +607,276 @@ class Goalie(Tactic):
         return Status.RUNNING
 
 
+# -- the rest of Table 7.1: dribbling, set plays, deflections, anticipation ---------------------
+
+DRIBBLE_SPEED = 0.5  # m/s, the most a robot drives with the ball held (it keeps it, §7.1)
+DRIBBLE_TURN = 2.0  # rad/s, the most it turns with the ball held
+
+
+def _in_region(view: RobotView, region: Rectangle | Circle, point: np.ndarray) -> bool:
+    """Whether ``point`` lies in the region (resolved against the ball now)."""
+    y_sign = float(np.sign(view.ball[1]) or 1.0)
+    if isinstance(region, Circle):
+        centre = region.centre.resolve(view.ball, y_sign)
+        return float(np.hypot(*(point - centre))) <= region.radius
+    a, b = region.start.resolve(view.ball, y_sign), region.end.resolve(view.ball, y_sign)
+    axis, length = _unit(b - a), float(np.hypot(*(b - a)))
+    rel = point - a
+    along, across = float(rel @ axis), float(rel[0] * -axis[1] + rel[1] * axis[0])
+    return -1e-9 <= along <= length + 1e-9 and abs(across) <= region.width / 2
+
+
+def _nearest_in_region(view: RobotView, region: Rectangle | Circle,
+                       point: np.ndarray) -> np.ndarray:
+    """The point of the region nearest ``point``."""
+    y_sign = float(np.sign(view.ball[1]) or 1.0)
+    if isinstance(region, Circle):
+        centre = region.centre.resolve(view.ball, y_sign)
+        gap = float(np.hypot(*(point - centre)))
+        return point if gap <= region.radius else centre + _unit(point - centre) * region.radius
+    a, b = region.start.resolve(view.ball, y_sign), region.end.resolve(view.ball, y_sign)
+    axis, length = _unit(b - a), float(np.hypot(*(b - a)))
+    normal = np.array([-axis[1], axis[0]])
+    rel = point - a
+    along = min(max(float(rel @ axis), 0.0), length)
+    across = min(max(float(rel @ normal), -region.width / 2), region.width / 2)
+    return a + axis * along + normal * across
+
+
+def _carry(view: RobotView, order: Order, target: np.ndarray,
+           heading: float | None) -> bool:
+    """Drive the held ball to ``target`` gently (velocity mode, facing the way it goes, at
+    most :data:`DRIBBLE_SPEED` and :data:`DRIBBLE_TURN`, slowing as it arrives), then turn
+    to ``heading`` (None: no final turn); True once there."""
+    order.dribble = 1.0
+    rel = target - view.position
+    distance = float(np.hypot(*rel))
+    arrived = distance < 0.08
+    want = (view.pose[2] if heading is None else heading) if arrived else _angle(rel)
+    error = _wrap(want - float(view.pose[2]))
+    omega = min(max(3.0 * error, -DRIBBLE_TURN), DRIBBLE_TURN)
+    if arrived:
+        order.hold_velocity(0.0, 0.0, omega)
+        return abs(error) < 0.15
+    speed = min(DRIBBLE_SPEED, 1.5 * distance) if abs(error) < 0.5 else 0.0
+    c, s = math.cos(view.pose[2]), math.sin(view.pose[2])
+    order.hold_velocity(speed * c, speed * s, omega)
+    return False
+
+
+class DribbleToPosition(Tactic):
+    """Take the ball (``steal``) and carry it to the coordinate, then turn to ``theta``
+    with it; succeeds there with the ball held."""
+
+    name = "dribble_to_position"
+
+    def step(self, view: RobotView, order: Order) -> Status:
+        if not view.ball_at_front(0.05):
+            order.dribble = 1.0
+            Steal().step(view, order)
+            return Status.RUNNING
+        target = _inside(view, _resolve(view, self.arg("coordinate")))
+        if _carry(view, order, target, float(self.arg("theta"))):
+            return Status.SUCCEEDED
+        return Status.RUNNING
+
+
+class DribbleToRegion(Tactic):
+    """Take the ball and carry it towards the region's centre; succeeds once the ball is in
+    the region, held."""
+
+    name = "dribble_to_region"
+
+    def step(self, view: RobotView, order: Order) -> Status:
+        if not view.ball_at_front(0.05):
+            order.dribble = 1.0
+            Steal().step(view, order)
+            return Status.RUNNING
+        region = self.arg("region")
+        if _in_region(view, region, view.ball):
+            order.hold_velocity(0.0, 0.0, 0.0)
+            order.dribble = 1.0
+            return Status.SUCCEEDED
+        _carry(view, order, _inside(view, _resolve(view, region)), None)
+        return Status.RUNNING
+
+
+class SpinToRegion(Tactic):
+    """Take the ball, spin on the spot with it held until facing the region's centre, and
+    flick it there (a kick at the speed that reaches the centre at about 1 m/s); succeeds
+    once kicked. While spinning, the ball counts as held while it stays within reach (the
+    tracker's straight-line prediction of a ball carried round a circle lags)."""
+
+    name = "spin_to_region"
+
+    def __init__(self, call: TacticCall | None = None) -> None:
+        super().__init__(call)
+        self._spinning = False
+
+    def step(self, view: RobotView, order: Order) -> Status:
+        if self.kicked(view):
+            order.stop()
+            return Status.SUCCEEDED
+        order.dribble = 1.0
+        near = float(np.hypot(*(view.ball - view.position))) < TOUCH + 0.05
+        self._spinning = view.ball_at_front(0.05) or (self._spinning and near)
+        if not self._spinning:
+            Steal().step(view, order)
+            return Status.RUNNING
+        target = _resolve(view, self.arg("region"))
+        error = _wrap(_angle(target - view.position) - float(view.pose[2]))
+        order.hold_velocity(0.0, 0.0, min(max(3.0 * error, -DRIBBLE_TURN), DRIBBLE_TURN))
+        if abs(error) < KICK_ALIGNMENT / 2 and view.ball_at_front(0.05):
+            order.kick_speed = pass_speed(float(np.hypot(*(target - view.ball))), arrive=0.2)
+        return Status.RUNNING
+
+
+class ChargeBall(Tactic):
+    """Set plays (kick-off): run at the ball from behind, towards their goal, and drive
+    through it with the kicker at a moderate 3 m/s, without picking a gap; succeeds once
+    kicked."""
+
+    name = "charge_ball"
+
+    def step(self, view: RobotView, order: Order) -> Status:
+        if self.kicked(view):
+            order.stop()
+            return Status.SUCCEEDED
+        kick_towards(view, order, view.their_goal, 3.0)
+        return Status.RUNNING
+
+
+class _BehindBall(Tactic):
+    """Stand ``gap`` behind the ball on its line to ``aim``, facing along it, without
+    touching it (a set play's kicker waiting for the referee); succeeds there."""
+
+    gap = 0.15  # m, robot centre to ball centre beyond touching
+
+    def aim(self, view: RobotView) -> np.ndarray:
+        return view.their_goal
+
+    def step(self, view: RobotView, order: Order) -> Status:
+        direction = _unit(self.aim(view) - view.ball)
+        point = _inside(view, view.ball - direction * (TOUCH + self.gap))
+        heading = _angle(direction)
+        rel = view.position - view.ball
+        if float(rel @ direction) > -TOUCH:  # on the ball's far side: round it, wide
+            side = np.array([-direction[1], direction[0]])
+            side = side if float(rel @ side) >= 0 else -side
+            wide = _unit(side - direction) * (TOUCH + 0.15)  # beside and behind it
+            order.go_to(_inside(view, view.ball + wide), heading)
+            return Status.RUNNING
+        order.go_to(point, heading)
+        there = float(np.hypot(*(view.position - point))) < AT_POSITION
+        return Status.SUCCEEDED if there and abs(_wrap(view.pose[2] - heading)) < 0.1 \
+            else Status.RUNNING
+
+
+class PositionForKick(_BehindBall):
+    """A free kick's kicker: 0.15 m behind the ball on its line to their goal's centre."""
+
+    name = "position_for_kick"
+
+
+class PositionForPenalty(_BehindBall):
+    """A penalty's kicker: 0.25 m behind the ball (a run-up) on its line to the best shot
+    past their goalie (:func:`best_shot`)."""
+
+    name = "position_for_penalty"
+    gap = 0.25
+
+    def aim(self, view: RobotView) -> np.ndarray:
+        return best_shot(view)
+
+
+class PositionForStart(Position):
+    """A kick-off place: the coordinate and heading of ``position``, kept in our own half
+    and outside the centre circle (the kick-off rule)."""
+
+    name = "position_for_start"
+
+    def step(self, view: RobotView, order: Order) -> Status:
+        point = _resolve(view, self.arg("coordinate"))
+        x = min(float(point[0]), -(ROBOT_RADIUS + 0.02))
+        point = np.array([x, float(point[1])])
+        clear = view.field.centre_circle_radius + ROBOT_RADIUS + 0.02
+        if float(np.hypot(*point)) < clear:
+            point = _unit(point if np.hypot(*point) > 1e-6 else np.array([-1.0, 0.0])) * clear
+            point[0] = min(point[0], -(ROBOT_RADIUS + 0.02))
+        point = _inside(view, point)
+        theta = float(self.arg("theta"))
+        order.go_to(point, theta)
+        near = float(np.hypot(*(view.position - point))) < AT_POSITION
+        return Status.SUCCEEDED if near and abs(_wrap(view.pose[2] - theta)) < 0.1 \
+            else Status.RUNNING
+
+
+class PositionForLooseBall(Tactic):
+    """Anticipate a loose ball: the point of the region nearest the ball, facing it;
+    succeeds there."""
+
+    name = "position_for_loose_ball"
+
+    def step(self, view: RobotView, order: Order) -> Status:
+        point = _inside(view, _nearest_in_region(view, self.arg("region"), view.ball))
+        order.go_to(point, _angle(view.ball - point))
+        return Status.SUCCEEDED if np.hypot(*(view.position - point)) < AT_POSITION \
+            else Status.RUNNING
+
+
+def _deflect_heading(view: RobotView, point: np.ndarray) -> float:
+    """Halfway between facing the ball and facing their goal, from ``point``."""
+    a, b = _angle(view.ball - point), _angle(view.their_goal - point)
+    return _wrap(a + _wrap(b - a) / 2)
+
+
+class PositionForDeflection(Tactic):
+    """At the region's point, turned halfway between the ball and their goal (ready to
+    deflect a pass at the goal); succeeds there."""
+
+    name = "position_for_deflection"
+
+    def step(self, view: RobotView, order: Order) -> Status:
+        point = _inside(view, _resolve(view, self.arg("region")))
+        order.go_to(point, _deflect_heading(view, point))
+        return Status.SUCCEEDED if np.hypot(*(view.position - point)) < AT_POSITION \
+            else Status.RUNNING
+
+
+class ReceiveDeflection(Tactic):
+    """Meet a pass with the kicker: facing the best shot at their goal, placed so that the
+    ball's tracked path crosses its kicker, the kicker armed at full speed (a one-touch
+    shot); waits facing the goal while the ball is slow. Succeeds once kicked."""
+
+    name = "receive_deflection"
+
+    def step(self, view: RobotView, order: Order) -> Status:
+        if self.kicked(view):
+            order.stop()
+            return Status.SUCCEEDED
+        aim = _unit(best_shot(view) - view.position)
+        heading = _angle(aim)
+        order.kick_speed = 5.0
+        v = view.ball_velocity
+        speed = float(np.hypot(*v))
+        point = view.position
+        if speed > KICKED_SPEED:
+            u = v / speed
+            kicker = view.position + aim * TOUCH
+            along = float((kicker - view.ball) @ u)
+            if along > 0:  # coming our way: put the kicker on its path
+                point = view.ball + u * along - aim * TOUCH
+        order.go_to(_inside(view, point), heading)
+        return Status.RUNNING
+
+
 #: The tactics implemented, by name.
 TACTIC_CLASSES: dict[str, type[Tactic]] = {cls.name: cls for cls in (
     NoneTactic, Stop, Position, Velocity, Shoot, Pass, ReceivePass, Steal, Clear,
     DribbleToShoot, DefendPoint, DefendLine, DefendLane, Block, Mark, PositionForPass,
-    PositionForRebound, ActiveDef, Goalie)}
+    PositionForRebound, ActiveDef, Goalie, DribbleToPosition, DribbleToRegion, SpinToRegion,
+    ChargeBall, PositionForKick, PositionForPenalty, PositionForStart, PositionForLooseBall,
+    PositionForDeflection, ReceiveDeflection)}
 #: Table 7.1's tactics not implemented yet.
 MISSING: tuple[str, ...] = tuple(sorted(set(TACTICS) - set(TACTIC_CLASSES)))
 

@@ -115,7 +115,7 @@ def test_a_realism_file_can_be_copied_and_edited(tmp_path):
     (lambda: make_tactic("block 300"), "block"),
     (lambda: make_tactic("shoot Sideways"), "shoot's <mode>"),
     (lambda: make_tactic("defend_point {0 0} 900 300"), "exceeds <max_dist>"),
-    (lambda: make_tactic("charge_ball"), "'charge_ball' is not implemented yet"),
+    (lambda: make_tactic("charge_ball 300"), "charge_ball"),
     (lambda: SoccerWorld(["omni"] * 6), "at most 5 robots a side"),
 ])
 def test_bad_input_is_a_clear_error(call, message):
@@ -129,4 +129,4 @@ def test_the_tactics_of_the_issue_are_all_implemented():
               "defend_lane", "steal", "clear", "active_def", "goalie", "stop", "position",
               "velocity", "none"}
     assert wanted <= set(TACTIC_CLASSES)
-    assert "charge_ball" in MISSING and "shoot" not in MISSING
+    assert MISSING == ()  # the whole of Table 7.1
