@@ -767,7 +767,8 @@ class _BehindBall(Tactic):
             order.go_to(_inside(view, view.ball + wide), heading)
             return Status.RUNNING
         order.go_to(point, heading)
-        there = float(np.hypot(*(view.position - point))) < AT_POSITION
+        there = float(np.hypot(*(view.position - point))) < AT_POSITION and \
+            float(np.hypot(*view.velocity)) < 0.1  # settled, not passing through
         return Status.SUCCEEDED if there and abs(_wrap(view.pose[2] - heading)) < 0.1 \
             else Status.RUNNING
 
