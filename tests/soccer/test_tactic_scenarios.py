@@ -47,3 +47,16 @@ def test_scenario_rates():
 def test_mark_keeps_between_opponent_and_ball():
     fractions = [scenarios.mark_fraction(seed) for seed in range(20)]
     assert sum(fractions) / len(fractions) > 0.6
+
+
+@pytest.mark.expensive
+def test_goalie_and_block_alone_stop_most_midfield_shots_against_a_settled_defence():
+    for defence in (("goalie",), ("block 300 900 0",)):
+        settled = scenarios.measure(f"{defence} settled", lambda s, d=defence:
+                                    scenarios.midfield_shot_stopped(s, d, 1.0), 50)
+        print(settled)
+        assert settled.interval[0] > 0.6
+        cold = scenarios.measure(f"{defence} from the start", lambda s, d=defence:
+                                 scenarios.midfield_shot_stopped(s, d), 50)
+        print(cold)
+        assert cold.interval[0] > 0.3  # nobody stops none (0/50)
