@@ -9,8 +9,8 @@ position held, the ball under control), ``FAILED`` when it cannot go on.
 
 :func:`make_tactic` builds one from play text (``"shoot Aim"``, ``"defend_point {-1400 250}
 500 1000"``) or a parsed :class:`~keepout.soccer.play.TacticCall`, with the play language's
-checks. Implemented: every tactic the plays of Tables 7.2, 7.4, 7.5 and 7.7 use, plus
-``none``; :data:`MISSING` lists the rest of Table 7.1.
+checks. Implemented: all 28 tactics of Table 7.1 (with Table 7.6's parameters), plus
+``none``; :data:`MISSING` (now empty) lists any of Table 7.1 not implemented.
 """
 
 from __future__ import annotations
@@ -48,7 +48,7 @@ class RobotView:
         pose: own ``[x, y, theta]`` estimate.
         velocity: own ``[vx, vy]`` estimate.
         ball: the ball's estimated position; ``ball_velocity`` its velocity.
-        teammates: (k, 2) the other robots of the team, by team index (own row NaN).
+        teammates: (k, 2) the robots of the team, by team index (own row: own estimate).
         opponents: (m, 2).
         index: own team index; ``kicks``: how many times own kicker has fired.
         field: the preset (goals at x = -+ half_length).
