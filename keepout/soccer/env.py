@@ -47,6 +47,7 @@ from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
 from keepout.realism import realism_name, resolve_realism
+from keepout.replay import replay_episode
 from keepout.sim.config import WorldConfig
 from keepout.sim.render import RENDER_MODES, check_render_mode
 from keepout.soccer.field import field_preset
@@ -233,13 +234,7 @@ class SoccerParallelEnv(ParallelEnv):
 
     def __setstate__(self, state: dict) -> None:
         self.__init__(**state["arguments"])
-        history = state["history"]
-        if history is not None and state["agents"]:
-            seed, steps = history
-            self.reset(seed=seed)
-            for actions in steps:
-                self.step(actions)
-        self._history = None if history is None else (history[0], list(history[1]))
+        replay_episode(self, state["history"], state["agents"])
         self.np_random.bit_generator.state = state["np_random"]
         self._spaces = state["spaces"]
         self.agents = list(state["agents"])

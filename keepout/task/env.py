@@ -48,6 +48,7 @@ from pettingzoo.utils import parallel_to_aec, wrappers
 
 from keepout.learning.policy import Learner as Player
 from keepout.realism import realism_name, resolve_realism
+from keepout.replay import replay_episode
 from keepout.sim import WorldConfig
 from keepout.sim.config import FieldGeometry
 from keepout.sim.render import RENDER_MODES, check_render_mode
@@ -249,13 +250,7 @@ class KeepoutParallelEnv(ParallelEnv):
         config, world_config, side_indicator, render_mode = state["arguments"]
         self.__init__(config, world_config, side_indicator=side_indicator,
                       render_mode=render_mode)
-        history = state["history"]
-        if history is not None and state["agents"]:
-            seed, steps = history
-            self.reset(seed=seed)
-            for actions in steps:
-                self.step(actions)
-        self._history = None if history is None else (history[0], list(history[1]))
+        replay_episode(self, state["history"], state["agents"])
         self.np_random.bit_generator.state = state["np_random"]
         self._action_spaces = state["action_spaces"]
         self._observation_spaces = state["observation_spaces"]
