@@ -75,17 +75,48 @@ def gridsoccer(args: argparse.Namespace, seed: int) -> list[tuple[int, float, fl
     out = []
 
     def report(model) -> None:
-        won = percent_won(model_a, deep.gridsoccer_table(model))
+        won = percent_won(model_a, deep.gridsoccer_table(model, args.encoding))
         out.append((model.num_timesteps, won, (50.0 - won) / max(50.0 - exact, 1e-12)))
 
     settings = replace(deep.GRIDSOCCER, **({"gamma": args.gamma} if args.gamma else {}))
-    deep.gridsoccer_model(table, max(args.steps), ppo_seed, settings, args.steps, report)
+    deep.gridsoccer_model(table, max(args.steps), ppo_seed, settings, args.steps, report,
+                          args.encoding)
+    return out
+
+
+def discount_bound(args: argparse.Namespace, seed: int) -> list[tuple[float, float, float]]:
+    """What a discount alone costs: for WoLF after ``--train-steps`` from ``seed``, A's
+    exact percent won against the optimum of B's gamma-discounted +1/-1 return, for each
+    gamma of ``--gammas`` (the best any challenger maximising that return can do)."""
+    from keepout.learning.games.gridsoccer import GridSoccer, behaviour_table, soccer_config, train
+    from keepout.learning.games.gridsoccer_exact import (
+        best_response,
+        discounted_best_response,
+        induced_model,
+        percent_won,
+    )
+    from keepout.learning.phc import PHCVariant, PolicyHillClimber
+
+    a, b = (PolicyHillClimber(soccer_config(PHCVariant.WOLF)) for _ in "ab")
+    train(GridSoccer(np.random.default_rng(seed)), a, b, args.train_steps)
+    table = behaviour_table(a)
+    model, exact = induced_model(table), best_response(table).percent_won
+    print(f"policy {seed}: exact best response leaves A {exact:.2f}%", flush=True)
+    out = []
+    for gamma in args.gammas:
+        won = percent_won(model, discounted_best_response(table, gamma))
+        out.append((gamma, won, (50.0 - won) / max(50.0 - exact, 1e-12)))
     return out
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--game", choices=("goofspiel", "gridsoccer"), default="goofspiel")
+    parser.add_argument("--game", choices=("goofspiel", "gridsoccer", "gridsoccer-discount"),
+                        default="goofspiel",
+                        help="gridsoccer-discount: no PPO; the exact optimum of the "
+                             "discounted return for each of --gammas")
+    parser.add_argument("--gammas", type=float, nargs="+",
+                        default=[0.9, 0.95, 0.99, 0.995, 0.999, 0.9999])
     parser.add_argument("--cards", type=int, default=4)
     parser.add_argument("--variant", default="fast", choices=("wolf", "fast", "slow"))
     parser.add_argument("--seeds", type=int, default=1,
@@ -94,6 +125,9 @@ def main() -> None:
                         help="grid soccer: PPO seeds per frozen policy")
     parser.add_argument("--gamma", type=float, default=None,
                         help="grid soccer: PPO's discount (default deep.GRIDSOCCER's)")
+    parser.add_argument("--encoding", choices=("state", "cells"),
+                        default=deep.GRIDSOCCER_ENCODING,
+                        help="grid soccer: PPO's observation (joint state or cells one-hot)")
     parser.add_argument("--train-games", type=int, default=20_000)
     parser.add_argument("--train-steps", type=int, default=200_000)
     parser.add_argument("--steps", type=int, nargs="+", default=[25_000, 50_000, 100_000])
@@ -103,13 +137,15 @@ def main() -> None:
     if args.game == "gridsoccer":
         args.seeds *= args.ppo_seeds
     for seed in range(args.seeds):
-        for steps, value, share in (goofspiel if args.game == "goofspiel" else gridsoccer)(
-                args, seed):
+        run = {"goofspiel": goofspiel, "gridsoccer": gridsoccer,
+               "gridsoccer-discount": discount_bound}[args.game]
+        for steps, value, share in run(args, seed):
             rows.setdefault(steps, []).append(share)
-            print(f"seed {seed}, PPO {steps} steps: value {value:+.4f}, share of exact "
+            print(f"seed {seed}, {'gamma' if args.game.endswith('discount') else 'PPO'} "
+                  f"{steps}: value {value:+.4f}, share of exact "
                   f"{100 * share:.1f}% ({time.time() - start:.0f} s)", flush=True)
     for steps, shares in rows.items():
-        print(f"PPO {steps} steps: share of exact {sample(100 * np.array(shares))}, min "
+        print(f"{steps}: share of exact {sample(100 * np.array(shares))}, min "
               f"{100 * min(shares):.1f}%")
 
 

@@ -63,10 +63,11 @@ class PPOSettings:
 GOOFSPIEL = PPOSettings()
 """Goofspiel: an episode is one game of n rounds, undiscounted (the value is the score)."""
 
-GRIDSOCCER = PPOSettings(gamma=0.99)
-"""Grid soccer: an episode is one game to the first goal; a slight discount makes the
-challenger score sooner (as the exact best response's 0.9999; a stalled game ends with
-the environment's step limit)."""
+GRIDSOCCER = PPOSettings(gamma=0.9999, anneal=True)
+"""Grid soccer: an episode is one game to the first goal; the exact best response's
+discount (0.9999: undiscounted, a challenger that can score for sure ties with one that
+waits; a stalled game ends with the environment's step limit); the learning rate and the
+entropy bonus fall to 0 over the run, so the policy read greedily is the one trained."""
 
 KEEPOUT = PPOSettings(n_envs=4, n_steps=512, batch_size=128, learning_rate=3e-4)
 """Keepout: a decision every 0.1 s; :func:`keepout_challenger` sets gamma to the task's
@@ -195,31 +196,38 @@ def goofspiel_bidder(model, n: int):
     return bid
 
 
+GRIDSOCCER_ENCODING = "state"
+"""The deep grid-soccer challenger's observation: the joint state one-hot (README: with
+the cells one-hot, PPO recovered far less of the exploitability)."""
+
+
 def gridsoccer_challenger(pi_a: np.ndarray, steps: int, seed: int,
-                          settings: PPOSettings = GRIDSOCCER) -> np.ndarray:
+                          settings: PPOSettings = GRIDSOCCER,
+                          encoding: str = GRIDSOCCER_ENCODING) -> np.ndarray:
     """A PPO challenger in grid soccer's B seat against A's behaviour table ``pi_a``; its
     greedy policy as a deterministic table ``(N_STATES, N_ACTIONS)``."""
-    return gridsoccer_table(gridsoccer_model(pi_a, steps, seed, settings))
+    return gridsoccer_table(gridsoccer_model(pi_a, steps, seed, settings, encoding=encoding),
+                            encoding)
 
 
 def gridsoccer_model(pi_a: np.ndarray, steps: int, seed: int,
                      settings: PPOSettings = GRIDSOCCER, at_steps: Sequence[int] = (),
-                     report: Callable[[object], None] | None = None):
+                     report: Callable[[object], None] | None = None,
+                     encoding: str = GRIDSOCCER_ENCODING):
     """The PPO model behind :func:`gridsoccer_challenger`, trained on ``settings.n_envs``
     games of ``keepout/GridSoccer-v0`` stepped together
-    (:class:`~keepout.learning.games.gridsoccer_batch.BatchGridSoccer`); ``at_steps`` and
-    ``report`` as :func:`train_ppo`'s."""
-    return train_ppo(None, steps, seed, settings, make_vec=gridsoccer_vec(pi_a),
+    (:class:`~keepout.learning.games.gridsoccer_batch.BatchGridSoccer`, observations in
+    ``encoding``); ``at_steps`` and ``report`` as :func:`train_ppo`'s."""
+    return train_ppo(None, steps, seed, settings, make_vec=gridsoccer_vec(pi_a, encoding),
                      at_steps=at_steps, report=report)
 
 
-def gridsoccer_table(model) -> np.ndarray:
+def gridsoccer_table(model, encoding: str = GRIDSOCCER_ENCODING) -> np.ndarray:
     """A grid-soccer model's greedy move in every state, one-hot ``(N_STATES, N_ACTIONS)``."""
-    from keepout.learning.games.gridsoccer import N_ACTIONS, N_STATES
-    from keepout.learning.games.gridsoccer_env import observe
+    from keepout.learning.games.gridsoccer import N_ACTIONS
+    from keepout.learning.games.gridsoccer_batch import observations
 
-    actions = greedy_actions(model, np.stack([observe(s) for s in range(N_STATES)]))
-    return np.eye(N_ACTIONS)[actions]
+    return np.eye(N_ACTIONS)[greedy_actions(model, observations(encoding))]
 
 
 def train_more(model, steps: int):
@@ -274,20 +282,21 @@ def keepout_challenger(policy: str, side: str, steps: int, eval_trials: int, see
     return KeepoutChallenge(np.array(returns), np.array(scored, dtype=float))
 
 
-def gridsoccer_vec(opponent) -> Callable[[int, int], object]:
+def gridsoccer_vec(opponent, encoding: str = GRIDSOCCER_ENCODING
+                   ) -> Callable[[int, int], object]:
     """A maker of :class:`~keepout.learning.games.gridsoccer_batch.BatchGridSoccer` as a
     Stable-Baselines3 VecEnv (``make_vec`` of :func:`train_ppo`)."""
     from gymnasium import spaces
     from stable_baselines3.common.vec_env import VecEnv
 
     from keepout.learning.games.gridsoccer import N_ACTIONS
-    from keepout.learning.games.gridsoccer_batch import OBSERVATIONS, BatchGridSoccer
+    from keepout.learning.games.gridsoccer_batch import BatchGridSoccer
 
     class GridSoccerVec(VecEnv):
         def __init__(self, copies: int, seed: int) -> None:
-            self.game = BatchGridSoccer(opponent, copies, seed)
-            super().__init__(copies, spaces.Box(0.0, 1.0, OBSERVATIONS.shape[1:], np.float32),
-                             spaces.Discrete(N_ACTIONS))
+            self.game = BatchGridSoccer(opponent, copies, seed, encoding=encoding)
+            super().__init__(copies, spaces.Box(0.0, 1.0, self.game.table.shape[1:],
+                                                np.float32), spaces.Discrete(N_ACTIONS))
             self.actions = np.zeros(copies, dtype=np.int64)
 
         def seed(self, seed: int | None = None):

@@ -160,3 +160,20 @@ def test_exact_goofspiel_is_offered_up_to_max_cards_everywhere():
         best_response(7, named_bidder("random", 7))
     with pytest.raises(ValueError, match="goofspiel up to 6 cards"):
         goofspiel_challenges(7, UniformPolicy(), goofspiel_coder(7), ["exact"], 1, 1, 0)
+
+
+def test_a_discounted_return_costs_the_challenger_part_of_the_exploitability():
+    """B's optimum of the discounted +1/-1 return is never better than the exact best
+    response (the share's optimum), comes within 0.01 points of it at the exact answer's
+    own discount (the share, a ratio, is not quite the return), and a short horizon (0.5)
+    leaves A more of the goals."""
+    from keepout.learning.games.gridsoccer_exact import GAMMA, discounted_best_response
+
+    table = np.random.default_rng(5).dirichlet(np.ones(N_ACTIONS), size=N_STATES)
+    model, exact = induced_model(table), soccer_best_response(table).percent_won
+    shares = {g: percent_won(model, discounted_best_response(table, g)) for g in (0.5, GAMMA)}
+    assert min(shares.values()) >= exact - 1e-9
+    assert shares[GAMMA] == pytest.approx(exact, abs=0.01)
+    assert shares[0.5] > exact + 0.1
+    with pytest.raises(ValueError, match="discount must lie in"):
+        discounted_best_response(table, 1.0)

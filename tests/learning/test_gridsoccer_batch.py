@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from keepout.learning.games.gridsoccer import N_ACTIONS, N_STATES, START, state_index
-from keepout.learning.games.gridsoccer_batch import OBSERVATIONS, BatchGridSoccer
+from keepout.learning.games.gridsoccer_batch import OBSERVATIONS, BatchGridSoccer, observations
 from keepout.learning.games.gridsoccer_env import observe
 from keepout.learning.games.gridsoccer_exact import best_response, induced_model, percent_won
 
@@ -70,3 +70,17 @@ def test_same_seed_same_games_and_bad_input_refused():
         BatchGridSoccer("random", 0, 0)
     with pytest.raises(ValueError, match="actions must be 8 integers in 0..4"):
         BatchGridSoccer("random", 8, 0).step(np.full(8, 5))
+
+
+def test_state_encoding_is_one_joint_one_hot_in_both_envs():
+    from keepout.learning.games.gridsoccer_env import GridSoccerEnv
+
+    table = observations("state")
+    assert table.shape == (N_STATES, N_STATES) and np.array_equal(table, np.eye(N_STATES))
+    game = BatchGridSoccer("random", 4, 0, encoding="state")
+    assert np.all(game.reset().sum(axis=1) == 1.0)
+    env = GridSoccerEnv(encoding="state")
+    obs, _ = env.reset(seed=2)
+    assert obs.shape == (N_STATES,) and obs[env.game.state] == 1.0 and obs.sum() == 1.0
+    with pytest.raises(ValueError, match="grid soccer encodings are cells, state"):
+        GridSoccerEnv(encoding="pixels")

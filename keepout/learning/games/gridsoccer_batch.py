@@ -7,20 +7,30 @@ table of every (state, A's action, B's action, order) outcome that the exact mod
 table as :class:`~keepout.learning.games.gridsoccer_env.GridSoccerEnv` does; a game starts
 from :data:`~keepout.learning.games.gridsoccer.START` with possession drawn at random, ends
 at the first goal (B's reward +1, A's goal -1) or is truncated after ``max_steps``.
-Observations are :func:`~keepout.learning.games.gridsoccer_env.observe`'s.
+Observations are :func:`~keepout.learning.games.gridsoccer_env.observe`'s, in either
+encoding.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cache
 
 import numpy as np
 
 from keepout.learning.games.gridsoccer import N_ACTIONS, N_STATES
 from keepout.learning.games.gridsoccer_env import observe, opponent_table
 
-OBSERVATIONS = np.stack([observe(s) for s in range(N_STATES)])
-"""Every state's observation, row ``s`` for state index ``s``."""
+
+@cache
+def observations(encoding: str = "cells") -> np.ndarray:
+    """Every state's observation, row ``s`` for state index ``s``."""
+    table = np.stack([observe(s, encoding) for s in range(N_STATES)])
+    table.setflags(write=False)
+    return table
+
+
+OBSERVATIONS = observations("cells")
 
 
 @dataclass(frozen=True)
@@ -39,13 +49,15 @@ class BatchGridSoccer:
     """``copies`` games of B against A's frozen ``opponent`` (a behaviour table, a saved
     PHC policy or ``"random"``), each reset as soon as it ends."""
 
-    def __init__(self, opponent, copies: int, seed: int, max_steps: int = 1000) -> None:
+    def __init__(self, opponent, copies: int, seed: int, max_steps: int = 1000,
+                 encoding: str = "cells") -> None:
         from keepout.learning.games.gridsoccer_exact import START_STATES, _outcomes
 
         if int(copies) != copies or copies < 1:
             raise ValueError(f"copies must be a positive integer, got {copies!r}")
         if int(max_steps) != max_steps or max_steps < 1:
             raise ValueError(f"max_steps must be a positive integer, got {max_steps!r}")
+        self.table = observations(encoding)
         self.cumulative = np.cumsum(opponent_table(opponent), axis=1)
         # successor of (s, x, y, order), flattened in that order (-1: A scored, -2: B)
         self.next = _outcomes()[3]
@@ -59,7 +71,7 @@ class BatchGridSoccer:
         return self.starts[self.rng.integers(2, size=k)]
 
     def observe(self) -> np.ndarray:
-        return OBSERVATIONS[self.state]
+        return self.table[self.state]
 
     def reset(self) -> np.ndarray:
         self.state = self._starts(self.copies)
@@ -85,4 +97,4 @@ class BatchGridSoccer:
         self.state = np.where(ended, 0, nxt)
         self.state[ended] = self._starts(int(ended.sum()))
         self.steps[ended] = 0
-        return BatchStep(self.observe(), reward, terminated, truncated, OBSERVATIONS[last])
+        return BatchStep(self.observe(), reward, terminated, truncated, self.table[last])

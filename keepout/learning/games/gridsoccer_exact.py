@@ -133,8 +133,9 @@ a slight discount makes B score sooner; the share itself is measured undiscounte
 
 
 def _greedy(model: InducedModel, pay_b: float, pay_a: float,
-            start: np.ndarray | None = None, max_rounds: int = 200) -> np.ndarray:
-    """Policy iteration (discount :data:`GAMMA`, exact evaluations) paying ``pay_b`` for
+            start: np.ndarray | None = None, max_rounds: int = 200,
+            gamma: float = GAMMA) -> np.ndarray:
+    """Policy iteration (discount ``gamma``, exact evaluations) paying ``pay_b`` for
     B's goal and ``pay_a`` for A's, from ``start``; returns a deterministic optimal policy."""
     reward = pay_b * model.goal_b + pay_a * model.goal_a
     policy = np.zeros(N_STATES, dtype=np.int64) if start is None else start.argmax(axis=1)
@@ -142,8 +143,8 @@ def _greedy(model: InducedModel, pay_b: float, pay_a: float,
     identity = sparse.identity(N_STATES, format="csc")
     for _ in range(max_rounds):
         chain = model.move[rows * N_ACTIONS + policy]
-        v = spsolve((identity - GAMMA * chain).tocsc(), reward[rows, policy])
-        q = reward + GAMMA * (model.move @ v).reshape(N_STATES, N_ACTIONS)
+        v = spsolve((identity - gamma * chain).tocsc(), reward[rows, policy])
+        q = reward + gamma * (model.move @ v).reshape(N_STATES, N_ACTIONS)
         better = q.max(axis=1) > q[rows, policy] + 1e-12
         if not better.any():
             break
@@ -172,3 +173,12 @@ def best_response(pi_a: np.ndarray, iterations: int = 30) -> SoccerBestResponse:
             break
         rho, best = share, policy
     return SoccerBestResponse(100.0 * (1.0 - rho), best)
+
+
+def discounted_best_response(pi_a: np.ndarray, gamma: float) -> np.ndarray:
+    """B's optimal deterministic policy for the return a learned challenger maximises:
+    +1 for B's goal, -1 for A's, discounted by ``gamma`` per step (the game's objective is
+    the undiscounted share; this shows what a discount alone costs)."""
+    if not 0.0 < gamma < 1.0:
+        raise ValueError(f"the discount must lie in (0, 1), got {gamma}")
+    return _greedy(induced_model(pi_a), 1.0, -1.0, gamma=gamma)
