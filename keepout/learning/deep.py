@@ -295,6 +295,7 @@ def gridsoccer_vec(opponent, encoding: str = GRIDSOCCER_ENCODING
     class GridSoccerVec(VecEnv):
         def __init__(self, copies: int, seed: int) -> None:
             self.game = BatchGridSoccer(opponent, copies, seed, encoding=encoding)
+            self.render_mode = None
             super().__init__(copies, spaces.Box(0.0, 1.0, self.game.table.shape[1:],
                                                 np.float32), spaces.Discrete(N_ACTIONS))
             self.actions = np.zeros(copies, dtype=np.int64)
