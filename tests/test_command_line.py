@@ -15,8 +15,8 @@ import pytest
 from keepout import kernel_cache
 from keepout.cli import all_parsers, build_parser, main
 
-#: The soccer helper's commands (keepout/cli/soccer.py) follow their own file's conventions.
-OTHERS = {"soccer"}
+#: Commands left out of these checks (none: soccer follows them too).
+OTHERS: set[str] = set()
 
 
 def commands():

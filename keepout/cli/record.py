@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 from keepout.cli import numbers
 from keepout.cli.task_options import add_task_options, task_settings
@@ -28,24 +29,42 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--defender", default="random", metavar="POLICY",
                         help="as --attacker (scripted: midpoint)")
     parser.add_argument("--trials", type=numbers.count, default=3, help="trials to record")
-    where = parser.add_mutually_exclusive_group()
-    where.add_argument("--out", default="runs/recording", metavar="FOLDER",
-                       help=f"folder to write {RECORDING} into (made if missing)")
-    where.add_argument("--file", metavar="FILE.rrd", default=None,
-                       help="write the recording to this file instead (its folder must exist)")
+    add_destination(parser, "runs/recording")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     add_task_options(parser)
     parser.set_defaults(func=run)
 
 
+def add_destination(parser: argparse.ArgumentParser, default: str) -> None:
+    """``--out FOLDER`` (the recording is ``FOLDER/recording.rrd``) or ``--file FILE.rrd``:
+    where every recording command writes, as every other command's ``--out`` is a folder."""
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument("--out", default=default, metavar="FOLDER",
+                       help=f"folder to write {RECORDING} into (made if missing)")
+    where.add_argument("--file", metavar="FILE.rrd", default=None,
+                       help="write the recording to this file instead (its folder must exist)")
+
+
+def destination(args: argparse.Namespace) -> Path:
+    """The recording's path from :func:`add_destination`'s options, checked before anything
+    is written (the folder itself is made by the caller once the inputs are good)."""
+    from keepout.task.recording import check_output_path
+
+    if args.file is not None:
+        return check_output_path(args.file)
+    folder = Path(args.out)
+    if folder.exists() and not folder.is_dir():
+        raise ValueError(f"{folder} is a file, not a folder")
+    return folder / RECORDING
+
+
 def run(args: argparse.Namespace) -> int:
-    from pathlib import Path
 
     from tqdm import tqdm
 
     from keepout.cli.warmup import announce, warm_up_keepout
     from keepout.task.players import make_player
-    from keepout.task.recording import check_output_path, record
+    from keepout.task.recording import record
     from keepout.task.rules import Outcome
     from keepout.task.trial import SIDES, KeepoutMatch
 
@@ -53,13 +72,7 @@ def run(args: argparse.Namespace) -> int:
     task = task_settings(args, list(specs.values()))
     announce(args.quiet)
     players = {side: make_player(specs[side], side, task.keepout) for side in SIDES}
-    if args.file is not None:
-        out = check_output_path(args.file)
-    else:
-        folder = Path(args.out)
-        if folder.exists() and not folder.is_dir():
-            raise ValueError(f"{folder} is a file, not a folder")
-        out = folder / RECORDING
+    out = destination(args)
     match = KeepoutMatch(task.keepout, task.world_config())
     warm_up_keepout(task, args.quiet)
     out.parent.mkdir(parents=True, exist_ok=True)

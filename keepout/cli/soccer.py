@@ -27,6 +27,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                                       "7.5) and print it: the parsed structure (metres), "
                                       "then the play in canonical spelling (millimetres).")
     show.add_argument("file", metavar="FILE")
+    _add_quiet(show)
     show.set_defaults(func=_show)
 
     adapt = sub.add_parser(
@@ -52,6 +53,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                        help="floor of the weights relative to the largest (the rules' bound)")
     adapt.add_argument("--no-wolf", action="store_true", help="leave out WoLF-PHC")
     adapt.add_argument("--out", default="soccer-adapt", metavar="DIR")
+    _add_quiet(adapt)
     adapt.set_defaults(func=_adapt)
     _register_plays(sub)
     _register_record(sub)
@@ -73,6 +75,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     match.add_argument("--seed", type=numbers.seed, default=0)
     match.add_argument("--record", metavar="FILE.rrd", help="write a rerun recording")
     add_realism_argument(match)
+    _add_quiet(match)
     match.set_defaults(func=_match)
 
 
@@ -187,19 +190,29 @@ def _plays(args: argparse.Namespace) -> int:
           f"{paths['json']}")
 
 
+def _add_quiet(parser: argparse.ArgumentParser) -> None:
+    """``--quiet``, as on every keepout command; these subcommands show no progress, so it
+    changes nothing they print (their results)."""
+    parser.add_argument("--quiet", action="store_true",
+                        help="no progress output (this command prints only its result)")
+
+
 def _register_record(sub: argparse._SubParsersAction) -> None:
     record = sub.add_parser(
         "record", help="record one play-evaluation trial to a rerun .rrd file",
         description="Run one trial of the play evaluation (two attackers running OFFENCE "
                     "from the kick-off against one defender running DEFENCE) and write it "
-                    "to FILE.rrd: every robot's role and tactic, the plays' names and "
-                    "results, and the trial's outcome. A play is a Table 7.7 name ('Shoot "
-                    "1', 'brick') or a play file.")
+                    "to OUT/recording.rrd (or --file FILE.rrd): every robot's role and "
+                    "tactic, the plays' names and results, and the trial's outcome. A play "
+                    "is a Table 7.7 name ('Shoot 1', 'brick') or a play file.")
     record.add_argument("--offence", default="Shoot 1", help="play name or file")
     record.add_argument("--defence", default="block", help="play name or file")
     record.add_argument("--seed", type=numbers.seed, default=0)
     record.add_argument("--time-limit", type=numbers.positive, default=20.0, metavar="S")
-    record.add_argument("--out", default="soccer-trial.rrd", metavar="FILE.rrd")
+    from keepout.cli.record import add_destination
+
+    add_destination(record, "runs/soccer-recording")
+    _add_quiet(record)
     record.set_defaults(func=_record)
 
 
@@ -220,16 +233,17 @@ def evaluation_play(text: str):
 
 
 def _record(args: argparse.Namespace) -> int:
+    from keepout.cli.record import destination
     from keepout.soccer.match_recording import record_play_trial
-    from keepout.task.recording import check_output_path
 
     offence, defence = evaluation_play(args.offence), evaluation_play(args.defence)
-    check_output_path(args.out)
-    scored = record_play_trial(offence, defence, args.out, seed=args.seed,
+    out = destination(args)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    scored = record_play_trial(offence, defence, out, seed=args.seed,
                                time_limit=args.time_limit)
     print(f"{offence.name} v {defence.name}, seed {args.seed}: "
           + ("goal (success)" if scored else f"no goal in {args.time_limit:g} s (failure)"))
-    print(f"wrote {args.out}")
+    print(f"wrote {out} (view with `rerun {out}`)")
     return 0
 
 

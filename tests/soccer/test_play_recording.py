@@ -25,10 +25,10 @@ def _texts(path) -> dict[str, list[str]]:
 
 @pytest.fixture(scope="module")
 def recorded(tmp_path_factory):
-    out = tmp_path_factory.mktemp("rec") / "trial.rrd"
+    folder = tmp_path_factory.mktemp("rec") / "run"
     code = main(["soccer", "record", "--offence", "Shoot 1", "--defence", "brick",
-                 "--time-limit", "3", "--out", str(out)])
-    return code, out
+                 "--time-limit", "3", "--out", str(folder)])
+    return code, folder / "recording.rrd"
 
 
 def test_the_trial_is_written_with_every_robots_role_and_tactic(recorded, capsys):
@@ -57,7 +57,20 @@ def test_the_plays_names_results_and_the_trials_outcome_are_recorded(recorded):
 
 def test_record_refuses_bad_input_before_writing(tmp_path, capsys):
     out = tmp_path / "x.rrd"
-    assert main(["soccer", "record", "--offence", "Shoot 9", "--out", str(out)]) == 2
+    assert main(["soccer", "record", "--offence", "Shoot 9", "--file", str(out)]) == 2
     assert "no play 'Shoot 9'" in capsys.readouterr().err and not out.exists()
-    assert main(["soccer", "record", "--out", str(tmp_path / "x.txt")]) == 2
+    folder = tmp_path / "run"
+    assert main(["soccer", "record", "--offence", "Shoot 9", "--out", str(folder)]) == 2
+    assert not folder.exists()
+    assert main(["soccer", "record", "--file", str(tmp_path / "x.txt")]) == 2
     assert ".rrd" in capsys.readouterr().err
+    (tmp_path / "a_file").write_text("")
+    assert main(["soccer", "record", "--out", str(tmp_path / "a_file")]) == 2
+    assert "not a folder" in capsys.readouterr().err
+
+
+def test_record_writes_to_the_file_given(tmp_path, capsys):
+    out = tmp_path / "trial.rrd"
+    assert main(["soccer", "record", "--defence", "brick", "--time-limit", "0.5",
+                 "--file", str(out), "--quiet"]) == 0
+    assert out.stat().st_size > 1000 and f"wrote {out}" in capsys.readouterr().out
