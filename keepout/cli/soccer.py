@@ -198,6 +198,8 @@ def _add_quiet(parser: argparse.ArgumentParser) -> None:
 
 
 def _register_record(sub: argparse._SubParsersAction) -> None:
+    from keepout.cli.record import add_destination
+
     record = sub.add_parser(
         "record", help="record one play-evaluation trial to a rerun .rrd file",
         description="Run one trial of the play evaluation (two attackers running OFFENCE "
@@ -209,8 +211,6 @@ def _register_record(sub: argparse._SubParsersAction) -> None:
     record.add_argument("--defence", default="block", help="play name or file")
     record.add_argument("--seed", type=numbers.seed, default=0)
     record.add_argument("--time-limit", type=numbers.positive, default=20.0, metavar="S")
-    from keepout.cli.record import add_destination
-
     add_destination(record, "runs/soccer-recording")
     _add_quiet(record)
     record.set_defaults(func=_record)

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from keepout.soccer.env import MENU, SoccerParallelEnv
+from tests.task.test_env_copy import same
 from tests.task.test_render import pixel
 
 COPIES = {"pickle": lambda env: pickle.loads(pickle.dumps(env)), "deepcopy": copy.deepcopy}
@@ -30,15 +31,6 @@ def play(env, steps, first=0):
         obs, rewards, terminated, truncated, _ = env.step(menu_actions(k))
         out.append((obs, rewards, terminated, truncated))
     return out
-
-
-def same(left, right):
-    assert len(left) == len(right) > 0
-    for (o1, *rest1), (o2, *rest2) in zip(left, right, strict=True):
-        assert o1.keys() == o2.keys()
-        for agent in o1:
-            np.testing.assert_array_equal(o1[agent], o2[agent])
-        assert rest1 == rest2
 
 
 @pytest.fixture(scope="module")

@@ -26,11 +26,12 @@ def play(env, actions):
 
 
 def same(left, right):
+    """Two runs of :func:`play` (or any env's steps) are equal, step by step, to the bit."""
     assert len(left) == len(right) > 0
     for (o1, *rest1), (o2, *rest2) in zip(left, right, strict=True):
         assert o1.keys() == o2.keys()
-        for side in o1:
-            np.testing.assert_array_equal(o1[side], o2[side])
+        for agent in o1:
+            np.testing.assert_array_equal(o1[agent], o2[agent])
         assert rest1 == rest2
 
 
