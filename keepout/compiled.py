@@ -22,7 +22,7 @@ so the same kernels read it the same way; and :func:`hypot` is the C library's t
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numba
 import numpy as np
@@ -68,3 +68,16 @@ def _c_hypot(x: float, y: float) -> float:
 #: (``NUMBA_DISABLE_JIT``), the C library's again, since Python's own ``math.hypot`` rounds
 #: differently in the last bit
 hypot = _c_hypot if numba.config.DISABLE_JIT else math.hypot
+
+
+def entry_point(dispatcher: Callable, *args: object) -> Callable:
+    """``dispatcher``'s compiled function for exactly the types of ``args``, to call without
+    numba's per-call typing: a call through the dispatcher first types every argument, some
+    15 us for the engine's frames (a named tuple and a bundle are typed in Python), the
+    entry point only unboxes them. Call it only with arguments of those same types: resolve
+    it again whenever one may have changed type (a bundle built again, say). Compiles (or
+    loads from the cache) if need be; with ``NUMBA_DISABLE_JIT`` it is ``dispatcher``, the
+    Python function."""
+    if numba.config.DISABLE_JIT:
+        return dispatcher
+    return dispatcher.compile(tuple(dispatcher.typeof_pyval(a) for a in args))

@@ -28,6 +28,7 @@ from typing import NamedTuple
 import numpy as np
 from numba.typed import List
 
+from keepout.compiled import entry_point
 from keepout.control.agent import RobotController
 from keepout.engine.ball import BallFilterConfig, ball_extrapolate_into, ball_observe
 from keepout.engine.command import CommandMode, CommandRecord
@@ -108,6 +109,9 @@ class Engine:
         self._robots: List | None = None  # each robot's RobotArrays, kept across episodes
         self._held: list = []  # what each was built from
         self._bundle: tuple | None = None  # engine_arrays(), and what it was built from
+        self._run: tuple | None = None  # (bundle, run_frames's entry point for it)
+        self._stale = True  # an array the bundle holds, or a counter, may have been replaced
+        self._obstacles: list = []  # each controller's extra obstacles the bundle holds
         config = world.config
         self.stepping = Stepping(
             MJ_STEP1, MJ_STEP2, world.model_address, world.data_address, world.steps_per_frame,
@@ -123,6 +127,7 @@ class Engine:
         self._observations: list = []
         self._compiled = False
         self._fresh = True  # the robots' rows in their trackers are to be read again
+        self._stale = True
         self.ball_status[:] = 0.0
         self.record.clear()
 
@@ -146,6 +151,7 @@ class Engine:
         frames run through the objects; compiled frames fold them in themselves)."""
         if self._compiled:
             return
+        self._stale = True  # the trackers may replace their arrays
         world = self.world
         for observation in self._observations:
             for i, controller in enumerate(self.controllers):
@@ -208,6 +214,7 @@ class Engine:
 
     def _object_frame(self) -> int:
         """One frame through the objects' methods (before every tracker is ready)."""
+        self._stale = True  # the frame's own preparation may replace arrays
         world = self.world
         time = world.time
         commands = {c.name: c.step((), time) for c in self.controllers}
@@ -218,10 +225,11 @@ class Engine:
     def _compiled_frames(self, frames: int) -> tuple[int, int]:
         prepared = False
         while True:
-            bundle = self._engine_arrays()
-            self._export()
-            ran, step, ruling, robot, failed, result = run_frames(
-                self.stepping, bundle, frames, self.world.step_count)
+            bundle = self._current_bundle()
+            if self._run is None or self._run[0] is not bundle:
+                self._run = (bundle, entry_point(run_frames, self.stepping, bundle, 1, 0))
+            ran, step, ruling, robot, failed, result = self._run[1](
+                self.stepping, bundle, int(frames), int(self.world.step_count))
             self.world.step_count = step
             if ran or prepared:
                 break
@@ -233,6 +241,25 @@ class Engine:
         if robot >= 0:
             self._fail(robot, failed, result)
         return ran, ruling
+
+    def _current_bundle(self) -> EngineArrays:
+        """The bundle for the next compiled call. After a new episode, a frame through the
+        objects or :meth:`_prepare` (``_stale``: an array may have been replaced, a counter
+        changed) it is checked against everything it holds and the counters are exported;
+        between two compiled calls only the engine changes the trackers, navigators and
+        delay lines, so only what a task may replace there is checked: a controller's extra
+        obstacles (:meth:`RobotController.set_obstacles`)."""
+        if not self._stale:
+            for controller, obstacles in zip(self.controllers, self._obstacles, strict=True):
+                if controller.obstacles is not obstacles:
+                    break
+            else:
+                return self._bundle[0]
+        bundle = self._engine_arrays()
+        self._export()
+        self._obstacles = [c.obstacles for c in self.controllers]
+        self._stale = False
+        return bundle
 
     def _export(self) -> None:
         """The controllers' scalars into the engine's per-robot arrays."""
@@ -264,6 +291,7 @@ class Engine:
         world.camera.ready()
         for controller in self.controllers:
             controller.prepare_frame()
+        self._stale = True
 
     def _engine_arrays(self) -> EngineArrays:
         """The bundle, built again when an array in it has been replaced."""
