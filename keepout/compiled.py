@@ -81,3 +81,9 @@ def entry_point(dispatcher: Callable, *args: object) -> Callable:
     if numba.config.DISABLE_JIT:
         return dispatcher
     return dispatcher.compile(tuple(dispatcher.typeof_pyval(a) for a in args))
+
+
+def numba_type(bundle: object) -> object:
+    """A bundle's numba type (interned: ``is`` compares two), read without numba's typing
+    machinery; under ``NUMBA_DISABLE_JIT`` (plain objects) its class."""
+    return getattr(bundle, "_type", type(bundle))

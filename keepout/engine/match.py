@@ -28,7 +28,7 @@ from typing import NamedTuple
 import numpy as np
 from numba.typed import List
 
-from keepout.compiled import entry_point
+from keepout.compiled import entry_point, numba_type
 from keepout.control.agent import RobotController
 from keepout.engine.ball import BallFilterConfig, ball_extrapolate_into, ball_observe
 from keepout.engine.command import CommandMode, CommandRecord
@@ -109,7 +109,7 @@ class Engine:
         self._robots: List | None = None  # each robot's RobotArrays, kept across episodes
         self._held: list = []  # what each was built from
         self._bundle: tuple | None = None  # engine_arrays(), and what it was built from
-        self._run: tuple | None = None  # (bundle, run_frames's entry point for it)
+        self._run: tuple | None = None  # (the bundle's type, run_frames's entry point)
         self._stale = True  # an array the bundle holds, or a counter, may have been replaced
         self._obstacles: list = []  # each controller's extra obstacles the bundle holds
         config = world.config
@@ -197,17 +197,14 @@ class Engine:
         record = self.record
         if not record.written:
             return
-        f = record.fields
+        rows = record.array
         for i in sorted(record.written):
             controller = self.controllers[i]
-            mode = int(f["mode"][i])
+            mode, x, y, heading, vx, vy, omega, *_ = rows[i].item()  # COMMAND_DTYPE's order
             if mode == CommandMode.POSE:
-                heading = float(f["heading"][i])
-                controller.set_target((float(f["x"][i]), float(f["y"][i])),
-                                      None if math.isnan(heading) else heading)
+                controller.set_target((x, y), None if math.isnan(heading) else heading)
             elif mode == CommandMode.VELOCITY:
-                controller.hold_velocity(float(f["vx"][i]), float(f["vy"][i]),
-                                         float(f["omega"][i]))
+                controller.hold_velocity(vx, vy, omega)
             else:
                 controller.set_target(None)
         record.written.clear()
@@ -226,8 +223,9 @@ class Engine:
         prepared = False
         while True:
             bundle = self._current_bundle()
-            if self._run is None or self._run[0] is not bundle:
-                self._run = (bundle, entry_point(run_frames, self.stepping, bundle, 1, 0))
+            if self._run is None or self._run[0] is not numba_type(bundle):
+                self._run = (numba_type(bundle),
+                             entry_point(run_frames, self.stepping, bundle, 1, 0))
             ran, step, ruling, robot, failed, result = self._run[1](
                 self.stepping, bundle, int(frames), int(self.world.step_count))
             self.world.step_count = step

@@ -35,6 +35,7 @@ import math
 import os
 import sys
 from dataclasses import dataclass, field, replace
+from typing import NamedTuple
 
 import numba
 import numpy as np
@@ -50,7 +51,7 @@ from keepout.learning.policy import (
 from keepout.learning.schedules import Hyperbolic, constant
 
 CHECKPOINT_FORMAT = "keepout.grawolf"
-_LOG_FLOOR = -745.0  # log(1 - beta) for beta = 1: exp of it is 0 in float64
+LOG_FLOOR = -745.0  # log(1 - beta) for beta = 1: exp of it is 0 in float64
 _LOG_TINY = math.log(sys.float_info.min)  # exp below this is subnormal, ~10x slower on x86
 _TRACE_CAPACITY = 1024  # initial trace entries of the fast path; grown when a step needs more
 _NO_FEATURES = np.zeros((0, 0), dtype=np.intp)  # the fast step's s' when s is terminal
@@ -163,7 +164,7 @@ def _step_kernel(table: np.ndarray, trace_idx: np.ndarray, trace_coef: np.ndarra
             table[features[a, j], 1] += actor_step
     # Average parameters: theta_bar <- (1 - beta) theta_bar + beta theta, lazily.
     beta = _rate(schedules[3], t)
-    log_keep += math.log1p(-beta) if beta < 1.0 else _LOG_FLOOR
+    log_keep += math.log1p(-beta) if beta < 1.0 else LOG_FLOOR
     return n_trace, log_keep, td, winning, delta, alpha
 
 
@@ -349,6 +350,18 @@ class LearnerStats:
         return self.winning_updates / self.updates if self.updates else 0.0
 
 
+class PendingStep(NamedTuple):
+    """The step in progress (:attr:`GraWoLF.pending`): the state's features and the action
+    taken in it, the reward accumulated since (each discounted by the time already spent),
+    the time spent in it (s, or moves) and the trial time at which it was taken."""
+
+    features: np.ndarray
+    action: int
+    reward: float
+    dt: float
+    time: float
+
+
 class GraWoLF:
     """A GraWoLF learner over sparse features, driven one decision at a time.
 
@@ -482,11 +495,45 @@ class GraWoLF:
             self.updates += 1
             self.winning_updates += int(winning)
             self._last_step = (td, winning, delta, alpha)
-            self._time += self._pending_dt
-        self._features, self._action = f, action
-        self._pending_reward, self._pending_dt = 0.0, 0.0
-        self.last_decision = Decision(action, pi, h, explored)
+        self.start_step(f, Decision(action, pi, h, explored))
         return action
+
+    @property
+    def pending(self) -> PendingStep | None:
+        """The step in progress, None before the first action of a trial (and after its
+        end): what the next decision, or the trial's end, learns from."""
+        if self._features is None:
+            return None
+        return PendingStep(self._features, self._action, self._pending_reward,
+                           self._pending_dt, self._time)
+
+    def start_step(self, features: np.ndarray, decision: Decision) -> None:
+        """Begin the step of ``decision`` (its action) in the state of ``features``, the
+        one before it (if any) having been learnt: the trial clock moves past that one, and
+        the new step starts with no reward and no time. :meth:`act` ends with this."""
+        if self._features is not None:
+            self._time += self._pending_dt
+        self._features, self._action = features, decision.action
+        self._pending_reward, self._pending_dt = 0.0, 0.0
+        self.last_decision = decision
+
+    @property
+    def table(self) -> np.ndarray:
+        """The parameter table, one row ``[w, theta, theta_bar, stamp]`` per index (the
+        array itself: writes change the learner). ``theta_bar`` is as of ``stamp``, the
+        value :attr:`log_keep` had when it was last brought up to date
+        (:meth:`average_theta`)."""
+        return self._table
+
+    @property
+    def log_keep(self) -> float:
+        """The running sum over updates of ``log(1 - beta)`` (:data:`LOG_FLOOR` for
+        ``beta = 1``), the clock of ``theta_bar``'s lazy update."""
+        return self._log_keep
+
+    @log_keep.setter
+    def log_keep(self, value: float) -> None:
+        self._log_keep = float(value)
 
     def observe(self, reward: float, dt: float, done: bool = False) -> None:
         """Report reward and elapsed time ``dt`` > 0 since the last call; ``done`` ends a trial."""
@@ -527,15 +574,19 @@ class GraWoLF:
     def _learn(self, f: np.ndarray, action: int, reward: float, dt: float,
                next_f: np.ndarray | None, next_action: int | None, time: float) -> None:
         """:meth:`learn` on features already checked by :func:`as_features`, floats as floats."""
-        td, winning, delta, alpha = self._step(f, action, reward, dt, next_f, next_action, time)
+        td, winning, delta, alpha = self.learning_step(f, action, reward, dt, next_f,
+                                                       next_action, time)
         self.updates += 1
         self.winning_updates += int(winning)
         self._last_step = (td, winning, delta, alpha)
 
-    def _step(self, f: np.ndarray, action: int, reward: float, dt: float,
-                   next_f: np.ndarray | None, next_action: int | None,
-                   time: float) -> tuple[float, bool, float, float]:
-        """One :func:`_step_kernel` call; returns (td, winning, delta, alpha)."""
+    def learning_step(self, f: np.ndarray, action: int, reward: float, dt: float,
+                      next_f: np.ndarray | None, next_action: int | None,
+                      time: float) -> tuple[float, bool, float, float]:
+        """One GraWoLF step on the table (features already checked): one
+        :func:`_step_kernel` call; returns (td, winning, delta, alpha). The one place a
+        step is computed, so that the tests' numpy oracle (``tests/oracles/grawolf.py``)
+        overrides it alone."""
         cfg = self.config
         self._reserve_trace(f.shape[1])
         bootstrap = next_f is not None

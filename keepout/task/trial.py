@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import numba
 import numpy as np
 
+from keepout.compiled import entry_point
 from keepout.control.agent import RobotController
 from keepout.control.tracker import extrapolate_mean_into, predict_mean_into
 from keepout.engine import Engine
@@ -209,6 +210,18 @@ class KeepoutMatch:
         self.engine = Engine(world, [self.agents[side] for side in SIDES],
                              referee=keepout_referee.address,
                              referee_params=referee_params(self.config, touch))
+        self._decisions: dict[int, tuple] = {}  # id(player): (player, decide's entry point)
+
+    def decision_entry(self, player: GraWoLF, arguments: tuple) -> object:
+        """:func:`decide`'s entry point (:func:`~keepout.compiled.entry_point`) for
+        ``player``'s decisions in this match, resolved at its first with ``arguments``: the
+        types of a decision's arguments are fixed by the match's configuration, its
+        trackers and the player's own, so each player's decisions keep the types of its
+        first, and skip numba's typing of some forty arguments (about 4 us a decision)."""
+        held = self._decisions.get(id(player))
+        if held is None or held[0] is not player:
+            held = self._decisions[id(player)] = (player, entry_point(decide, *arguments))
+        return held[1]
 
     def begin(self, seed: int | list[int]) -> Trial:
         """Start a trial; ``seed`` fixes the start, the camera and the planners' draws."""
@@ -373,8 +386,10 @@ class Trial:
         if cursor == len(uniforms):  # (an unchanged decision may follow: store both)
             uniforms = self._uniforms[side] = self.player_rngs[side].random(_UNIFORM_BLOCK)
             cursor = self._cursors[side] = 0
-        tiles, unchanged, result, x, y = decide(
-            *self._tile_arguments(side), uniforms, cursor, *self._target_limit, arguments)
+        arguments = (*self._tile_arguments(side), uniforms, cursor, *self._target_limit,
+                     arguments)
+        tiles, unchanged, result, x, y = self.match.decision_entry(player, arguments)(
+            *arguments)
         if unchanged:
             return
         self._cursors[side] = cursor + 2

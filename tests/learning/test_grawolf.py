@@ -220,13 +220,13 @@ def test_wolf_uses_the_winning_rate_when_ahead_of_the_average_policy():
     features = np.array([[0], [1]])
     learner.w[:2] = [1.0, 0.0]
     learner.theta[:2] = [2.0, 0.0]  # current policy favours the better action...
-    learner._bar[:2] = [0.0, 0.0]  # ...the average does not: winning
-    learner._bar_stamp[:] = learner._log_keep
+    learner.table[:2, 2] = [0.0, 0.0]  # ...the average does not: winning
+    learner.table[:, 3] = learner.log_keep
     learner.learn(features, 0, 1.0, 1.0, None, None, 0.0)
     assert learner.last_update.winning and learner.last_update.delta == pytest.approx(0.1)
     assert learner.stats().winning_fraction == 1.0
     learner.theta[:2] = [-2.0, 0.0]
-    learner._bar[:2] = [0.0, 0.0]
+    learner.table[:2, 2] = [0.0, 0.0]
     learner.learn(features, 0, 1.0, 1.0, None, None, 0.0)
     assert not learner.last_update.winning and learner.last_update.delta == pytest.approx(0.4)
     assert learner.stats().winning_fraction == 0.5

@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from keepout.learning.grawolf import _LOG_FLOOR, GraWoLF, GraWoLFConfig, Variant
+from keepout.learning.grawolf import LOG_FLOOR, GraWoLF, GraWoLFConfig, Variant
 from keepout.learning.policy import Decision, as_features, sample_epsilon_greedy, softmax
 from oracles.policy import entropy
 
@@ -35,24 +35,22 @@ class NumpyGraWoLF(GraWoLF):
         pi = softmax(_row_sums(self.theta[f]))
         h = entropy(pi)
         action, explored = sample_epsilon_greedy(pi, self.config.epsilon, rng)
-        if self._features is not None:
-            if self._pending_dt <= 0.0:
+        pending = self.pending
+        if pending is not None:
+            if pending.dt <= 0.0:
                 raise ValueError("act() called again before observe() reported a duration")
-            self._learn(self._features, self._action, self._pending_reward, self._pending_dt,
-                        f, action, self._time)
-            self._time += self._pending_dt
-        self._features, self._action = f, action
-        self._pending_reward, self._pending_dt = 0.0, 0.0
-        self.last_decision = Decision(action, pi, h, explored)
+            self.learn(pending.features, pending.action, pending.reward, pending.dt, f, action,
+                       pending.time)
+        self.start_step(f, Decision(action, pi, h, explored))
         return action
 
-    def _clear_episode(self) -> None:
-        self._trace.clear()
-        super()._clear_episode()
+    def begin_episode(self) -> None:
+        self._trace.clear()  # (a terminal step has cleared it already)
+        super().begin_episode()
 
-    def _step(self, f: np.ndarray, action: int, reward: float, dt: float,
-              next_f: np.ndarray | None, next_action: int | None,
-              time: float) -> tuple[float, bool, float, float]:
+    def learning_step(self, f: np.ndarray, action: int, reward: float, dt: float,
+                      next_f: np.ndarray | None, next_action: int | None,
+                      time: float) -> tuple[float, bool, float, float]:
         """The step in numpy, the definition :func:`_step_kernel` is tested against."""
         cfg = self.config
         m = f.shape[1]
@@ -80,13 +78,14 @@ class NumpyGraWoLF(GraWoLF):
             self._trace = [(row, c * decay) for row, c in self._trace
                            if c * decay > cfg.trace_tolerance]
         # Actor: WoLF-chosen step along Eq. 6.4, with the updated critic.
-        rows = self._table[f]  # (n_actions, m, 4): w, theta, theta_bar, stamp
+        table = self.table
+        rows = table[f]  # (n_actions, m, 4): w, theta, theta_bar, stamp
         q = _row_sums(rows[..., 0])
         theta = rows[..., 1]
         pi = softmax(_row_sums(theta))
         v = float(pi @ q)
         # theta_bar brought up to date; needed below in any case, to move theta lazily.
-        bar = theta + (rows[..., 2] - theta) * np.exp(self._log_keep - rows[..., 3])
+        bar = theta + (rows[..., 2] - theta) * np.exp(self.log_keep - rows[..., 3])
         if cfg.variant is Variant.WOLF:
             winning = v > float(softmax(_row_sums(bar)) @ q)
         else:
@@ -94,10 +93,10 @@ class NumpyGraWoLF(GraWoLF):
         delta = (cfg.delta_w if winning else cfg.delta_l)(t) / m
         step = (cfg.gamma ** time) * delta * pi * (q - v)
         flat = f.ravel()
-        self._bar[flat] = bar.ravel()  # theta_bar brought up to date before theta moves
-        self._bar_stamp[flat] = self._log_keep
+        table[flat, 2] = bar.ravel()  # theta_bar brought up to date before theta moves
+        table[flat, 3] = self.log_keep
         np.add.at(self.theta, flat, np.repeat(step, m))
         # Average parameters: theta_bar <- (1 - beta) theta_bar + beta theta, lazily.
         beta = cfg.beta(t)
-        self._log_keep += math.log1p(-beta) if beta < 1.0 else _LOG_FLOOR
+        self.log_keep += math.log1p(-beta) if beta < 1.0 else LOG_FLOOR
         return float(td), bool(winning), delta, alpha

@@ -208,7 +208,7 @@ def test_fused_frames_play_the_reference_trials_bit_for_bit(
 
         results = [match.run_trial(players, [4, k], on_frame=record if hooked else None)
                    for k in range(5)]
-        tables = [players[side]._table.tobytes() for side in (ATTACKER, DEFENDER)]
+        tables = [players[side].table.tobytes() for side in (ATTACKER, DEFENDER)]
         runs.append((results, frames, tables, match.world.true_poses().tobytes()))
     assert runs[0][0] == runs[1][0] == runs[2][0]
     assert len(runs[0][1]) > 100 and runs[0][1] == runs[1][1]
