@@ -84,7 +84,9 @@ def interleaved(run: Run, twin: Run, trials: int, chunk: int) -> tuple[float, fl
 def categorise(stats: pstats.Stats) -> dict[str, float]:
     totals: dict[str, float] = defaultdict(float)
     for (filename, _, name), (_, _, tottime, _, _) in stats.stats.items():
-        where = f"{filename}:{name}"
+        # a kernel called through its entry point (keepout.compiled.entry_point) is a
+        # built-in, named by its module: "<built-in method keepout.engine.frame.run_frames>"
+        where = f"{filename}:{name}".replace("keepout.", "keepout/").replace(".", "/")
         label = next((lab for lab, key in CATEGORIES if key in where), "numpy, filterpy, other")
         totals[label] += tottime
     return dict(totals)
