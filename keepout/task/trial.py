@@ -210,17 +210,18 @@ class KeepoutMatch:
         self.engine = Engine(world, [self.agents[side] for side in SIDES],
                              referee=keepout_referee.address,
                              referee_params=referee_params(self.config, touch))
-        self._decisions: dict[int, tuple] = {}  # id(player): (player, decide's entry point)
+        self._decisions: dict[str, tuple] = {}  # side: (its player, decide's entry point)
 
-    def decision_entry(self, player: GraWoLF, arguments: tuple) -> object:
+    def decision_entry(self, side: str, player: GraWoLF, arguments: tuple) -> object:
         """:func:`decide`'s entry point (:func:`~keepout.compiled.entry_point`) for
-        ``player``'s decisions in this match, resolved at its first with ``arguments``: the
-        types of a decision's arguments are fixed by the match's configuration, its
-        trackers and the player's own, so each player's decisions keep the types of its
-        first, and skip numba's typing of some forty arguments (about 4 us a decision)."""
-        held = self._decisions.get(id(player))
+        ``player``'s decisions as ``side`` in this match, resolved at its first with
+        ``arguments``: the types of a decision's arguments are fixed by the match's
+        configuration, the side's tracker and the player's own, so a player's decisions keep
+        the types of its first, and skip numba's typing of some forty arguments (about
+        4 us a decision). Resolved again when another player takes the side."""
+        held = self._decisions.get(side)
         if held is None or held[0] is not player:
-            held = self._decisions[id(player)] = (player, entry_point(decide, *arguments))
+            held = self._decisions[side] = (player, entry_point(decide, *arguments))
         return held[1]
 
     def begin(self, seed: int | list[int]) -> Trial:
@@ -388,7 +389,7 @@ class Trial:
             cursor = self._cursors[side] = 0
         arguments = (*self._tile_arguments(side), uniforms, cursor, *self._target_limit,
                      arguments)
-        tiles, unchanged, result, x, y = self.match.decision_entry(player, arguments)(
+        tiles, unchanged, result, x, y = self.match.decision_entry(side, player, arguments)(
             *arguments)
         if unchanged:
             return
