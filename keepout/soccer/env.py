@@ -10,7 +10,9 @@ Every ``decision_frames`` camera frames (default 3: 10 Hz) each robot chooses, a
 
 Each agent observes its own robot's view (its own tracker and ball filter, never the true
 state), in its team's frame (+x towards the goal it attacks), ``float32``, clipped to the
-bounds below; with ``N`` the field's robots per side, absent robots read 0 with presence 0:
+bounds below; with ``N`` the field's robots per side, each robot in its own slot (by
+team index, own robot left out of the teammates), absent robots and those its tracker
+has not seen yet read 0 with presence 0:
 
 =============  =====================  ======  ==============================================
 index          name                   unit    meaning
@@ -249,11 +251,13 @@ class SoccerParallelEnv(ParallelEnv):
                 obs[:10] = [*view.pose[:2], math.cos(view.pose[2]), math.sin(view.pose[2]),
                             *view.velocity, *view.ball, *view.ball_velocity]
                 k = 10
-                mates = [m for j, m in enumerate(view.teammates) if j != view.index]
-                for rows, slots in ((mates, n - 1), (list(view.opponents), n)):
+                others = [j for j in range(len(view.teammates)) if j != view.index]
+                for rows, seen, kept, slots in (
+                        (view.teammates, view.teammate_seen, others, n - 1),
+                        (view.opponents, view.opponent_seen, range(len(view.opponents)), n)):
                     for slot in range(slots):
-                        if slot < len(rows):
-                            obs[k:k + 3] = [*rows[slot], 1.0]
+                        if slot < len(kept) and seen[kept[slot]]:  # robot j in its slot
+                            obs[k:k + 3] = [*rows[kept[slot]], 1.0]
                         k += 3
             out[agent] = np.clip(obs, self._low, self._high).astype(np.float32)
         return out

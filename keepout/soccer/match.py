@@ -14,19 +14,21 @@ A goal restarts from kick-off, the conceding team kicking.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numba
 import numpy as np
+from numba.typed import List
 
 from keepout.control.tracker import predict_mean_into
 from keepout.engine import BallFilterConfig, Engine, controllers_for
 from keepout.engine.ball import ball_extrapolate_into
 from keepout.engine.command import CommandRecord
 from keepout.sim.config import WorldConfig
-from keepout.soccer.field import FieldPreset, mirror
+from keepout.soccer.field import FieldPreset
 from keepout.soccer.referee import Call, restart_spot, soccer_referee
 from keepout.soccer.tactics import Order, RobotView, Status, Tactic, make_tactic
 from keepout.soccer.view import GameState
@@ -57,36 +59,61 @@ class MatchResult:
 
 
 @numba.njit(cache=True)
-def view_arrays(means: np.ndarray, times: np.ndarray, own_row: int, rows: np.ndarray,
-                time: float, command_times: np.ndarray, commands: np.ndarray, n_commands: int,
-                response: np.ndarray, ball_mean: np.ndarray, ball_state: np.ndarray,
-                deceleration: float, i: int, n_home: int, away: bool) -> tuple:
-    """A robot's view arrays from its tracker's stacked arrays (every robot seen, ``rows``
-    their rows in the world's order) and its ball filter, in one compiled call (a decision
-    builds ten of them): ``(pose, velocity, ball, ball_velocity, teammates, opponents)``
-    in its team's frame -- its own state predicted through the commands in flight
-    (:meth:`Tracker.predicted_own_state`), every other robot's mean at constant velocity
-    (:meth:`Tracker.extrapolated_state`), the ball rolled (:meth:`Engine.ball`), all
-    mirrored (:func:`~keepout.soccer.field.mirror`) for the away team."""
+def views_into(trackers, rows: np.ndarray, n_commands: np.ndarray, time: float,  # noqa: ANN001
+               ball_means: np.ndarray, ball_status: np.ndarray, deceleration: float,
+               n_home: int, first: int, last: int, poses: np.ndarray, velocities: np.ndarray,
+               balls: np.ndarray, ball_velocities: np.ndarray, robots: np.ndarray,
+               seen: np.ndarray, ready: np.ndarray) -> None:
+    """Robots ``first`` to ``last - 1``'s view arrays in one compiled call (a decision
+    builds every robot's at once), from each robot's tracker (``trackers[i]``, its
+    :class:`~keepout.control.tracker.TrackerArrays`; ``rows[i, k]`` its row of the world's
+    robot ``k``, -1 before it has seen it) and its ball filter. Row ``i`` of each output, in
+    robot ``i``'s team frame: its own state predicted through the commands in flight
+    (:meth:`Tracker.predicted_own_state`), the ball rolled (:meth:`Engine.ball`), and
+    ``robots[i]`` every robot on a fixed axis, its team's first then the opponents, each in
+    team order (an opponent's slot never moves), at constant velocity from its mean
+    (:meth:`Tracker.extrapolated_state`), NaN with ``seen`` False for one not seen yet; all
+    mirrored (:func:`~keepout.soccer.field.mirror`) for the away team. ``ready[i]``: the
+    robot has seen itself and the ball (else its row is left as it was)."""
+    n = rows.shape[1]
+    n_away = n - n_home
     own = np.empty(6)
-    predict_mean_into(means, times, own_row, time, command_times, commands, n_commands,
-                      response, own)
     ball = np.empty(4)
-    ball_extrapolate_into(ball_mean, ball_state, time, deceleration, ball)
-    n = rows.shape[0]
-    xy = np.empty((n, 2))
-    for k in range(n):
-        r = rows[k]
-        dt = max(time - times[r], 0.0)
-        xy[k, 0] = means[r, 0] + dt * means[r, 3]
-        xy[k, 1] = means[r, 1] + dt * means[r, 4]
-    xy[i, 0], xy[i, 1] = own[0], own[1]
-    if not away:
-        return (own[:3].copy(), own[3:5].copy(), ball[:2].copy(), ball[2:4].copy(),
-                xy[:n_home], xy[n_home:].copy())
-    pose = -own[:3]
-    pose[2] = np.pi - np.mod(-own[2], 2 * np.pi)
-    return pose, -own[3:5], -ball[:2], -ball[2:4], -xy[n_home:], -xy[:n_home]
+    for i in range(first, last):
+        a = trackers[i]
+        own_row = rows[i, i]
+        ready[i] = ball_status[i, 1] != 0.0 and own_row >= 0
+        if not ready[i]:
+            continue
+        predict_mean_into(a.means, a.times, own_row, time, a.command_times, a.commands,
+                          n_commands[i], a.response, own)
+        ball_extrapolate_into(ball_means[i], ball_status[i], time, deceleration, ball)
+        away = i >= n_home
+        for k in range(n):
+            slot = (k - n_home if k >= n_home else k + n_away) if away else k
+            r = rows[i, k]
+            if k == i:
+                x, y = own[0], own[1]
+            elif r >= 0:
+                dt = max(time - a.times[r], 0.0)
+                x, y = a.means[r, 0] + dt * a.means[r, 3], a.means[r, 1] + dt * a.means[r, 4]
+            else:
+                x, y = math.nan, math.nan
+            if away:
+                x, y = -x, -y
+            robots[i, slot, 0], robots[i, slot, 1] = x, y
+            seen[i, slot] = k == i or r >= 0
+        if away:
+            poses[i, 0], poses[i, 1] = -own[0], -own[1]
+            poses[i, 2] = np.pi - np.mod(-own[2], 2 * np.pi)
+            velocities[i, 0], velocities[i, 1] = -own[3], -own[4]
+            balls[i, 0], balls[i, 1] = -ball[0], -ball[1]
+            ball_velocities[i, 0], ball_velocities[i, 1] = -ball[2], -ball[3]
+        else:
+            poses[i, 0], poses[i, 1], poses[i, 2] = own[0], own[1], own[2]
+            velocities[i, 0], velocities[i, 1] = own[3], own[4]
+            balls[i, 0], balls[i, 1] = ball[0], ball[1]
+            ball_velocities[i, 0], ball_velocities[i, 1] = ball[2], ball[3]
 
 
 def _team(specs: Sequence[str]) -> list[str]:
@@ -131,6 +158,13 @@ class Match:
         if self.engine.referee_params is not self.world.task_params:
             raise AssertionError("the engine copied the task's parameter array")
         self.world.use_record(self.engine.record)
+        n = len(self.controllers)
+        #: what the views read of the trackers (:meth:`_view_inputs`)
+        self._bundles = [c.tracker.arrays() for c in self.controllers]
+        self._tracker_arrays = List(self._bundles)
+        self._rows = np.full((n, n), -1, dtype=np.int64)
+        self._layouts: list[np.ndarray | None] = [None] * n
+        self._n_commands = np.zeros(n, dtype=np.int64)
         #: each robot's name, whether it plays away, and its index in its team
         self._who = [(name, i >= self.world.n_home,
                       i if i < self.world.n_home else i - self.world.n_home)
@@ -157,42 +191,55 @@ class Match:
     def view(self, i: int, time: float) -> RobotView | None:
         """Robot ``i``'s view from its own tracker (team frame), None before it sees
         itself and the ball."""
-        world, engine = self.world, self.engine
-        name, away, index = self._who[i]
-        tracker = self.controllers[i].tracker
-        if not engine.ball_status[i, 1] or not tracker.has(name):
-            return None
-        rows = tracker.layout(world.robot_names)
-        if rows is None:  # not every robot seen yet: one at a time
-            return self._first_view(i, time)
-        arrays = view_arrays(
-            tracker.means, tracker.times, tracker.row(name), rows, time,
-            tracker.command_times, tracker.commands, tracker.n_commands,
-            tracker.response_numbers, engine.ball_means[i], engine.ball_status[i],
-            engine.ball_filter.rolling_deceleration, i, world.n_home, away)
-        return RobotView(*arrays, index, int(world.kicks[i]), world.preset, time)
+        return self._views(time, i, i + 1)[i]
 
-    def _first_view(self, i: int, time: float) -> RobotView:
-        """:meth:`view` while the robot's tracker has not seen every robot yet (those it
-        has not seen are left out)."""
-        world = self.world
-        name, away, index = self._who[i]
-        tracker = self.controllers[i].tracker
-        own = tracker.predicted_own_state(time)
-        ball = self.engine.ball(i, time)
-        xy = np.array([tracker.extrapolated_state(n, time)[:2] if tracker.has(n)
-                       else np.full(2, np.nan) for n in world.robot_names])
-        xy[i] = own[:2]
-        home, rest = xy[:world.n_home], xy[world.n_home:]
-        mates, opponents = (rest, home) if away else (home, rest)
-        opponents = opponents[np.isfinite(opponents).all(axis=1)]
-        pose, velocity = own[:3].copy(), own[3:5].copy()
-        ball_xy, ball_v = ball[:2].copy(), ball[2:4].copy()
-        if away:
-            pose, mates, opponents = mirror(pose), mirror(mates), mirror(opponents)
-            velocity, ball_xy, ball_v = -velocity, mirror(ball_xy), -ball_v
-        return RobotView(pose, velocity, ball_xy, ball_v, mates, opponents, index,
-                         int(world.kicks[i]), world.preset, time)
+    def views(self, time: float) -> list[RobotView | None]:
+        """Every robot's :meth:`view`, built in one compiled call (what a decision reads)."""
+        return self._views(time, 0, len(self.controllers))
+
+    def _views(self, time: float, first: int, last: int) -> list[RobotView | None]:
+        """Robots ``first`` to ``last - 1``'s views (None for the others), from
+        :func:`views_into` into fresh arrays (a view stays as it was when built)."""
+        world, engine = self.world, self.engine
+        rows, n_commands = self._view_inputs()
+        n, n_home = len(self.controllers), world.n_home
+        poses, velocities = np.empty((n, 3)), np.empty((n, 2))
+        balls, ball_velocities = np.empty((n, 2)), np.empty((n, 2))
+        robots, seen = np.empty((n, n, 2)), np.zeros((n, n), dtype=np.bool_)
+        ready = np.zeros(n, dtype=np.bool_)
+        views_into(self._tracker_arrays, rows, n_commands, time, engine.ball_means,
+                   engine.ball_status, engine.ball_filter.rolling_deceleration, n_home,
+                   first, last, poses, velocities, balls, ball_velocities, robots, seen, ready)
+        out: list[RobotView | None] = [None] * n
+        kicks, preset = world.kicks, world.preset
+        for i in range(first, last):
+            if ready[i]:
+                _, away, index = self._who[i]
+                mine = n - n_home if away else n_home
+                out[i] = RobotView(poses[i], velocities[i], balls[i], ball_velocities[i],
+                                   robots[i, :mine], robots[i, mine:], index, int(kicks[i]),
+                                   preset, time, seen[i, :mine], seen[i, mine:])
+        return out
+
+    def _view_inputs(self) -> tuple[np.ndarray, np.ndarray]:
+        """What :func:`views_into` reads of the trackers: each one's arrays (kept in a typed
+        list, replaced when a tracker has replaced them), its rows of the world's robots and
+        its commands in flight."""
+        names = self.world.robot_names
+        rows, held, n_commands = self._rows, self._layouts, self._n_commands
+        for i, controller in enumerate(self.controllers):
+            tracker = controller.tracker
+            bundle = tracker.arrays()
+            if bundle is not self._bundles[i]:
+                self._tracker_arrays[i] = self._bundles[i] = bundle
+            layout = tracker.layout(names)
+            if layout is None:  # not every robot seen yet
+                rows[i] = [tracker.row(k) if tracker.has(k) else -1 for k in names]
+            elif layout is not held[i]:
+                rows[i] = layout
+            held[i] = layout
+            n_commands[i] = tracker.n_commands
+        return rows, n_commands
 
     def tracked_positions(self, i: int, time: float) -> np.ndarray:
         """(n_robots, 2) every robot's position (field frame, m) as robot ``i``'s tracker
@@ -231,8 +278,7 @@ class Match:
     # -- the frame ---------------------------------------------------------------------------
     def decide(self, time: float) -> None:
         """Every robot's tactic, at decision rate (here every frame)."""
-        for i, tactic in enumerate(self.tactics):
-            view = self.view(i, time)
+        for i, (tactic, view) in enumerate(zip(self.tactics, self.views(time), strict=True)):
             order = Order()
             if view is not None:
                 self.statuses[i] = tactic.step(view, order)

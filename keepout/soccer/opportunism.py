@@ -79,7 +79,7 @@ def shot_probability(view: RobotView, target: np.ndarray) -> float:
     low = math.atan2(-post - float(ball[1]), hl - float(ball[0]))
     high = math.atan2(post - float(ball[1]), hl - float(ball[0]))
     open_ = (directions > low) & (directions < high)
-    rel = np.asarray(view.opponents, dtype=float).reshape(-1, 2) - ball
+    rel = np.asarray(view.seen_opponents, dtype=float).reshape(-1, 2) - ball
     for dx, dy in rel:
         distance = math.hypot(dx, dy)
         if distance < 1e-6 or dx * math.cos(heading) + dy * math.sin(heading) <= 0:

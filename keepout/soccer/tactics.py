@@ -49,9 +49,12 @@ class RobotView:
         velocity: own ``[vx, vy]`` estimate.
         ball: the ball's estimated position; ``ball_velocity`` its velocity.
         teammates: (k, 2) the robots of the team, by team index (own row: own estimate).
-        opponents: (m, 2).
+        opponents: (m, 2) the other team's robots, by their team index.
         index: own team index; ``kicks``: how many times own kicker has fired.
         field: the preset (goals at x = -+ half_length).
+        teammate_seen, opponent_seen: (k,) and (m,) whether own tracker has seen each robot
+            yet: the robot axes are fixed (robot ``j`` is always row ``j``), and a robot not
+            seen is a NaN row. Left out, each row's finiteness.
     """
 
     pose: np.ndarray
@@ -64,10 +67,24 @@ class RobotView:
     kicks: int
     field: FieldPreset
     time: float = 0.0
+    teammate_seen: np.ndarray | None = None
+    opponent_seen: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        if self.teammate_seen is None:
+            self.teammate_seen = np.isfinite(np.reshape(self.teammates, (-1, 2))).all(axis=1)
+        if self.opponent_seen is None:
+            self.opponent_seen = np.isfinite(np.reshape(self.opponents, (-1, 2))).all(axis=1)
 
     @property
     def position(self) -> np.ndarray:
         return self.pose[:2]
+
+    @property
+    def seen_opponents(self) -> np.ndarray:
+        """(m', 2) the opponents own tracker has seen, the others left out: for what reads
+        them all (a shot's clearance), not one by its index."""
+        return self.opponents[self.opponent_seen]
 
     @property
     def their_goal(self) -> np.ndarray:
@@ -233,7 +250,7 @@ def best_shot(view: RobotView) -> np.ndarray:
     ys = np.linspace(-gw, gw, 11)
     hl = view.field.half_length
     directions = np.arctan2(ys - view.ball[1], hl - view.ball[0])  # (11,)
-    rel = view.opponents - view.ball  # (m, 2)
+    rel = view.seen_opponents - view.ball  # (m, 2)
     if not len(rel):
         return np.array([hl, ys[len(ys) // 2]])
     distance = np.maximum(np.hypot(rel[:, 0], rel[:, 1]), 1e-6)
@@ -256,8 +273,8 @@ class Shoot(Tactic):
         if mode == "aim":
             target = best_shot(view)
         elif mode == "deflect":
-            mate = view.teammates[int(self.arg("target")) % len(view.teammates)]
-            target = mate if np.isfinite(mate).all() else view.their_goal
+            j = int(self.arg("target")) % len(view.teammates)
+            target = view.teammates[j] if view.teammate_seen[j] else view.their_goal
         else:
             target = view.their_goal
         kick_towards(view, order, target, 5.0)
@@ -274,6 +291,9 @@ class Pass(Tactic):
         role = int(self.arg("target"))
         if not 0 <= role < len(view.teammates) or role == view.index:
             return Status.FAILED
+        if not view.teammate_seen[role]:  # not seen yet: wait for it
+            order.stop()
+            return Status.RUNNING
         mate = view.teammates[role]
         kick_towards(view, order, mate, pass_speed(float(np.hypot(*(mate - view.ball)))))
         return Status.RUNNING
@@ -487,6 +507,9 @@ class Mark(Tactic):
         k = int(self.arg("opponent"))
         if not 0 <= k < len(view.opponents):
             return Status.FAILED
+        if not view.opponent_seen[k]:  # not seen yet: wait for it
+            order.stop()
+            return Status.RUNNING
         opponent = view.opponents[k]
         source = self.arg("from")
         towards = {"from_ball": view.ball, "from_our_goal": view.our_goal,
@@ -586,7 +609,7 @@ class Goalie(Tactic):
         if not inside or float(np.hypot(*view.ball_velocity)) > 0.3:
             return False
         mine = float(np.hypot(*(view.position - ball)))
-        rel = view.opponents - ball
+        rel = view.seen_opponents - ball
         theirs = float(np.min(np.hypot(rel[:, 0], rel[:, 1]))) if len(rel) else math.inf
         return theirs > max(mine, 0.35)
 

@@ -93,9 +93,42 @@ def test_each_robots_view_is_its_own_trackers_estimates_in_its_teams_frame():
             mates = [own[:2] if n == name else tracker.extrapolated_state(n, time)[:2]
                      for n in names]
             np.testing.assert_allclose(view.teammates, turn(np.array(mates)), atol=1e-12)
-            seen = [tracker.extrapolated_state(n, time)[:2] for n in others if tracker.has(n)]
-            np.testing.assert_allclose(view.opponents, turn(np.array(seen).reshape(-1, 2)),
-                                       atol=1e-12)
+            # a fixed axis: every opponent in its own row, NaN (and not seen) until tracked
+            seen = [tracker.extrapolated_state(n, time)[:2] if tracker.has(n)
+                    else np.full(2, np.nan) for n in others]
+            np.testing.assert_allclose(view.opponents, turn(np.array(seen)), atol=1e-12)
+            assert list(view.opponent_seen) == [tracker.has(n) for n in others]
+            assert view.teammate_seen.all()
             assert view.index == names.index(name) and view.time == time
             checked += 1
     assert checked > 100
+
+
+def test_an_opponent_not_seen_keeps_every_other_opponents_index():
+    """The view's robot axis is fixed: with away0 hidden from the camera (a missed
+    detection in every frame), away1 is still opponent 1, flagged seen while away0 is not,
+    and ``mark 1`` marks away1 (had the view dropped away0, away1 would have become
+    opponent 0 and ``mark 1`` would have had no one to mark)."""
+    match = Match(["mark 1 from_ball"], ["stop", "stop"], seed=4, seconds=10.0,
+                  poses={"home0": (-0.8, 0.0, 0.0), "away0": (0.6, 0.6, np.pi),
+                         "away1": (0.6, -0.6, np.pi)}, ball=(0.0, 0.0))
+    world = match.world
+    step_frame, hidden = world.step_frame, world.robot_names.index("away0")
+
+    def occluded(commands=None):
+        observations = step_frame(commands)
+        for observation in observations:
+            observation.poses[hidden] = np.nan  # the camera misses away0
+        return observations
+
+    world.step_frame = occluded
+    while world.time < 2.5:
+        match.step()
+    view = match.view(0, world.time)
+    assert list(view.opponent_seen) == [False, True]
+    assert np.isnan(view.opponents[0]).all()
+    away1 = world.true_pose("away1")[:2]
+    assert np.hypot(*(view.opponents[1] - away1)) < 0.02
+    ball = world.true_ball()[:2]
+    mark = away1 + 0.25 * (ball - away1) / np.hypot(*(ball - away1))
+    assert np.hypot(*(world.true_pose("home0")[:2] - mark)) < 0.05
