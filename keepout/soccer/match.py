@@ -165,6 +165,7 @@ class Match:
         self._rows = np.full((n, n), -1, dtype=np.int64)
         self._layouts: list[np.ndarray | None] = [None] * n
         self._n_commands = np.zeros(n, dtype=np.int64)
+        self._kick_limit = self.world.handling.kick_limit
         #: each robot's name, whether it plays away, and its index in its team
         self._who = [(name, i >= self.world.n_home,
                       i if i < self.world.n_home else i - self.world.n_home)
@@ -261,18 +262,17 @@ class Match:
         away = self._who[i][1]
         if order.mode == "pose":
             x, y, heading = order.x, order.y, order.heading
-            if away:  # as :func:`~keepout.soccer.field.mirror` turns a heading
+            if away:  # as :func:`~keepout.soccer.field.mirror` turns a heading (Python's
+                # float % is numpy's floored mod, to the bit)
                 x, y = -x, -y
-                heading = None if heading is None else float(
-                    np.pi - np.mod(-np.float64(heading), 2 * np.pi))
+                heading = None if heading is None else math.pi - (-heading) % (2 * math.pi)
             record.go_to(i, x, y, heading)
         elif order.mode == "velocity":
             sign = -1.0 if away else 1.0
             record.hold_velocity(i, sign * order.vx, sign * order.vy, order.omega)
         else:
             record.stop(i)
-        limit = self.world.handling.kick_limit
-        record.kick(i, min(order.kick_speed, limit))
+        record.kick(i, min(order.kick_speed, self._kick_limit))
         record.dribble(i, order.dribble)
 
     # -- the frame ---------------------------------------------------------------------------
