@@ -244,8 +244,8 @@ class SoccerParallelEnv(ParallelEnv):
     def _observe(self) -> dict[str, np.ndarray]:
         match, n = self.match, self.preset.robots_per_side
         out = {}
-        for i, agent in enumerate(self.possible_agents):
-            view = match.view(i, match.world.time)
+        views = match.views(match.world.time)
+        for agent, view in zip(self.possible_agents, views, strict=True):
             obs = np.zeros(len(self._low))
             if view is not None:
                 obs[:10] = [*view.pose[:2], math.cos(view.pose[2]), math.sin(view.pose[2]),

@@ -62,18 +62,16 @@ class MatchTeam:
         preset = match.world.preset
         self.geometry = FieldGeometry(preset.length, preset.width, preset.goal_width)
         self.history: list[Possession] = []
-        self._views: dict[int, RobotView | None] = {}
+        self._views: list[RobotView | None] = []
         self._views_time = None
 
     def robot_view(self, robot: int) -> RobotView | None:
         """The robot's own tracked view now (built once a decision: every role's cost, the
         tactics and the shots read the same one)."""
         time = self.match.world.time
-        if time != self._views_time:
-            self._views, self._views_time = {}, time
-        if robot not in self._views:
-            self._views[robot] = self.match.view(self.offset + robot, time)
-        return self._views[robot]
+        if time != self._views_time:  # every robot's at once (one compiled call)
+            self._views, self._views_time = self.match.views(time), time
+        return self._views[self.offset + robot]
 
     def write(self, robot: int, order: Order, commands: CommandRecord) -> None:
         self.match._write(self.offset + robot, order, commands)
