@@ -23,6 +23,7 @@ import numba
 import numpy as np
 from numba.typed import List
 
+from keepout.compiled import entry_point
 from keepout.control.tracker import predict_mean_into
 from keepout.engine import BallFilterConfig, Engine, controllers_for
 from keepout.engine.ball import ball_extrapolate_into
@@ -120,6 +121,28 @@ def _team(specs: Sequence[str]) -> list[str]:
     return [s.strip() for s in specs if s.strip()]
 
 
+class _ViewArrays:
+    """The arrays :func:`views_into` writes, for ``n`` robots, and each robot's view of
+    them (rows and slices: a view reads its arrays, it holds no copy)."""
+
+    def __init__(self, n: int) -> None:
+        self.poses, self.velocities = np.empty((n, 3)), np.empty((n, 2))
+        self.balls, self.ball_velocities = np.empty((n, 2)), np.empty((n, 2))
+        self.robots, self.seen = np.empty((n, n, 2)), np.zeros((n, n), dtype=np.bool_)
+        self.ready = np.zeros(n, dtype=np.bool_)
+        self.held: list[RobotView] = []
+
+    def view(self, i: int, match: Match, time: float) -> RobotView:
+        """Robot ``i``'s view of these arrays."""
+        world = match.world
+        _, away, index = match._who[i]
+        mine = len(world.robot_names) - world.n_home if away else world.n_home
+        return RobotView(self.poses[i], self.velocities[i], self.balls[i],
+                         self.ball_velocities[i], self.robots[i, :mine], self.robots[i, mine:],
+                         index, int(world.kicks[i]), world.preset, time, self.seen[i, :mine],
+                         self.seen[i, mine:])
+
+
 class Match:
     """Home against away on one soccer world.
 
@@ -166,6 +189,8 @@ class Match:
         self._layouts: list[np.ndarray | None] = [None] * n
         self._n_commands = np.zeros(n, dtype=np.int64)
         self._kick_limit = self.world.handling.kick_limit
+        self._views_into = None  # views_into's entry point (:meth:`_fill`)
+        self._decision_arrays: _ViewArrays | None = None  # :meth:`_decision_views`
         #: each robot's name, whether it plays away, and its index in its team
         self._who = [(name, i >= self.world.n_home,
                       i if i < self.world.n_home else i - self.world.n_home)
@@ -201,26 +226,42 @@ class Match:
     def _views(self, time: float, first: int, last: int) -> list[RobotView | None]:
         """Robots ``first`` to ``last - 1``'s views (None for the others), from
         :func:`views_into` into fresh arrays (a view stays as it was when built)."""
-        world, engine = self.world, self.engine
-        rows, n_commands = self._view_inputs()
-        n, n_home = len(self.controllers), world.n_home
-        poses, velocities = np.empty((n, 3)), np.empty((n, 2))
-        balls, ball_velocities = np.empty((n, 2)), np.empty((n, 2))
-        robots, seen = np.empty((n, n, 2)), np.zeros((n, n), dtype=np.bool_)
-        ready = np.zeros(n, dtype=np.bool_)
-        views_into(self._tracker_arrays, rows, n_commands, time, engine.ball_means,
-                   engine.ball_status, engine.ball_filter.rolling_deceleration, n_home,
-                   first, last, poses, velocities, balls, ball_velocities, robots, seen, ready)
-        out: list[RobotView | None] = [None] * n
-        kicks, preset = world.kicks, world.preset
-        for i in range(first, last):
-            if ready[i]:
-                _, away, index = self._who[i]
-                mine = n - n_home if away else n_home
-                out[i] = RobotView(poses[i], velocities[i], balls[i], ball_velocities[i],
-                                   robots[i, :mine], robots[i, mine:], index, int(kicks[i]),
-                                   preset, time, seen[i, :mine], seen[i, mine:])
+        n = len(self.controllers)
+        arrays = _ViewArrays(n)
+        self._fill(arrays, time, first, last)
+        return [arrays.view(i, self, time) if first <= i < last and arrays.ready[i] else None
+                for i in range(n)]
+
+    def _decision_views(self, time: float) -> list[RobotView | None]:
+        """:meth:`views` for :meth:`decide`: the same arrays and views every decision,
+        written over in place (the tactics read their view during their step only), so a
+        decision builds no array and no view."""
+        arrays = self._decision_arrays
+        if arrays is None:
+            arrays = self._decision_arrays = _ViewArrays(len(self.controllers))
+            arrays.held = [arrays.view(i, self, time) for i in range(len(self.controllers))]
+        self._fill(arrays, time, 0, len(self.controllers))
+        kicks = self.world.kicks
+        out: list[RobotView | None] = []
+        for view, ready, count in zip(arrays.held, arrays.ready.tolist(), kicks.tolist(),
+                                      strict=True):
+            if ready:
+                view.kicks, view.time = int(count), time
+            out.append(view if ready else None)
         return out
+
+    def _fill(self, arrays: _ViewArrays, time: float, first: int, last: int) -> None:
+        """:func:`views_into` for robots ``first`` to ``last - 1`` into ``arrays``."""
+        engine = self.engine
+        rows, n_commands = self._view_inputs()
+        a = arrays
+        args = (self._tracker_arrays, rows, n_commands, float(time), engine.ball_means,
+                engine.ball_status, float(engine.ball_filter.rolling_deceleration),
+                self.world.n_home, first, last, a.poses, a.velocities, a.balls,
+                a.ball_velocities, a.robots, a.seen, a.ready)
+        if self._views_into is None:  # the arguments' types never change: type them once
+            self._views_into = entry_point(views_into, *args)
+        self._views_into(*args)
 
     def _view_inputs(self) -> tuple[np.ndarray, np.ndarray]:
         """What :func:`views_into` reads of the trackers: each one's arrays (kept in a typed
@@ -278,7 +319,8 @@ class Match:
     # -- the frame ---------------------------------------------------------------------------
     def decide(self, time: float) -> None:
         """Every robot's tactic, at decision rate (here every frame)."""
-        for i, (tactic, view) in enumerate(zip(self.tactics, self.views(time), strict=True)):
+        for i, (tactic, view) in enumerate(zip(self.tactics, self._decision_views(time),
+                                               strict=True)):
             order = Order()
             if view is not None:
                 self.statuses[i] = tactic.step(view, order)

@@ -75,10 +75,18 @@ def test_each_robots_view_is_its_own_trackers_estimates_in_its_teams_frame():
     while world.time < 1.5:
         match.step()
         time = world.time
+        decided = match._decision_views(time)  # what decide() hands the tactics
         for i, name in enumerate(world.robot_names):
             view, tracker = match.view(i, time), match.controllers[i].tracker
+            assert (view is None) == (decided[i] is None)
             if view is None:
                 continue
+            for key in ("pose", "velocity", "ball", "ball_velocity", "teammates", "opponents",
+                        "teammate_seen", "opponent_seen"):
+                assert np.array_equal(getattr(view, key), getattr(decided[i], key),
+                                      equal_nan=True)
+            assert (view.index, view.kicks, view.time) == (decided[i].index, decided[i].kicks,
+                                                           decided[i].time)
             away = i >= world.n_home
             turn = mirror if away else np.asarray
             sign = -1.0 if away else 1.0
