@@ -60,3 +60,33 @@ def test_a_grawolf_team_plays_a_scripted_one():
         steps += 1
     assert 3 <= steps <= 31
     assert all(learner.stats().updates > 0 for learner in learners.values())
+
+
+def test_each_robot_keeps_its_observation_slot_while_another_is_not_seen():
+    """A robot its tracker has not seen reads (0, 0, presence 0) in its own slot, and the
+    others stay in theirs (the view's fixed robot axis), no NaN leaking through."""
+    from keepout.soccer.match import Match
+
+    env = SoccerParallelEnv(2, 2, seconds=5.0)
+    env.reset(seed=3)
+    match = env.match = Match(["stop"] * 2, ["stop"] * 2, seed=3, seconds=5.0,
+                              decision_frames=env.decision_frames)
+    world = match.world
+    step_frame, hidden = world.step_frame, world.robot_names.index("away0")
+
+    def occluded(commands=None):
+        observations = step_frame(commands)
+        for observation in observations:
+            observation.poses[hidden] = np.nan  # the camera misses away0
+        return observations
+
+    world.step_frame = occluded
+    while world.time < 1.0:
+        match.step()
+    obs = env._observe()["home0"]
+    assert np.isfinite(obs).all()
+    n = env.preset.robots_per_side  # slots: n - 1 teammates, then n opponents
+    opponents = obs[10 + 3 * (n - 1):].reshape(n, 3)
+    assert opponents[0].tolist() == [0.0, 0.0, 0.0]
+    assert opponents[1, 2] == 1.0
+    np.testing.assert_allclose(opponents[1, :2], world.true_pose("away1")[:2], atol=0.02)
