@@ -140,11 +140,47 @@ def _resolve(view: RobotView, value: Coordinate | Rectangle | Circle) -> np.ndar
     return value.centre.resolve(view.ball, y_sign)
 
 
+WALL_PULL_SPEED = 0.25  # m/s, backing away from a wall with the ball on the dribbler
+ROUND_BALL = TOUCH + 0.12  # m, ball centre to the point a kicker rounds the ball to
+
+
+def _take_ball(view: RobotView, order: Order, aim: np.ndarray) -> None:
+    """Drive onto the ball along ``aim`` (from the side ``-aim``), dribbler on: first to a
+    point behind it, then through it."""
+    order.dribble = 1.0
+    rel = view.position - view.ball
+    if float(rel @ aim) > -TOUCH + 0.02:
+        order.go_to(_inside(view, view.ball - aim * (TOUCH + 0.1)), _angle(aim))
+    else:
+        order.go_to(_inside(view, view.ball - aim * (TOUCH - 0.01)), _angle(aim))
+
+
+def _pull_off_wall(view: RobotView, order: Order, aim: np.ndarray) -> bool:
+    """A ball too near a wall (or a corner) to get behind on the line ``aim``: the 2002 field's
+    sloped walls (§7.1.1) rolled such a ball back out; ours are upright, so the robot takes
+    it from the field side and backs away with it on the dribbler. True while it does."""
+    ball = view.ball
+    behind = ball - aim * ROUND_BALL
+    if float(np.hypot(*(_inside(view, behind) - behind))) < 0.02:
+        return False
+    out = _unit(_inside(view, ball, 0.45) - ball)  # from the ball into the field
+    if not view.ball_at_front(0.05):
+        _take_ball(view, order, -out)
+        return True
+    order.hold_velocity(*(out * WALL_PULL_SPEED),
+                        3.0 * _wrap(_angle(-out) - float(view.pose[2])))
+    order.dribble = 1.0
+    return True
+
+
 def kick_towards(view: RobotView, order: Order, target: np.ndarray, speed: float) -> None:
     """Get behind the ball on the line to ``target``, then drive through it with the kicker
-    armed: it fires when the ball is at the front (the heading then points at the target)."""
+    armed: it fires when the ball is at the front (the heading then points at the target).
+    A ball the robot cannot get behind for the wall is first pulled off it."""
     ball = view.ball
     aim = _unit(np.asarray(target) - ball)
+    if _pull_off_wall(view, order, aim):
+        return
     heading = _angle(aim)
     behind = ball - aim * (TOUCH + 0.01)
     rel = view.position - ball
@@ -153,7 +189,7 @@ def kick_towards(view: RobotView, order: Order, target: np.ndarray, speed: float
     aligned = abs(_wrap(view.pose[2] - heading)) < KICK_ALIGNMENT
     if along > -TOUCH + 0.02 or lateral > 0.06:
         # on the wrong side or off the line: round the ball to a point further behind it
-        order.go_to(_inside(view, ball - aim * (TOUCH + 0.12)), heading)
+        order.go_to(_inside(view, ball - aim * ROUND_BALL), heading)
         return
     if aligned and lateral < 0.03:
         order.go_to(_inside(view, ball + aim * 0.1, ROBOT_RADIUS + 0.011), heading)
@@ -314,12 +350,7 @@ class Steal(Tactic):
         if view.ball_at_front():
             order.stop()
             return Status.SUCCEEDED
-        aim = _unit(view.ball - view.our_goal)
-        rel = view.position - view.ball
-        if float(rel @ aim) > -TOUCH + 0.02:
-            order.go_to(_inside(view, view.ball - aim * (TOUCH + 0.1)), _angle(aim))
-        else:
-            order.go_to(_inside(view, view.ball - aim * (TOUCH - 0.01)), _angle(aim))
+        _take_ball(view, order, _unit(view.ball - view.our_goal))
         return Status.RUNNING
 
 
@@ -526,12 +557,29 @@ class PositionForRebound(PositionForPass):
 
 
 class ActiveDef(Tactic):
-    """Close the ball down from our goal's side and take it (``steal``) when near."""
+    """Table 7.1: "switches between steal and clear as appropriate": close the ball down
+    from our goal's side and take it (``steal``), then ``clear`` it up the field; succeeds
+    once the clear is kicked. (Holding a stolen ball is no defence of §7.3.2's kind: the
+    attackers get it back only if it is cleared.)"""
 
     name = "active_def"
 
+    def __init__(self, call: TacticCall | None = None) -> None:
+        super().__init__(call)
+        self._clear: Clear | None = None
+
     def step(self, view: RobotView, order: Order) -> Status:
-        return Steal().step(view, order)
+        if self._clear is None and view.ball_at_front(0.05):
+            self._clear = Clear()
+        if self._clear is not None:
+            if self._clear.step(view, order) is Status.SUCCEEDED:
+                self._clear = None
+                return Status.SUCCEEDED
+            if float(np.hypot(*(view.ball - view.position))) > TOUCH + 0.3:
+                self._clear = None  # lost it before the kick: steal again
+            return Status.RUNNING
+        Steal().step(view, order)
+        return Status.RUNNING
 
 
 def guard_point(view: RobotView, step_out: float) -> np.ndarray:

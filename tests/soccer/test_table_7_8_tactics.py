@@ -1,0 +1,45 @@
+"""The tactic defects that kept Table 7.8's attackers from scoring (issue 21 item 5,
+docs/soccer/table_7_8.md), each on a scripted MuJoCo situation judged on the true state."""
+
+import numpy as np
+
+from keepout.soccer.field import field_preset
+from keepout.soccer.match import Match
+from keepout.soccer.tactics import Order, RobotView, kick_towards
+
+
+def _view(ball, position=(0.0, 0.0), heading=0.0):
+    return RobotView(np.array([*position, heading]), np.zeros(2), np.array(ball), np.zeros(2),
+                     np.array([position]), np.zeros((0, 2)), 0, 0, field_preset("2002"))
+
+
+def test_a_ball_at_the_side_wall_is_pulled_off_it_not_rounded_for_ever():
+    """Ball 3 cm from the south wall: the point behind it on the line to goal is off the
+    field, so the shooter takes it from the field side (facing the wall) instead."""
+    order = Order()
+    kick_towards(_view((0.3, -1.1), position=(0.0, -0.8)), order, np.array([1.4, 0.0]), 5.0)
+    assert order.dribble > 0 and order.mode == "pose"
+    assert order.heading is not None and abs(order.heading + np.pi / 2) < 0.05  # faces the wall
+    assert order.kick_speed == 0.0
+
+
+def test_the_shooter_plays_a_ball_off_the_side_wall_and_shoots():
+    """Scripted: the ball at rest 3 cm from the side wall, a lone shooter beside it. Upright
+    walls and no way behind the ball left the old shooter circling it for good."""
+    match = Match(["shoot Aim"], [], seed=3, poses={"home0": (0.0, -0.85, 0.0)},
+                  ball=(0.3, -1.1), seconds=8.0)
+    match.play(stop_when=lambda m: m.world.kicks[0] > 0)
+    assert match.world.kicks[0] == 1, f"no kick in {match.world.time:.1f} s"
+    assert float(match.world.true_ball_velocity()[0]) > 0.5  # towards their goal
+
+
+def test_active_def_clears_a_ball_it_has_stolen():
+    """Table 7.1: active_def switches between steal and clear; the old one stole the ball
+    and sat on it with its dribbler for the rest of the trial."""
+    match = Match(["stop"], ["active_def"], seed=4,
+                  poses={"home0": (-1.0, 0.8, 0.0), "away0": (1.0, 0.0, np.pi)},
+                  ball=(0.4, 0.2), seconds=6.0)
+    match.play(stop_when=lambda m: m.world.kicks[1] > 0)
+    assert match.world.kicks[1] == 1, f"no clear in {match.world.time:.1f} s"
+    speed = float(np.hypot(*match.world.true_ball_velocity()))
+    assert speed > 1.0
