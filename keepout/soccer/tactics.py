@@ -155,6 +155,22 @@ def _take_ball(view: RobotView, order: Order, aim: np.ndarray) -> None:
         order.go_to(_inside(view, view.ball - aim * (TOUCH - 0.01)), _angle(aim))
 
 
+def _clear_side(view: RobotView, out: np.ndarray) -> np.ndarray:
+    """The direction nearest ``out`` (from the ball into the field) from which the ball can
+    be taken: the robot's point there on the field and clear of every opponent (a defender
+    beside a ball in a corner leaves another side open)."""
+    for turn in (0.0, 0.5, -0.5, 1.0, -1.0, 1.4, -1.4):
+        c, s = math.cos(turn), math.sin(turn)
+        side = np.array([c * out[0] - s * out[1], s * out[0] + c * out[1]])
+        point = view.ball + side * (TOUCH + 0.1)
+        on_field = float(np.hypot(*(_inside(view, point) - point))) < 0.01
+        rel = np.asarray(view.opponents, dtype=float).reshape(-1, 2) - point
+        if on_field and (not len(rel) or np.hypot(rel[:, 0], rel[:, 1]).min()
+                         > 2 * ROBOT_RADIUS + 0.03):
+            return side
+    return out
+
+
 def _pull_off_wall(view: RobotView, order: Order, aim: np.ndarray) -> bool:
     """A ball too near a wall (or a corner) to get behind on the line ``aim``: the 2002 field's
     sloped walls (§7.1.1) rolled such a ball back out; ours are upright, so the robot takes
@@ -163,7 +179,7 @@ def _pull_off_wall(view: RobotView, order: Order, aim: np.ndarray) -> bool:
     behind = ball - aim * ROUND_BALL
     if float(np.hypot(*(_inside(view, behind) - behind))) < 0.02:
         return False
-    out = _unit(_inside(view, ball, 0.45) - ball)  # from the ball into the field
+    out = _clear_side(view, _unit(_inside(view, ball, 0.45) - ball))
     if not view.ball_at_front(0.05):
         _take_ball(view, order, -out)
         return True

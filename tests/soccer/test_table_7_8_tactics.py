@@ -5,7 +5,7 @@ import numpy as np
 
 from keepout.soccer.field import field_preset
 from keepout.soccer.match import Match
-from keepout.soccer.tactics import Order, RobotView, kick_towards
+from keepout.soccer.tactics import ROBOT_RADIUS, TOUCH, Order, RobotView, kick_towards
 
 
 def _view(ball, position=(0.0, 0.0), heading=0.0):
@@ -43,3 +43,18 @@ def test_active_def_clears_a_ball_it_has_stolen():
     assert match.world.kicks[1] == 1, f"no clear in {match.world.time:.1f} s"
     speed = float(np.hypot(*match.world.true_ball_velocity()))
     assert speed > 1.0
+
+
+def test_a_ball_by_the_post_is_taken_from_the_side_the_defender_leaves_open():
+    """Ball on the end line just outside the post, a blocker in the mouth beside it: the
+    straight way in (from the field, along -x) runs into the blocker, so the shooter comes
+    in from the open side; with the straight way only, it stood still for good."""
+    view = _view((1.375, 0.292), position=(1.1, 0.45))
+    view.opponents = np.array([[1.28, 0.15]])
+    order = Order()
+    kick_towards(view, order, np.array([1.4, 0.0]), 5.0)
+    assert order.dribble > 0 and order.heading is not None
+    way_in = -np.array([np.cos(order.heading), np.sin(order.heading)])
+    reach = np.array([1.375, 0.292]) + way_in * (TOUCH - 0.01)  # where it takes the ball
+    assert float(np.hypot(*(reach - (1.28, 0.15)))) > 2 * ROBOT_RADIUS
+
