@@ -32,8 +32,9 @@ class AdaptationStudy:
 
     Attributes:
         table: the success table simulated.
-        defences: the defences of panels (a), (b), ...; the last panel shows the selection
-            probabilities of the normalized rule against the first.
+        defences: the defences of the ESR panels (Figure 7.5's (a) block, (b) active_def);
+            the next panel shows the normalized rule's selection probabilities against the
+            first ((c) against block); :func:`panel_titles` names each.
         curves: curves[rule][scenario], scenario a defence or ``"a->b"`` (switching).
         switch: the switching scenario's name, or None.
     """
@@ -111,6 +112,28 @@ def write_csv(study: AdaptationStudy, path: Path) -> Path:
     return write_text_atomic(path, buffer.getvalue())
 
 
+#: Figure 7.5's panels: (a) ESR v. block, (b) ESR v. active_def, (c) the selection
+#: probabilities v. block.
+THESIS_PANELS = {"block": "a", "active_def": "b", "probabilities block": "c"}
+
+
+def panel_titles(study: AdaptationStudy) -> list[str]:
+    """Each panel's title: the thesis's letter where the panel is one of Figure 7.5's,
+    else named as ours (a defence the figure lacks, the switching defence of item 7)."""
+    titles = []
+    for defence in study.defences:
+        letter = THESIS_PANELS.get(defence)
+        titles.append(f"({letter}) v. {defence}" if letter else f"ours: v. {defence}")
+    first = study.defences[0]
+    letter = THESIS_PANELS.get(f"probabilities {first}")
+    what = f"normalized rule's selection v. {first}"
+    titles.append(f"({letter}) {what}" if letter else f"ours: {what}")
+    if study.switch:
+        before, _, after = study.switch.partition("->")
+        titles.append(f"beyond the thesis: v. {before}, switching to {after} half-way")
+    return titles
+
+
 def draw_figure(study: AdaptationStudy, path: Path) -> Path:
     """Figure 7.5: ESR panels with the random and best-play bounds, then the normalized
     rule's selection probabilities against the first defence, then the switching case."""
@@ -123,8 +146,7 @@ def draw_figure(study: AdaptationStudy, path: Path) -> Path:
                                                          else [])
     figure, axes = plt.subplots(1, len(panels), figsize=(4.8 * len(panels), 3.8),
                                 squeeze=False)
-    letters = "abcdefgh"
-    for axis, panel, letter in zip(axes[0], panels, letters, strict=False):
+    for axis, panel, title in zip(axes[0], panels, panel_titles(study), strict=True):
         if panel == "probabilities":
             c = study.curves["normalized"][study.defences[0]]
             x = np.arange(1, len(c.esr) + 1)
@@ -132,7 +154,7 @@ def draw_figure(study: AdaptationStudy, path: Path) -> Path:
                 axis.plot(x, c.probabilities[:, p], label=name)
             axis.set_ylim(0, 1)
             axis.set_ylabel("selection probability")
-            axis.set_title(f"({letter}) normalized rule v. {study.defences[0]}")
+            axis.set_title(title, fontsize=9)
         else:
             for name, by_scenario in study.curves.items():
                 c = by_scenario[panel]
@@ -149,7 +171,7 @@ def draw_figure(study: AdaptationStudy, path: Path) -> Path:
             high = float(max(v.max() for v in shown))
             axis.set_ylim(low - 0.05 * (high - low) - 0.005, high + 0.05 * (high - low) + 0.005)
             axis.set_ylabel("expected success rate")
-            axis.set_title(f"({letter}) v. {panel}")
+            axis.set_title(title, fontsize=9)
         axis.set_xlabel("trial")
         axis.legend(fontsize=7, loc="best", framealpha=0.6)
     figure.suptitle(f"Playbook adaptation on {study.table.source} "

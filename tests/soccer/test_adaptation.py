@@ -120,3 +120,18 @@ def test_load_table_fractions_and_percentages(tmp_path):
         load_table(path)
     with pytest.raises(ValueError, match="no defence 'wall'"):
         table.against("wall")
+
+
+def test_figure_panels_carry_the_thesis_letters_and_ours_are_named():
+    """Figure 7.5 has (a) v. block, (b) v. active_def, (c) the selection v. block; the
+    switching defence (item 7) and a defence the figure lacks are named as ours."""
+    from keepout.soccer.adaptation import THESIS_TABLE_7_8
+    from keepout.soccer.adaptation_report import AdaptationStudy, panel_titles
+
+    study = AdaptationStudy(THESIS_TABLE_7_8, ("block", "active_def"), {}, "block->active_def")
+    titles = panel_titles(study)
+    assert [t[:3] for t in titles[:3]] == ["(a)", "(b)", "(c)"]
+    assert "(d)" not in titles[3] and "beyond the thesis" in titles[3]
+    assert "switching to active_def" in titles[3]
+    brick = panel_titles(AdaptationStudy(THESIS_TABLE_7_8, ("brick",), {}, None))
+    assert all(not t.startswith("(") for t in brick)
