@@ -524,9 +524,28 @@ class Block(Tactic):
         return Status.RUNNING
 
 
+SCREEN_GAP = 2 * ROBOT_RADIUS + 0.04  # m, a screener's centre from the screened robot's
+
+
+def _screen_point(view: RobotView, opponent: np.ndarray) -> np.ndarray:
+    """``mark ... from_shot``, a screen (Table 7.1: mark "preventing them from ... blocking a
+    shot"; §7.3.2's screen plays): beside the opponent, between it and our shot's path from
+    the ball to the open spot of their goal (:func:`best_shot`), never on that path; an
+    opponent too near the path for a robot to fit between is screened from the ball."""
+    ball = view.ball
+    path = best_shot(view) - ball
+    t = float(np.clip((opponent - ball) @ path / max(float(path @ path), 1e-12), 0.0, 1.0))
+    nearest = ball + t * path
+    room = float(np.hypot(*(opponent - nearest))) - (ROBOT_RADIUS + BALL_RADIUS + 0.02)
+    if room >= SCREEN_GAP:
+        return opponent + _unit(nearest - opponent) * SCREEN_GAP
+    gap = float(np.hypot(*(ball - opponent))) - TOUCH - ROBOT_RADIUS - 0.05
+    return opponent + _unit(ball - opponent) * min(SCREEN_GAP, max(gap, 0.0))
+
+
 class Mark(Tactic):
-    """Between the opponent and what it is marked from (the ball, a goal, or its shot at
-    our goal), 0.25 m from the opponent."""
+    """Between the opponent and what it is marked from (the ball or a goal), 0.25 m from
+    the opponent; ``from_shot`` screens it from our shot (:func:`_screen_point`)."""
 
     name = "mark"
 
@@ -536,9 +555,13 @@ class Mark(Tactic):
             return Status.FAILED
         opponent = view.opponents[k]
         source = self.arg("from")
+        if source == "from_shot":
+            point = _screen_point(view, opponent)
+            order.go_to(_inside(view, point), _angle(view.ball - point))
+            return Status.RUNNING
         towards = {"from_ball": view.ball, "from_our_goal": view.our_goal,
-                   "from_their_goal": view.their_goal, "from_shot": view.our_goal}[source]
-        gap = 0.25 if source != "from_shot" else 0.3
+                   "from_their_goal": view.their_goal}[source]
+        gap = 0.25
         point = opponent + _unit(towards - opponent) * min(
             gap, max(float(np.hypot(*(towards - opponent))) - TOUCH, 0.0))
         order.go_to(_inside(view, point), _angle(view.ball - point))

@@ -5,7 +5,16 @@ import numpy as np
 
 from keepout.soccer.field import field_preset
 from keepout.soccer.match import Match
-from keepout.soccer.tactics import ROBOT_RADIUS, TOUCH, Order, RobotView, kick_towards
+from keepout.soccer.tactics import (
+    BALL_RADIUS,
+    ROBOT_RADIUS,
+    TOUCH,
+    Order,
+    RobotView,
+    best_shot,
+    kick_towards,
+    make_tactic,
+)
 
 
 def _view(ball, position=(0.0, 0.0), heading=0.0):
@@ -58,3 +67,36 @@ def test_a_ball_by_the_post_is_taken_from_the_side_the_defender_leaves_open():
     reach = np.array([1.375, 0.292]) + way_in * (TOUCH - 0.01)  # where it takes the ball
     assert float(np.hypot(*(reach - (1.28, 0.15)))) > 2 * ROBOT_RADIUS
 
+
+
+def _off_path(view, point):
+    """How far ``point`` is from our shot's path (ball to :func:`best_shot`)."""
+    ball, target = view.ball, best_shot(view)
+    path = target - ball
+    t = float(np.clip((point - ball) @ path / float(path @ path), 0.0, 1.0))
+    return float(np.hypot(*(point - (ball + t * path))))
+
+
+def test_a_screen_stands_between_the_defender_and_our_shot():
+    """mark 0 from_shot (Table 7.1: prevent them "blocking a shot"): the screener stands
+    beside the defender, on the side of our shot's path; the old mark stood 0.3 m from the
+    defender towards our own goal, about as far from the path as the defender itself."""
+    view = _view((0.3, -0.1), position=(0.0, 0.0))
+    view.opponents = np.array([[1.0, 0.3]])
+    order = Order()
+    make_tactic("mark 0 from_shot").step(view, order)
+    point = np.array([order.x, order.y])
+    assert float(np.hypot(*(point - view.opponents[0]))) < 0.3
+    assert _off_path(view, point) < _off_path(view, view.opponents[0]) - 0.15
+    assert _off_path(view, point) > ROBOT_RADIUS + BALL_RADIUS  # not in our own shot's way
+
+
+def test_a_screen_of_a_defender_on_the_path_goes_between_it_and_the_ball():
+    """A defender closing the ball down along our shot's path (active_def): no room beside
+    it, so the screener gets in its way to the ball."""
+    view = _view((0.3, 0.0), position=(0.0, 0.5))
+    view.opponents = np.array([[0.8, 0.0]])
+    order = Order()
+    make_tactic("mark 0 from_shot").step(view, order)
+    point = np.array([order.x, order.y])
+    assert 0.3 < point[0] < 0.8 and abs(point[1]) < 0.05
