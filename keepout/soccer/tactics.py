@@ -157,18 +157,27 @@ def _take_ball(view: RobotView, order: Order, aim: np.ndarray) -> None:
 
 def _clear_side(view: RobotView, out: np.ndarray) -> np.ndarray:
     """The direction nearest ``out`` (from the ball into the field) from which the ball can
-    be taken: the robot's point there on the field and clear of every opponent (a defender
-    beside a ball in a corner leaves another side open)."""
+    be taken: the robot's point there on the field and clear of every other robot (a
+    defender, or a teammate screening it, beside a ball in a corner leaves another side
+    open)."""
+    mates = np.asarray(view.teammates, dtype=float).reshape(-1, 2)
+    others = np.vstack([np.asarray(view.opponents, dtype=float).reshape(-1, 2),
+                        mates[np.arange(len(mates)) != view.index]])
+    others = others[np.isfinite(others).all(axis=1)]
+    best, best_room = out, -math.inf
     for turn in (0.0, 0.5, -0.5, 1.0, -1.0, 1.4, -1.4):
         c, s = math.cos(turn), math.sin(turn)
         side = np.array([c * out[0] - s * out[1], s * out[0] + c * out[1]])
         point = view.ball + side * (TOUCH + 0.1)
-        on_field = float(np.hypot(*(_inside(view, point) - point))) < 0.01
-        rel = np.asarray(view.opponents, dtype=float).reshape(-1, 2) - point
-        if on_field and (not len(rel) or np.hypot(rel[:, 0], rel[:, 1]).min()
-                         > 2 * ROBOT_RADIUS + 0.03):
+        if float(np.hypot(*(_inside(view, point) - point))) >= 0.01:
+            continue  # off the field
+        rel = others - point
+        room = float(np.hypot(rel[:, 0], rel[:, 1]).min()) if len(rel) else math.inf
+        if room > 2 * ROBOT_RADIUS + 0.03:
             return side
-    return out
+        if room > best_room:
+            best, best_room = side, room
+    return best  # none clear: the most open
 
 
 def _pull_off_wall(view: RobotView, order: Order, aim: np.ndarray) -> bool:

@@ -100,3 +100,18 @@ def test_a_screen_of_a_defender_on_the_path_goes_between_it_and_the_ball():
     make_tactic("mark 0 from_shot").step(view, order)
     point = np.array([order.x, order.y])
     assert 0.3 < point[0] < 0.8 and abs(point[1]) < 0.05
+
+
+def test_a_ball_at_the_wall_is_not_taken_from_where_a_teammate_screens():
+    """Ball at the north wall, our screener standing on the straight way in: the shooter
+    comes in from another side (it waited behind its teammate for good before)."""
+    view = _view((1.088, 1.121), position=(0.9, 1.05))
+    view.teammates = np.array([[0.9, 1.05], [1.05, 0.9]])  # own row, the screener
+    view.opponents = np.array([[1.25, 0.5]])
+    order = Order()
+    kick_towards(view, order, np.array([1.4, 0.0]), 5.0)
+    assert order.dribble > 0 and order.heading is not None
+    way_in = -np.array([np.cos(order.heading), np.sin(order.heading)])
+    point = np.array([1.088, 1.121]) + way_in * (TOUCH + 0.1)  # where it comes in from
+    for other in ((1.05, 0.9), (1.25, 0.5)):
+        assert float(np.hypot(*(point - other))) > 2 * ROBOT_RADIUS
