@@ -157,11 +157,72 @@ def _resolve(view: RobotView, value: Coordinate | Rectangle | Circle) -> np.ndar
     return value.centre.resolve(view.ball, y_sign)
 
 
+WALL_PULL_SPEED = 0.25  # m/s, backing away from a wall with the ball on the dribbler
+ROUND_BALL = TOUCH + 0.12  # m, ball centre to the point a kicker rounds the ball to
+
+
+def _take_ball(view: RobotView, order: Order, aim: np.ndarray) -> None:
+    """Drive onto the ball along ``aim`` (from the side ``-aim``), dribbler on: first to a
+    point behind it, then through it."""
+    order.dribble = 1.0
+    rel = view.position - view.ball
+    if float(rel @ aim) > -TOUCH + 0.02:
+        order.go_to(_inside(view, view.ball - aim * (TOUCH + 0.1)), _angle(aim))
+    else:
+        order.go_to(_inside(view, view.ball - aim * (TOUCH - 0.01)), _angle(aim))
+
+
+def _clear_side(view: RobotView, out: np.ndarray) -> np.ndarray:
+    """The direction nearest ``out`` (from the ball into the field) from which the ball can
+    be taken: the robot's point there on the field and clear of every other robot (a
+    defender, or a teammate screening it, beside a ball in a corner leaves another side
+    open)."""
+    mates = np.asarray(view.teammates, dtype=float).reshape(-1, 2)
+    others = np.vstack([np.asarray(view.opponents, dtype=float).reshape(-1, 2),
+                        mates[np.arange(len(mates)) != view.index]])
+    others = others[np.isfinite(others).all(axis=1)]
+    best, best_room = out, -math.inf
+    for turn in (0.0, 0.5, -0.5, 1.0, -1.0, 1.4, -1.4):
+        c, s = math.cos(turn), math.sin(turn)
+        side = np.array([c * out[0] - s * out[1], s * out[0] + c * out[1]])
+        point = view.ball + side * (TOUCH + 0.1)
+        if float(np.hypot(*(_inside(view, point) - point))) >= 0.01:
+            continue  # off the field
+        rel = others - point
+        room = float(np.hypot(rel[:, 0], rel[:, 1]).min()) if len(rel) else math.inf
+        if room > 2 * ROBOT_RADIUS + 0.03:
+            return side
+        if room > best_room:
+            best, best_room = side, room
+    return best  # none clear: the most open
+
+
+def _pull_off_wall(view: RobotView, order: Order, aim: np.ndarray) -> bool:
+    """A ball too near a wall (or a corner) to get behind on the line ``aim``: the 2002 field's
+    sloped walls (§7.1.1) rolled such a ball back out; ours are upright, so the robot takes
+    it from the field side and backs away with it on the dribbler. True while it does."""
+    ball = view.ball
+    behind = ball - aim * ROUND_BALL
+    if float(np.hypot(*(_inside(view, behind) - behind))) < 0.02:
+        return False
+    out = _clear_side(view, _unit(_inside(view, ball, 0.45) - ball))
+    if not view.ball_at_front(0.05):
+        _take_ball(view, order, -out)
+        return True
+    order.hold_velocity(*(out * WALL_PULL_SPEED),
+                        3.0 * _wrap(_angle(-out) - float(view.pose[2])))
+    order.dribble = 1.0
+    return True
+
+
 def kick_towards(view: RobotView, order: Order, target: np.ndarray, speed: float) -> None:
     """Get behind the ball on the line to ``target``, then drive through it with the kicker
-    armed: it fires when the ball is at the front (the heading then points at the target)."""
+    armed: it fires when the ball is at the front (the heading then points at the target).
+    A ball the robot cannot get behind for the wall is first pulled off it."""
     ball = view.ball
     aim = _unit(np.asarray(target) - ball)
+    if _pull_off_wall(view, order, aim):
+        return
     heading = _angle(aim)
     behind = ball - aim * (TOUCH + 0.01)
     rel = view.position - ball
@@ -170,7 +231,7 @@ def kick_towards(view: RobotView, order: Order, target: np.ndarray, speed: float
     aligned = abs(_wrap(view.pose[2] - heading)) < KICK_ALIGNMENT
     if along > -TOUCH + 0.02 or lateral > 0.06:
         # on the wrong side or off the line: round the ball to a point further behind it
-        order.go_to(_inside(view, ball - aim * (TOUCH + 0.12)), heading)
+        order.go_to(_inside(view, ball - aim * ROUND_BALL), heading)
         return
     if aligned and lateral < 0.03:
         order.go_to(_inside(view, ball + aim * 0.1, ROBOT_RADIUS + 0.011), heading)
@@ -334,12 +395,7 @@ class Steal(Tactic):
         if view.ball_at_front():
             order.stop()
             return Status.SUCCEEDED
-        aim = _unit(view.ball - view.our_goal)
-        rel = view.position - view.ball
-        if float(rel @ aim) > -TOUCH + 0.02:
-            order.go_to(_inside(view, view.ball - aim * (TOUCH + 0.1)), _angle(aim))
-        else:
-            order.go_to(_inside(view, view.ball - aim * (TOUCH - 0.01)), _angle(aim))
+        _take_ball(view, order, _unit(view.ball - view.our_goal))
         return Status.RUNNING
 
 
@@ -497,9 +553,28 @@ class Block(Tactic):
         return Status.RUNNING
 
 
+SCREEN_GAP = 2 * ROBOT_RADIUS + 0.04  # m, a screener's centre from the screened robot's
+
+
+def _screen_point(view: RobotView, opponent: np.ndarray) -> np.ndarray:
+    """``mark ... from_shot``, a screen (Table 7.1: mark "preventing them from ... blocking a
+    shot"; §7.3.2's screen plays): beside the opponent, between it and our shot's path from
+    the ball to the open spot of their goal (:func:`best_shot`), never on that path; an
+    opponent too near the path for a robot to fit between is screened from the ball."""
+    ball = view.ball
+    path = best_shot(view) - ball
+    t = float(np.clip((opponent - ball) @ path / max(float(path @ path), 1e-12), 0.0, 1.0))
+    nearest = ball + t * path
+    room = float(np.hypot(*(opponent - nearest))) - (ROBOT_RADIUS + BALL_RADIUS + 0.02)
+    if room >= SCREEN_GAP:
+        return opponent + _unit(nearest - opponent) * SCREEN_GAP
+    gap = float(np.hypot(*(ball - opponent))) - TOUCH - ROBOT_RADIUS - 0.05
+    return opponent + _unit(ball - opponent) * min(SCREEN_GAP, max(gap, 0.0))
+
+
 class Mark(Tactic):
-    """Between the opponent and what it is marked from (the ball, a goal, or its shot at
-    our goal), 0.25 m from the opponent."""
+    """Between the opponent and what it is marked from (the ball or a goal), 0.25 m from
+    the opponent; ``from_shot`` screens it from our shot (:func:`_screen_point`)."""
 
     name = "mark"
 
@@ -512,9 +587,13 @@ class Mark(Tactic):
             return Status.RUNNING
         opponent = view.opponents[k]
         source = self.arg("from")
+        if source == "from_shot":
+            point = _screen_point(view, opponent)
+            order.go_to(_inside(view, point), _angle(view.ball - point))
+            return Status.RUNNING
         towards = {"from_ball": view.ball, "from_our_goal": view.our_goal,
-                   "from_their_goal": view.their_goal, "from_shot": view.our_goal}[source]
-        gap = 0.25 if source != "from_shot" else 0.3
+                   "from_their_goal": view.their_goal}[source]
+        gap = 0.25
         point = opponent + _unit(towards - opponent) * min(
             gap, max(float(np.hypot(*(towards - opponent))) - TOUCH, 0.0))
         order.go_to(_inside(view, point), _angle(view.ball - point))
@@ -549,12 +628,29 @@ class PositionForRebound(PositionForPass):
 
 
 class ActiveDef(Tactic):
-    """Close the ball down from our goal's side and take it (``steal``) when near."""
+    """Table 7.1: "switches between steal and clear as appropriate": close the ball down
+    from our goal's side and take it (``steal``), then ``clear`` it up the field; succeeds
+    once the clear is kicked. (Holding a stolen ball is no defence of §7.3.2's kind: the
+    attackers get it back only if it is cleared.)"""
 
     name = "active_def"
 
+    def __init__(self, call: TacticCall | None = None) -> None:
+        super().__init__(call)
+        self._clear: Clear | None = None
+
     def step(self, view: RobotView, order: Order) -> Status:
-        return Steal().step(view, order)
+        if self._clear is None and view.ball_at_front(0.05):
+            self._clear = Clear()
+        if self._clear is not None:
+            if self._clear.step(view, order) is Status.SUCCEEDED:
+                self._clear = None
+                return Status.SUCCEEDED
+            if float(np.hypot(*(view.ball - view.position))) > TOUCH + 0.3:
+                self._clear = None  # lost it before the kick: steal again
+            return Status.RUNNING
+        Steal().step(view, order)
+        return Status.RUNNING
 
 
 def guard_point(view: RobotView, step_out: float) -> np.ndarray:

@@ -1,0 +1,117 @@
+"""The tactic defects that kept Table 7.8's attackers from scoring (issue 21 item 5,
+docs/soccer/table_7_8.md), each on a scripted MuJoCo situation judged on the true state."""
+
+import numpy as np
+
+from keepout.soccer.field import field_preset
+from keepout.soccer.match import Match
+from keepout.soccer.tactics import (
+    BALL_RADIUS,
+    ROBOT_RADIUS,
+    TOUCH,
+    Order,
+    RobotView,
+    best_shot,
+    kick_towards,
+    make_tactic,
+)
+
+
+def _view(ball, position=(0.0, 0.0), heading=0.0):
+    return RobotView(np.array([*position, heading]), np.zeros(2), np.array(ball), np.zeros(2),
+                     np.array([position]), np.zeros((0, 2)), 0, 0, field_preset("2002"))
+
+
+def test_a_ball_at_the_side_wall_is_pulled_off_it_not_rounded_for_ever():
+    """Ball 3 cm from the south wall: the point behind it on the line to goal is off the
+    field, so the shooter takes it from the field side (facing the wall) instead."""
+    order = Order()
+    kick_towards(_view((0.3, -1.1), position=(0.0, -0.8)), order, np.array([1.4, 0.0]), 5.0)
+    assert order.dribble > 0 and order.mode == "pose"
+    assert order.heading is not None and abs(order.heading + np.pi / 2) < 0.05  # faces the wall
+    assert order.kick_speed == 0.0
+
+
+def test_the_shooter_plays_a_ball_off_the_side_wall_and_shoots():
+    """Scripted: the ball at rest 3 cm from the side wall, a lone shooter beside it. Upright
+    walls and no way behind the ball left the old shooter circling it for good."""
+    match = Match(["shoot Aim"], [], seed=3, poses={"home0": (0.0, -0.85, 0.0)},
+                  ball=(0.3, -1.1), seconds=8.0)
+    match.play(stop_when=lambda m: m.world.kicks[0] > 0)
+    assert match.world.kicks[0] == 1, f"no kick in {match.world.time:.1f} s"
+    assert float(match.world.true_ball_velocity()[0]) > 0.5  # towards their goal
+
+
+def test_active_def_clears_a_ball_it_has_stolen():
+    """Table 7.1: active_def switches between steal and clear; the old one stole the ball
+    and sat on it with its dribbler for the rest of the trial."""
+    match = Match(["stop"], ["active_def"], seed=4,
+                  poses={"home0": (-1.0, 0.8, 0.0), "away0": (1.0, 0.0, np.pi)},
+                  ball=(0.4, 0.2), seconds=6.0)
+    match.play(stop_when=lambda m: m.world.kicks[1] > 0)
+    assert match.world.kicks[1] == 1, f"no clear in {match.world.time:.1f} s"
+    speed = float(np.hypot(*match.world.true_ball_velocity()))
+    assert speed > 1.0
+
+
+def test_a_ball_by_the_post_is_taken_from_the_side_the_defender_leaves_open():
+    """Ball on the end line just outside the post, a blocker in the mouth beside it: the
+    straight way in (from the field, along -x) runs into the blocker, so the shooter comes
+    in from the open side; with the straight way only, it stood still for good."""
+    view = _view((1.375, 0.292), position=(1.1, 0.45))
+    view.opponents = np.array([[1.28, 0.15]])
+    order = Order()
+    kick_towards(view, order, np.array([1.4, 0.0]), 5.0)
+    assert order.dribble > 0 and order.heading is not None
+    way_in = -np.array([np.cos(order.heading), np.sin(order.heading)])
+    reach = np.array([1.375, 0.292]) + way_in * (TOUCH - 0.01)  # where it takes the ball
+    assert float(np.hypot(*(reach - (1.28, 0.15)))) > 2 * ROBOT_RADIUS
+
+
+
+def _off_path(view, point):
+    """How far ``point`` is from our shot's path (ball to :func:`best_shot`)."""
+    ball, target = view.ball, best_shot(view)
+    path = target - ball
+    t = float(np.clip((point - ball) @ path / float(path @ path), 0.0, 1.0))
+    return float(np.hypot(*(point - (ball + t * path))))
+
+
+def test_a_screen_stands_between_the_defender_and_our_shot():
+    """mark 0 from_shot (Table 7.1: prevent them "blocking a shot"): the screener stands
+    beside the defender, on the side of our shot's path; the old mark stood 0.3 m from the
+    defender towards our own goal, about as far from the path as the defender itself."""
+    view = _view((0.3, -0.1), position=(0.0, 0.0))
+    view.opponents = np.array([[1.0, 0.3]])
+    order = Order()
+    make_tactic("mark 0 from_shot").step(view, order)
+    point = np.array([order.x, order.y])
+    assert float(np.hypot(*(point - view.opponents[0]))) < 0.3
+    assert _off_path(view, point) < _off_path(view, view.opponents[0]) - 0.15
+    assert _off_path(view, point) > ROBOT_RADIUS + BALL_RADIUS  # not in our own shot's way
+
+
+def test_a_screen_of_a_defender_on_the_path_goes_between_it_and_the_ball():
+    """A defender closing the ball down along our shot's path (active_def): no room beside
+    it, so the screener gets in its way to the ball."""
+    view = _view((0.3, 0.0), position=(0.0, 0.5))
+    view.opponents = np.array([[0.8, 0.0]])
+    order = Order()
+    make_tactic("mark 0 from_shot").step(view, order)
+    point = np.array([order.x, order.y])
+    assert 0.3 < point[0] < 0.8 and abs(point[1]) < 0.05
+
+
+def test_a_ball_at_the_wall_is_not_taken_from_where_a_teammate_screens():
+    """Ball at the north wall, our screener standing on the straight way in: the shooter
+    comes in from another side (it waited behind its teammate for good before)."""
+    view = _view((1.088, 1.121), position=(0.9, 1.05))
+    view.teammates = np.array([[0.9, 1.05], [1.05, 0.9]])  # own row, the screener
+    view.opponents = np.array([[1.25, 0.5]])
+    order = Order()
+    kick_towards(view, order, np.array([1.4, 0.0]), 5.0)
+    assert order.dribble > 0 and order.heading is not None
+    way_in = -np.array([np.cos(order.heading), np.sin(order.heading)])
+    point = np.array([1.088, 1.121]) + way_in * (TOUCH + 0.1)  # where it comes in from
+    for other in ((1.05, 0.9), (1.25, 0.5)):
+        assert float(np.hypot(*(point - other))) > 2 * ROBOT_RADIUS
