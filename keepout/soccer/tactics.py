@@ -24,6 +24,7 @@ import numpy as np
 from keepout.soccer.field import FieldPreset
 from keepout.soccer.play import Circle, Coordinate, Rectangle, TacticCall
 from keepout.soccer.play_language import parse_tactic
+from keepout.soccer.shot import best_shot_y
 from keepout.soccer.tactic_specs import TACTICS
 
 ROBOT_RADIUS = 0.09  # m
@@ -245,21 +246,13 @@ class Velocity(Tactic):
 
 def best_shot(view: RobotView) -> np.ndarray:
     """The point of their goal mouth farthest (in angle, from the ball) from every opponent
-    ahead of the ball: the Aim of ``shoot Aim``."""
-    gw = view.field.goal_width / 2 - BALL_RADIUS - 0.03
-    ys = np.linspace(-gw, gw, 11)
-    hl = view.field.half_length
-    directions = np.arctan2(ys - view.ball[1], hl - view.ball[0])  # (11,)
-    rel = view.seen_opponents - view.ball  # (m, 2)
-    if not len(rel):
-        return np.array([hl, ys[len(ys) // 2]])
-    distance = np.maximum(np.hypot(rel[:, 0], rel[:, 1]), 1e-6)
-    ahead = rel[:, 0] * np.cos(directions)[:, None] + rel[:, 1] * np.sin(directions)[:, None]
-    width = np.arcsin(np.minimum(1.0, (ROBOT_RADIUS + BALL_RADIUS) / distance))
-    gap = np.abs(np.angle(np.exp(1j * (np.arctan2(rel[:, 1], rel[:, 0])[None, :]
-                                       - directions[:, None])))) - width[None, :]
-    clearance = np.where(ahead > 0, gap, math.pi).min(axis=1)  # (11,)
-    return np.array([hl, ys[int(np.argmax(clearance))]])
+    ahead of the ball: the Aim of ``shoot Aim`` (compiled: :mod:`keepout.soccer.shot`)."""
+    ball, hl = view.ball, view.field.half_length
+    y = best_shot_y(float(ball[0]), float(ball[1]), hl,
+                    view.field.goal_width / 2 - BALL_RADIUS - 0.03,
+                    np.reshape(np.asarray(view.opponents, dtype=np.float64), (-1, 2)),
+                    np.asarray(view.opponent_seen, dtype=np.bool_), ROBOT_RADIUS + BALL_RADIUS)
+    return np.array([hl, y])
 
 
 class Shoot(Tactic):
