@@ -2,8 +2,9 @@
 benchmark: ``shoot Aim`` runs every decision, and the numpy version spent some 40-180 us a
 call on (11, m) temporaries for at most five opponents).
 
-:func:`best_shot_y` is what :func:`keepout.soccer.tactics.best_shot` calls; scalar loops over
-the 11 aim points and the seen opponents, no arrays built. The numpy version it replaced is
+:func:`best_shot_y` is what :func:`keepout.soccer.tactics.best_shot` calls: scalar loops over
+the 11 aim points and the seen opponents (each opponent's bearing and width once, each
+line's direction once), one small scratch array. The numpy version it replaced is
 kept as the tests' oracle (``tests/oracles/best_shot.py``).
 """
 
@@ -27,27 +28,34 @@ def _aim_y(k: int, half_mouth: float) -> float:
 
 
 @numba.njit(cache=True)
-def _clearance(k: int, ball_x: float, ball_y: float, half_length: float, half_mouth: float,
-               opponents: np.ndarray, seen: np.ndarray, reach: float) -> float:
-    """Aim point ``k``'s clearance (rad): the least angle, seen from the ball, between the
-    line to it and any seen opponent ahead of the ball on that line, less the opponent's
-    half-width (``reach``: robot plus ball radius); pi when none is ahead."""
-    direction = math.atan2(_aim_y(k, half_mouth) - ball_y, half_length - ball_x)
-    c, s = math.cos(direction), math.sin(direction)
-    least = math.pi
+def _clearances_into(ball_x: float, ball_y: float, half_length: float, half_mouth: float,
+                     opponents: np.ndarray, seen: np.ndarray, reach: float,
+                     out: np.ndarray) -> None:
+    """Each aim point's clearance (rad) into ``out[0]``: the least angle, seen from the
+    ball, between the line to it and any seen opponent ahead of the ball on that line, less
+    the opponent's half-width (``reach``: robot plus ball radius); pi when none is ahead.
+    ``out`` (4, AIM_POINTS): rows 1-3 hold each line's direction, cosine and sine."""
+    for k in range(AIM_POINTS):
+        direction = math.atan2(_aim_y(k, half_mouth) - ball_y, half_length - ball_x)
+        out[0, k], out[1, k] = math.pi, direction
+        out[2, k], out[3, k] = math.cos(direction), math.sin(direction)
     for j in range(opponents.shape[0]):
         if not seen[j]:
             continue
         rx, ry = opponents[j, 0] - ball_x, opponents[j, 1] - ball_y
-        if not rx * c + ry * s > 0:  # behind the ball on this line (or NaN): no block
-            continue
-        distance = max(math.hypot(rx, ry), 1e-6)
-        width = math.asin(min(1.0, reach / distance))
-        turn = math.atan2(ry, rx) - direction
-        gap = abs(math.atan2(math.sin(turn), math.cos(turn))) - width
-        if gap < least:
-            least = gap
-    return least
+        width = math.asin(min(1.0, reach / max(math.hypot(rx, ry), 1e-6)))
+        bearing = math.atan2(ry, rx)
+        for k in range(AIM_POINTS):
+            if not rx * out[2, k] + ry * out[3, k] > 0:  # behind the ball on this line
+                continue
+            turn = bearing - out[1, k]  # in (-2 pi, 2 pi): wrapped once to [-pi, pi]
+            if turn > math.pi:
+                turn -= 2 * math.pi
+            elif turn < -math.pi:
+                turn += 2 * math.pi
+            gap = abs(turn) - width
+            if gap < out[0, k]:
+                out[0, k] = gap
 
 
 @numba.njit(cache=True)
@@ -57,11 +65,12 @@ def best_shot_y(ball_x: float, ball_y: float, half_length: float, half_mouth: fl
     one when no opponent is seen."""
     if not seen.any():
         return _aim_y(AIM_POINTS // 2, half_mouth)
+    out = np.empty((4, AIM_POINTS))
+    _clearances_into(ball_x, ball_y, half_length, half_mouth, opponents, seen, reach, out)
     best, best_k = -math.inf, 0
     for k in range(AIM_POINTS):
-        value = _clearance(k, ball_x, ball_y, half_length, half_mouth, opponents, seen, reach)
-        if value > best:
-            best, best_k = value, k
+        if out[0, k] > best:
+            best, best_k = out[0, k], k
     return _aim_y(best_k, half_mouth)
 
 
@@ -71,5 +80,6 @@ def shot_clearances(ball_x: float, ball_y: float, half_length: float, half_mouth
                     out: np.ndarray) -> None:
     """Every aim point's clearance into ``out`` (AIM_POINTS,): what the tests hold to the
     numpy oracle."""
-    for k in range(AIM_POINTS):
-        out[k] = _clearance(k, ball_x, ball_y, half_length, half_mouth, opponents, seen, reach)
+    scratch = np.empty((4, AIM_POINTS))
+    _clearances_into(ball_x, ball_y, half_length, half_mouth, opponents, seen, reach, scratch)
+    out[:] = scratch[0]

@@ -248,10 +248,14 @@ def best_shot(view: RobotView) -> np.ndarray:
     """The point of their goal mouth farthest (in angle, from the ball) from every opponent
     ahead of the ball: the Aim of ``shoot Aim`` (compiled: :mod:`keepout.soccer.shot`)."""
     ball, hl = view.ball, view.field.half_length
+    opponents, seen = view.opponents, view.opponent_seen
+    if not (isinstance(opponents, np.ndarray) and opponents.ndim == 2):
+        opponents = np.reshape(np.asarray(opponents, dtype=np.float64), (-1, 2))
+    if not isinstance(seen, np.ndarray):
+        seen = np.asarray(seen, dtype=np.bool_)
     y = best_shot_y(float(ball[0]), float(ball[1]), hl,
-                    view.field.goal_width / 2 - BALL_RADIUS - 0.03,
-                    np.reshape(np.asarray(view.opponents, dtype=np.float64), (-1, 2)),
-                    np.asarray(view.opponent_seen, dtype=np.bool_), ROBOT_RADIUS + BALL_RADIUS)
+                    view.field.goal_width / 2 - BALL_RADIUS - 0.03, opponents, seen,
+                    ROBOT_RADIUS + BALL_RADIUS)
     return np.array([hl, y])
 
 
