@@ -57,11 +57,14 @@ def main() -> None:
     parser.add_argument("--challenger-trials", type=int, default=4000)
     parser.add_argument("--deep-steps", type=int, default=DEEP_STEPS["keepout"])
     parser.add_argument("--eval-trials", type=int, default=1000)
+    parser.add_argument("--first-run", type=int, default=0,
+                        help="start at this run (seeds as in a whole --runs run; to go on "
+                             "with more runs of an earlier one)")
     args = parser.parse_args()
     values: dict[tuple[str, str], dict[str, list[float]]] = {}
     start = time.time()
     with tempfile.TemporaryDirectory() as tmp:
-        for run in range(args.runs):
+        for run in range(args.first_run, args.runs):
             for name in VARIANTS:
                 folder = Path(tmp) / f"{name}-{run}"
                 summary = Run(TrainConfig(attacker=name, defender=name,
@@ -82,8 +85,8 @@ def main() -> None:
                         values.setdefault((side, kind), {}).setdefault(name, []).append(v)
                         print(f"run {run}, {name} {side}, {kind}: {v:+.4f} "
                               f"({time.time() - start:.0f} s)", flush=True)
-            if run >= 1:
-                report(values, run + 1, args)
+            if run >= args.first_run + 1:
+                report(values, run + 1 - args.first_run, args)
 
 
 def report(values, runs: int, args) -> None:
