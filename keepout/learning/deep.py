@@ -63,11 +63,13 @@ class PPOSettings:
 GOOFSPIEL = PPOSettings()
 """Goofspiel: an episode is one game of n rounds, undiscounted (the value is the score)."""
 
-GRIDSOCCER = PPOSettings(gamma=0.9999, anneal=True)
+GRIDSOCCER = PPOSettings(gamma=0.9999, anneal=True, ent_coef=0.05)
 """Grid soccer: an episode is one game to the first goal; the exact best response's
 discount (0.9999: undiscounted, a challenger that can score for sure ties with one that
-waits; a stalled game ends with the environment's step limit); the learning rate and the
-entropy bonus fall to 0 over the run, so the policy read greedily is the one trained."""
+waits; a stalled game ends with the environment's step limit); an entropy bonus of 0.05
+(with 0.01 PPO settled early on holding in the kick-off state, the largest single loss
+against the exact best response; README); the learning rate and the entropy bonus fall
+to 0 over the run, so the policy read greedily is the one trained."""
 
 KEEPOUT = PPOSettings(n_envs=4, n_steps=512, batch_size=128, learning_rate=3e-4)
 """Keepout: a decision every 0.1 s; :func:`keepout_challenger` sets gamma to the task's

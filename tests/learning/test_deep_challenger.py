@@ -220,3 +220,28 @@ def test_validation_adds_the_deep_challenger_where_torch_is_installed(monkeypatc
     assert _validate_deep_steps(None, True) == {"goofspiel": 0, "gridsoccer": 0}
     with pytest.raises(ValueError, match="pip install"):
         _validate_deep_steps(1000, False)
+
+
+@pytest.mark.expensive
+def test_deep_gridsoccer_challenger_recovers_most_of_the_exact_exploitability():
+    """The default deep grid-soccer challenger (entropy 0.05, 200,000 steps) against WoLF
+    after 200,000 self-play steps (seed 0) recovers at least 85% of the exact best
+    response's exploitability, measured from 50% (README: 89.8%; the earlier default,
+    entropy 0.01, 77% after 100,000 steps). Minutes: self-play, then PPO."""
+    from keepout.learning.challengers import DEEP_STEPS
+    from keepout.learning.deep import gridsoccer_challenger
+    from keepout.learning.games.gridsoccer import GridSoccer, behaviour_table, soccer_config, train
+    from keepout.learning.games.gridsoccer_exact import (
+        best_response as soccer_best_response,
+    )
+    from keepout.learning.games.gridsoccer_exact import induced_model, percent_won
+    from keepout.learning.phc import PHCVariant, PolicyHillClimber
+
+    a, b = (PolicyHillClimber(soccer_config(PHCVariant.WOLF)) for _ in "ab")
+    train(GridSoccer(np.random.default_rng(0)), a, b, 200_000)
+    table = behaviour_table(a)
+    exact = soccer_best_response(table).percent_won
+    won = percent_won(induced_model(table),
+                      gridsoccer_challenger(table, DEEP_STEPS["gridsoccer"], 0))
+    assert won >= exact - 1e-9  # nothing beats the exact best response
+    assert (50.0 - won) / (50.0 - exact) >= 0.85
