@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import enum
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -534,6 +534,24 @@ class ActiveDef(Tactic):
         return Steal().step(view, order)
 
 
+#: an opponent whose centre is this near the ball (m) is lined up to kick it (touching, and
+#: the few centimetres behind it a shooter waits before driving through)
+SHOOTER_REACH = TOUCH + 0.06
+#: how far ahead (s) the goalie meets a kicked ball's path from (about the rest of a
+#: midfield shot's flight once the goalie has seen it)
+KEEPER_LEAD = 0.2
+
+
+def _mouth_angle(view: RobotView) -> tuple[np.ndarray, float]:
+    """The bisector (unit, from the ball) of the angle our goal mouth makes at the ball,
+    and half that angle (rad)."""
+    line = -view.field.half_length
+    posts = np.array([[line, view.field.goal_width / 2], [line, -view.field.goal_width / 2]])
+    to_posts = [_unit(p - view.ball) for p in posts]
+    half = 0.5 * math.acos(float(np.clip(to_posts[0] @ to_posts[1], -1.0, 1.0)))
+    return _unit(to_posts[0] + to_posts[1]), half
+
+
 def guard_point(view: RobotView, step_out: float) -> np.ndarray:
     """The goalie's point: on the bisector of the angle the goal mouth makes at the ball,
     stepped out from the goal line towards the ball until the robot covers the whole
@@ -544,10 +562,7 @@ def guard_point(view: RobotView, step_out: float) -> np.ndarray:
     f = view.field
     ball = view.ball
     line = -f.half_length
-    posts = np.array([[line, f.goal_width / 2], [line, -f.goal_width / 2]])
-    to_posts = [_unit(p - ball) for p in posts]
-    bisector = _unit(to_posts[0] + to_posts[1])
-    half = 0.5 * math.acos(float(np.clip(to_posts[0] @ to_posts[1], -1.0, 1.0)))
+    bisector, half = _mouth_angle(view)
     front = line + ROBOT_RADIUS + 0.02
     if bisector[0] > -1e-3 or ball[0] <= front:  # the ball level with or behind our line
         return np.array([front, float(np.clip(ball[1], -f.goal_width / 2, f.goal_width / 2))])
@@ -564,10 +579,68 @@ def guard_point(view: RobotView, step_out: float) -> np.ndarray:
     return _inside(view, point)
 
 
+def shot_line(view: RobotView, slack: float = 0.1) -> np.ndarray | None:
+    """The direction of the shot an opponent at the ball is lined up for, read from where
+    it stands: from its centre through the ball (a kicker fires along its heading, and a
+    shooter lines up behind the ball on its aim; the tracker's positions give this within a
+    few degrees of the kick, the view has no opponent headings). None unless the opponent
+    nearest the ball is at it (:data:`SHOOTER_REACH`) and that line crosses our goal line
+    within ``slack`` (m) of the mouth."""
+    if not len(view.opponents):
+        return None
+    ball = view.ball
+    rel = ball - view.opponents
+    gaps = np.hypot(rel[:, 0], rel[:, 1])
+    k = int(np.argmin(gaps))
+    if gaps[k] > SHOOTER_REACH:
+        return None
+    u = _unit(rel[k])
+    line = -view.field.half_length
+    if u[0] > -0.1:  # not towards our goal line
+        return None
+    y_line = float(ball[1] + u[1] * (line - float(ball[0])) / float(u[0]))
+    return u if abs(y_line) <= view.field.goal_width / 2 + slack else None
+
+
+def cover_point(view: RobotView, u: np.ndarray, guard: np.ndarray) -> np.ndarray:
+    """The guard point turned about the ball towards the predicted shot (direction ``u``),
+    by no more than the angle of the mouth the robot leaves open on each side from there
+    (none once it covers the whole mouth, as at a penalty): the robot's cover stays inside
+    the mouth, the side the shot is not lined up for opened no wider than the robot's
+    width allows."""
+    ball = view.ball
+    to_guard = guard - ball
+    d_guard = float(np.hypot(*to_guard))
+    if d_guard < 1e-6:
+        return guard
+    _, half = _mouth_angle(view)
+    room = max(half - math.asin(min(1.0, TOUCH / d_guard)), 0.0)
+    bis = _angle(to_guard)
+    turn = min(max(_wrap(_angle(u) - bis), -room), room)
+    point = ball + d_guard * np.array([math.cos(bis + turn), math.sin(bis + turn)])
+    point[0] = max(point[0], -view.field.half_length + ROBOT_RADIUS + 0.02)
+    return _inside(view, point)
+
+
+def _keeper_intercept(view: RobotView) -> np.ndarray | None:
+    """:func:`_intercept` from where the goalie will be :data:`KEEPER_LEAD` s on at its
+    velocity: it meets the ball's path square to it without first braking what it was
+    doing (a goalie stepping out keeps stepping out, its whole acceleration across the
+    path)."""
+    if _intercept(view) is None:
+        return None
+    pose = view.pose.copy()
+    pose[:2] = view.position + view.velocity * KEEPER_LEAD
+    return _intercept(replace(view, pose=pose))
+
+
 class Goalie(Tactic):
     """Keeps goal: on the bisector of the ball's angle on the mouth, stepped out to narrow
-    it (:func:`guard_point`); a ball kicked at the goal is met on its tracked path; a ball
-    at rest in the defence area, with no opponent nearer, is cleared."""
+    it (:func:`guard_point`), leaning towards the shot an opponent at the ball is lined up
+    for (:func:`shot_line`, :func:`cover_point`: the 100 ms latency leaves too little of
+    a midfield shot's 0.3 s flight to reach a corner after the kick); a ball kicked at
+    the goal is met on its tracked path (:func:`_keeper_intercept`); a ball at rest in the
+    defence area, with no opponent nearer, is cleared."""
 
     name = "goalie"
     #: how far (m) the goalie may step out from its goal line (keepout's choice)
@@ -591,7 +664,7 @@ class Goalie(Tactic):
         return theirs > max(mine, 0.35)
 
     def step(self, view: RobotView, order: Order) -> Status:
-        meet = _intercept(view)
+        meet = _keeper_intercept(view)
         if meet is not None:
             self._clear = None
             order.go_to(_inside(view, meet), _angle(view.ball - meet))
@@ -603,6 +676,9 @@ class Goalie(Tactic):
             return Status.RUNNING
         self._clear = None
         point = guard_point(view, self.STEP_OUT)
+        u = shot_line(view)
+        if u is not None:  # a shot lined up: lean to it
+            point = cover_point(view, u, point)
         order.go_to(point, _angle(view.ball - point))
         return Status.RUNNING
 
