@@ -16,7 +16,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.stats import binomtest
 
+from keepout.sim.robots import robot_kind
 from keepout.soccer.match import Match
+from keepout.soccer.shot_bound import Shot, reachable
 from keepout.soccer.tactics import TOUCH, make_tactic
 
 
@@ -60,11 +62,13 @@ def shoot_trial(seed: int, defence: tuple[str, ...] = ()) -> bool:
     return bool(match.result.home)
 
 
-def midfield_shot_stopped(seed: int, defence: tuple[str, ...], settle: float = 0.0) -> bool:
+def midfield_shot(seed: int, defence: tuple[str, ...], settle: float = 0.0) -> Shot:
     """A ``shoot Aim`` from midfield against ``defence`` (the away tactics; a ``goalie``
-    starts on its goal line, the others 0.5 m out): stopped when no goal in 6 s.
-    ``settle`` (s): the shooter first stands still that long while the defence takes up
-    its positions (a shot against a settled defence, not one caught on its line)."""
+    starts on its goal line, the others 0.5 m out), for 6 s: the shot as the true state had
+    it (:class:`~keepout.soccer.shot_bound.Shot`, with the first ``goalie``'s path, else
+    the first defender's). ``settle`` (s): the shooter first stands still that long
+    while the defence takes up its positions (a shot against a settled defence, not one
+    caught on its line)."""
     rng = np.random.default_rng([seed, 13])
     ball = (rng.uniform(-0.1, 0.1), rng.uniform(-0.4, 0.4))
     poses = {"home0": (ball[0] - 0.3, ball[1], 0.0)}
@@ -73,14 +77,86 @@ def midfield_shot_stopped(seed: int, defence: tuple[str, ...], settle: float = 0
         poses[f"away{k}"] = (*((1.28, 0.0) if tactic == "goalie" else next(places)), math.pi)
     match = Match(["stop" if settle > 0 else "shoot Aim"], list(defence), seed=seed,
                   poses=poses, ball=ball, seconds=6.0 + settle)
+    keeper = f"away{defence.index('goalie')}" if "goalie" in defence else \
+        ("away0" if defence else None)
+    rows: list[np.ndarray] = []
+
+    def record(m: Match) -> None:
+        state = (np.concatenate([m.world.true_pose(keeper)[:2], m.world.true_velocity(keeper)[:2]])
+                 if keeper else np.full(4, np.nan))
+        rows.append(np.concatenate([[m.world.time, m.world.kicks[0]], m.world.true_ball(),
+                                    state]))
 
     def goal_or_shoot(m: Match) -> bool:
         if settle > 0 and m.tactics[0].name == "stop" and m.world.time >= settle:
             m.tactics[0] = make_tactic("shoot Aim")
         return _goal(m)
 
-    match.play(stop_when=goal_or_shoot)
-    return match.result.home == 0
+    record(match)
+    match.play(on_frame=record, stop_when=goal_or_shoot)
+    table = np.array(rows)
+    kicked = np.flatnonzero(table[:, 1] > 0)
+    first = int(kicked[0]) - 1 if len(kicked) else len(table)
+    return Shot(goal=match.result.home > 0, path=table[first:, [0, 2, 3]],
+                keeper=table[first:, 4:8], line=match.world.preset.half_length,
+                goal_width=match.world.preset.goal_width)
+
+
+def midfield_shot_stopped(seed: int, defence: tuple[str, ...], settle: float = 0.0) -> bool:
+    """:func:`midfield_shot` not scored within its 6 s."""
+    return not midfield_shot(seed, defence, settle).goal
+
+
+@dataclass(frozen=True)
+class ShotSummary:
+    """Midfield shots against a goalie: how each ended, and how many of those on target the
+    goalie could have reached by reacting after the kick (:func:`~keepout.soccer.
+    shot_bound.reachable` at the robot's rated acceleration) or covered without reacting
+    (its velocity at the kick carried on)."""
+
+    trials: int
+    stopped: int
+    not_kicked: int
+    off_target: int
+    on_target: int
+    saved_on_target: int
+    reachable: int
+    covered: int
+    saved_unreachable: int
+
+    def lines(self, label: str) -> list[str]:
+        return [str(Rate(f"{label}: stopped", self.stopped, self.trials)),
+                f"  no shot in 6 s {self.not_kicked}, off target {self.off_target}, on target "
+                f"{self.on_target} (saved {self.saved_on_target})",
+                str(Rate("  on target, reachable after the kick at 3 m/s^2 (bound)",
+                         self.reachable, max(self.on_target, 1))),
+                str(Rate("  on target, covered at the kick without reacting", self.covered,
+                         max(self.on_target, 1))),
+                f"  saved though called unreachable (the bound's check, 0 expected): "
+                f"{self.saved_unreachable}"]
+
+
+def shot_summary(trials: int, settle: float = 0.0, defence: tuple[str, ...] = ("goalie",),
+                 first_seed: int = 0) -> ShotSummary:
+    """:class:`ShotSummary` over ``trials`` seeded :func:`midfield_shot`."""
+    acceleration = robot_kind("omni").rated_acceleration
+    counts = dict.fromkeys(("stopped", "not_kicked", "off_target", "on_target",
+                            "saved_on_target", "reachable", "covered", "saved_unreachable"), 0)
+    for seed in range(first_seed, first_seed + trials):
+        shot = midfield_shot(seed, defence, settle)
+        counts["stopped"] += not shot.goal
+        if not shot.kicked:
+            counts["not_kicked"] += 1
+        elif not shot.on_target():
+            counts["off_target"] += 1
+        else:
+            counts["on_target"] += 1
+            counts["saved_on_target"] += not shot.goal
+            can = reachable(shot, acceleration)
+            counts["reachable"] += can
+            counts["covered"] += reachable(shot, 0.0)
+            counts["saved_unreachable"] += not shot.goal and not can
+    return ShotSummary(trials, **counts)
 
 
 def pass_trial(seed: int) -> bool:

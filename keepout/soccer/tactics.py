@@ -740,66 +740,100 @@ def _carry(view: RobotView, order: Order, target: np.ndarray,
     return False
 
 
-class DribbleToPosition(Tactic):
-    """Take the ball (``steal``) and carry it to the coordinate, then turn to ``theta``
-    with it; succeeds there with the ball held."""
+def _behind(view: RobotView, direction: np.ndarray, gap: float) -> np.ndarray:
+    """Where to go to stand ``gap`` (m, beyond touching) behind the ball on ``direction``
+    (unit, the way the ball is to go): there, or from the ball's far side first beside and
+    behind it, wide of it (a straight run to the point behind would push the ball)."""
+    rel = view.position - view.ball
+    if float(rel @ direction) > -TOUCH:  # on the ball's far side: round it, wide
+        side = np.array([-direction[1], direction[0]])
+        side = side if float(rel @ side) >= 0 else -side
+        return _inside(view, view.ball + _unit(side - direction) * (TOUCH + 0.15))
+    return _inside(view, view.ball - direction * (TOUCH + gap))
+
+
+def _take(view: RobotView, order: Order, towards: np.ndarray) -> None:
+    """Drive onto the ball with the dribbler on from its side away from ``towards`` (where
+    the ball is to go: the robot then holds it facing that way), lined up behind it first."""
+    order.dribble = 1.0
+    ball = view.ball
+    far = float(np.hypot(*(towards - ball))) > 0.1
+    aim = _unit(towards - ball) if far else _unit(ball - view.position)
+    rel = view.position - ball
+    lateral = abs(float(rel[0] * -aim[1] + rel[1] * aim[0]))
+    if float(rel @ aim) < -TOUCH + 0.02 and lateral < 0.04:
+        order.go_to(_inside(view, ball - aim * (TOUCH - 0.01), ROBOT_RADIUS + 0.011), _angle(aim))
+    else:
+        order.go_to(_behind(view, aim, 0.1), _angle(aim))
+
+
+class _Carrier(Tactic):
+    """A tactic that takes the ball (:func:`_take`) and keeps it: the ball counts as held
+    once at the front and while it stays within reach after (the tracker's straight-line
+    prediction of a ball carried round a turn lags, so the front test alone flickers and
+    would send the robot back to take a ball it has)."""
+
+    def __init__(self, call: TacticCall | None = None) -> None:
+        super().__init__(call)
+        self._holding = False
+
+    def holding(self, view: RobotView, order: Order, towards: np.ndarray) -> bool:
+        """Whether the ball is held; if not, ``order`` takes it towards ``towards``."""
+        near = float(np.hypot(*(view.ball - view.position))) < TOUCH + 0.05
+        self._holding = view.ball_at_front(0.05) or (self._holding and near)
+        if not self._holding:
+            _take(view, order, towards)
+        return self._holding
+
+
+class DribbleToPosition(_Carrier):
+    """Take the ball and carry it to the coordinate, then turn to ``theta`` with it;
+    succeeds there with the ball held."""
 
     name = "dribble_to_position"
 
     def step(self, view: RobotView, order: Order) -> Status:
-        if not view.ball_at_front(0.05):
-            order.dribble = 1.0
-            Steal().step(view, order)
-            return Status.RUNNING
         target = _inside(view, _resolve(view, self.arg("coordinate")))
+        if not self.holding(view, order, target):
+            return Status.RUNNING
         if _carry(view, order, target, float(self.arg("theta"))):
             return Status.SUCCEEDED
         return Status.RUNNING
 
 
-class DribbleToRegion(Tactic):
+class DribbleToRegion(_Carrier):
     """Take the ball and carry it towards the region's centre; succeeds once the ball is in
-    the region, held."""
+    the region, held, and the robot has slowed to a walk (stopping at once from the carry's
+    speed would lose the ball)."""
 
     name = "dribble_to_region"
 
     def step(self, view: RobotView, order: Order) -> Status:
-        if not view.ball_at_front(0.05):
-            order.dribble = 1.0
-            Steal().step(view, order)
-            return Status.RUNNING
         region = self.arg("region")
-        if _in_region(view, region, view.ball):
-            order.hold_velocity(0.0, 0.0, 0.0)
-            order.dribble = 1.0
-            return Status.SUCCEEDED
-        _carry(view, order, _inside(view, _resolve(view, region)), None)
-        return Status.RUNNING
+        centre = _inside(view, _resolve(view, region))
+        if not self.holding(view, order, centre):
+            return Status.RUNNING
+        _carry(view, order, centre, None)
+        slow = float(np.hypot(*view.velocity)) < 0.15
+        return Status.SUCCEEDED if slow and _in_region(view, region, view.ball) \
+            else Status.RUNNING
 
 
-class SpinToRegion(Tactic):
+class SpinToRegion(_Carrier):
     """Take the ball, spin on the spot with it held until facing the region's centre, and
-    flick it there (a kick at the speed that reaches the centre at about 1 m/s); succeeds
-    once kicked. While spinning, the ball counts as held while it stays within reach (the
-    tracker's straight-line prediction of a ball carried round a circle lags)."""
+    flick it there (a kick at the speed that reaches the centre at about 0.2 m/s); succeeds
+    once kicked."""
 
     name = "spin_to_region"
-
-    def __init__(self, call: TacticCall | None = None) -> None:
-        super().__init__(call)
-        self._spinning = False
 
     def step(self, view: RobotView, order: Order) -> Status:
         if self.kicked(view):
             order.stop()
             return Status.SUCCEEDED
-        order.dribble = 1.0
-        near = float(np.hypot(*(view.ball - view.position))) < TOUCH + 0.05
-        self._spinning = view.ball_at_front(0.05) or (self._spinning and near)
-        if not self._spinning:
-            Steal().step(view, order)
-            return Status.RUNNING
         target = _resolve(view, self.arg("region"))
+        if not self.holding(view, order, view.ball + _unit(view.ball - view.position)):
+            return Status.RUNNING
+        order.dribble = 1.0
         error = _wrap(_angle(target - view.position) - float(view.pose[2]))
         order.hold_velocity(0.0, 0.0, min(max(3.0 * error, -DRIBBLE_TURN), DRIBBLE_TURN))
         if abs(error) < KICK_ALIGNMENT / 2 and view.ball_at_front(0.05):
@@ -833,16 +867,11 @@ class _BehindBall(Tactic):
 
     def step(self, view: RobotView, order: Order) -> Status:
         direction = _unit(self.aim(view) - view.ball)
-        point = _inside(view, view.ball - direction * (TOUCH + self.gap))
+        point = _behind(view, direction, self.gap)
         heading = _angle(direction)
-        rel = view.position - view.ball
-        if float(rel @ direction) > -TOUCH:  # on the ball's far side: round it, wide
-            side = np.array([-direction[1], direction[0]])
-            side = side if float(rel @ side) >= 0 else -side
-            wide = _unit(side - direction) * (TOUCH + 0.15)  # beside and behind it
-            order.go_to(_inside(view, view.ball + wide), heading)
-            return Status.RUNNING
         order.go_to(point, heading)
+        if float((view.position - view.ball) @ direction) > -TOUCH:  # still rounding it
+            return Status.RUNNING
         there = float(np.hypot(*(view.position - point))) < AT_POSITION and \
             float(np.hypot(*view.velocity)) < 0.1  # settled, not passing through
         return Status.SUCCEEDED if there and abs(_wrap(view.pose[2] - heading)) < 0.1 \
@@ -857,13 +886,21 @@ class PositionForKick(_BehindBall):
 
 class PositionForPenalty(_BehindBall):
     """A penalty's kicker: 0.25 m behind the ball (a run-up) on its line to the best shot
-    past their goalie (:func:`best_shot`)."""
+    past their goalie (:func:`best_shot`), the corner picked once, at the start: against a
+    goalie in the middle the two corners are as good, and picking afresh each decision
+    would follow the tracker's noise from one to the other and never settle."""
 
     name = "position_for_penalty"
     gap = 0.25
 
+    def __init__(self, call: TacticCall | None = None) -> None:
+        super().__init__(call)
+        self._aim: np.ndarray | None = None
+
     def aim(self, view: RobotView) -> np.ndarray:
-        return best_shot(view)
+        if self._aim is None:
+            self._aim = best_shot(view)
+        return self._aim
 
 
 class PositionForStart(Position):
@@ -923,19 +960,32 @@ class PositionForDeflection(Tactic):
 class ReceiveDeflection(Tactic):
     """Meet a pass with the kicker: facing the best shot at their goal, placed so that the
     ball's tracked path crosses its kicker, the kicker armed at full speed (a one-touch
-    shot); waits facing the goal while the ball is slow. Succeeds once kicked."""
+    shot); waits facing the goal while the ball is slow. A pass that dies near it, or
+    glances off its front and stops, it shoots from where it lies (once the ball is nearer
+    it than any teammate: not still at the passer's feet). Succeeds once kicked."""
 
     name = "receive_deflection"
+    #: a slow ball this near (m), and nearer than any teammate, is shot where it lies
+    LOOSE = 0.5
+
+    def _loose(self, view: RobotView) -> bool:
+        mine = float(np.hypot(*(view.ball - view.position)))
+        rel = np.delete(view.teammates, view.index, axis=0) - view.ball
+        theirs = float(np.min(np.hypot(rel[:, 0], rel[:, 1]))) if len(rel) else math.inf
+        return mine < min(self.LOOSE, theirs)
 
     def step(self, view: RobotView, order: Order) -> Status:
         if self.kicked(view):
             order.stop()
             return Status.SUCCEEDED
+        v = view.ball_velocity
+        speed = float(np.hypot(*v))
+        if speed < KICKED_SPEED and self._loose(view):
+            kick_towards(view, order, best_shot(view), 5.0)
+            return Status.RUNNING
         aim = _unit(best_shot(view) - view.position)
         heading = _angle(aim)
         order.kick_speed = 5.0
-        v = view.ball_velocity
-        speed = float(np.hypot(*v))
         point = view.position
         if speed > KICKED_SPEED:
             u = v / speed
