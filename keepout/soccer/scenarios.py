@@ -2,14 +2,15 @@
 
 Each scenario places robots and the ball (the placement drawn from the trial's own
 Generator), runs the tactics through a :class:`~keepout.soccer.match.Match` and judges the
-trial on the true state. ``python -m keepout.soccer.scenarios [TRIALS]`` prints every rate
-with its 95% interval.
+trial on the true state. ``python -m keepout.soccer.scenarios [TRIALS] [--only core|goalie|
+tactics]`` prints every rate with its 95% interval (``--help``): the tactics of item 5, the
+goalie's midfield shots with the reaction bound (:mod:`keepout.soccer.shot_bound`) and the
+rest of Table 7.1 (:mod:`keepout.soccer.tactic_trials`).
 """
 
 from __future__ import annotations
 
 import math
-import sys
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -212,21 +213,47 @@ def measure(name: str, trial: Callable[[int], bool], trials: int, first_seed: in
     return Rate(name, sum(bool(trial(first_seed + k)) for k in range(trials)), trials)
 
 
-def main(trials: int = 50) -> None:
-    print(measure("shoot Aim, penalty spot, empty goal", shoot_trial, trials))
-    print(measure("shoot Aim, penalty spot, against a goalie",
-                  lambda s: shoot_trial(s, ("goalie",)), trials))
-    print(measure("pass -> receive_pass, 1.5 m", pass_trial, trials))
-    for settle, when in ((0.0, "from the start"), (1.0, "settled 1 s")):
-        for defence in (("goalie", "block 300 900 0"), ("goalie",), ("block 300 900 0",), ()):
-            label = " + ".join(defence) or "nobody"
-            print(measure(f"midfield shot stopped by {label}, defence {when}",
-                          lambda s, d=defence, t=settle: midfield_shot_stopped(s, d, t),
-                          trials))
-    fractions = [mark_fraction(k) for k in range(trials)]
-    print(f"mark 0 from_ball: between opponent and ball in {np.mean(fractions):.2f} of frames "
-          f"(sd {np.std(fractions, ddof=1):.2f}, n={trials} trials)")
+def main(argv: list[str] | None = None) -> None:
+    """``python -m keepout.soccer.scenarios [TRIALS] [--only ...]``: every rate with its
+    95% Wilson interval."""
+    import argparse
+
+    from keepout.soccer.tactic_trials import TRIALS
+
+    parser = argparse.ArgumentParser(prog="python -m keepout.soccer.scenarios",
+                                     description=__doc__.split("\n\n")[0])
+    parser.add_argument("trials", nargs="?", type=int, default=50,
+                        help="seeded trials per rate (default 50)")
+    parser.add_argument("--only", choices=("core", "goalie", "tactics"), action="append",
+                        help="core: shoot, pass, goalie/block, mark; goalie: the midfield "
+                             "shots' outcomes and reaction bound; tactics: the rest of "
+                             "Table 7.1 (repeatable; default all)")
+    args = parser.parse_args(argv)
+    if args.trials < 1:
+        parser.error(f"trials must be at least 1, got {args.trials}")
+    trials, only = args.trials, set(args.only or ("core", "goalie", "tactics"))
+    if "core" in only:
+        print(measure("shoot Aim, penalty spot, empty goal", shoot_trial, trials))
+        print(measure("shoot Aim, penalty spot, against a goalie",
+                      lambda s: shoot_trial(s, ("goalie",)), trials))
+        print(measure("pass -> receive_pass, 1.5 m", pass_trial, trials))
+        for settle, when in ((0.0, "from the start"), (1.0, "settled 1 s")):
+            for defence in (("goalie", "block 300 900 0"), ("goalie",), ("block 300 900 0",),
+                            ()):
+                label = " + ".join(defence) or "nobody"
+                print(measure(f"midfield shot stopped by {label}, defence {when}",
+                              lambda s, d=defence, t=settle: midfield_shot_stopped(s, d, t),
+                              trials))
+        fractions = [mark_fraction(k) for k in range(trials)]
+        print(f"mark 0 from_ball: between opponent and ball in {np.mean(fractions):.2f} of "
+              f"frames (sd {np.std(fractions, ddof=1):.2f}, n={trials} trials)")
+    if "goalie" in only:
+        for settle, when in ((0.0, "from the start"), (1.0, "settled 1 s")):
+            print("\n".join(shot_summary(trials, settle).lines(f"goalie {when}")))
+    if "tactics" in only:
+        for name, trial in TRIALS.items():
+            print(measure(name, trial, trials))
 
 
 if __name__ == "__main__":
-    main(int(sys.argv[1]) if len(sys.argv) > 1 else 50)
+    main()

@@ -12,10 +12,17 @@ def test_shoot_aim_scores_from_the_penalty_spot_on_a_few_seeds():
     assert all(scenarios.shoot_trial(seed) for seed in range(2))
 
 
-def test_a_settled_goalie_or_block_saves_a_midfield_shot_that_scores_without_them():
-    assert not scenarios.midfield_shot_stopped(0, (), settle=1.0)
-    assert scenarios.midfield_shot_stopped(0, ("goalie",), settle=1.0)
-    assert scenarios.midfield_shot_stopped(0, ("block 300 900 0",), settle=1.0)
+def test_a_settled_goalie_or_block_saves_midfield_shots_that_score_without_them():
+    seeds = range(4)
+    assert not any(scenarios.midfield_shot_stopped(s, (), settle=1.0) for s in seeds)
+    assert sum(scenarios.midfield_shot_stopped(s, ("goalie",), settle=1.0) for s in seeds) >= 3
+    assert sum(scenarios.midfield_shot_stopped(s, ("block 300 900 0",), settle=1.0)
+               for s in seeds) >= 3
+
+
+def test_a_goalie_caught_on_its_line_stops_most_midfield_shots():
+    # it leans to the shot the shooter lines up (6 of these 10 went in before: 4/10)
+    assert sum(scenarios.midfield_shot_stopped(s, ("goalie",)) for s in range(10)) >= 6
 
 
 def test_the_rate_interval_is_wilson():
@@ -57,6 +64,14 @@ def test_goalie_and_block_alone_stop_most_midfield_shots_against_a_settled_defen
         print(settled)
         assert settled.interval[0] > 0.6
         cold = scenarios.measure(f"{defence} from the start", lambda s, d=defence:
-                                 scenarios.midfield_shot_stopped(s, d), 50)
+                                 scenarios.midfield_shot_stopped(s, d), 100)
         print(cold)
-        assert cold.interval[0] > 0.3  # nobody stops none (0/50)
+        assert cold.interval[0] > (0.7 if defence == ("goalie",) else 0.5)  # nobody: 0/50
+
+
+@pytest.mark.expensive
+def test_the_goalies_saves_stay_within_the_reaction_bound():
+    summary = scenarios.shot_summary(50)
+    print("\n".join(summary.lines("goalie from the start")))
+    assert summary.saved_unreachable <= 1  # the bound holds (a post's save aside)
+    assert summary.covered < summary.saved_on_target <= summary.reachable + 1
