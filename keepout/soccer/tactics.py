@@ -946,14 +946,18 @@ def _deflect_heading(view: RobotView, point: np.ndarray) -> float:
 
 class PositionForDeflection(Tactic):
     """At the region's point, turned halfway between the ball and their goal (ready to
-    deflect a pass at the goal); succeeds there."""
+    deflect a pass at the goal); succeeds there, so turned and settled (not passing
+    through on the way, still turning)."""
 
     name = "position_for_deflection"
 
     def step(self, view: RobotView, order: Order) -> Status:
         point = _inside(view, _resolve(view, self.arg("region")))
-        order.go_to(point, _deflect_heading(view, point))
-        return Status.SUCCEEDED if np.hypot(*(view.position - point)) < AT_POSITION \
+        heading = _deflect_heading(view, point)
+        order.go_to(point, heading)
+        there = float(np.hypot(*(view.position - point))) < AT_POSITION and \
+            float(np.hypot(*view.velocity)) < 0.1
+        return Status.SUCCEEDED if there and abs(_wrap(view.pose[2] - heading)) < 0.1 \
             else Status.RUNNING
 
 
