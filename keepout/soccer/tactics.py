@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import enum
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -650,6 +650,24 @@ class ActiveDef(Tactic):
         return Status.RUNNING
 
 
+#: an opponent whose centre is this near the ball (m) is lined up to kick it (touching, and
+#: the few centimetres behind it a shooter waits before driving through)
+SHOOTER_REACH = TOUCH + 0.06
+#: how far ahead (s) the goalie meets a kicked ball's path from (about the rest of a
+#: midfield shot's flight once the goalie has seen it)
+KEEPER_LEAD = 0.2
+
+
+def _mouth_angle(view: RobotView) -> tuple[np.ndarray, float]:
+    """The bisector (unit, from the ball) of the angle our goal mouth makes at the ball,
+    and half that angle (rad)."""
+    line = -view.field.half_length
+    posts = np.array([[line, view.field.goal_width / 2], [line, -view.field.goal_width / 2]])
+    to_posts = [_unit(p - view.ball) for p in posts]
+    half = 0.5 * math.acos(float(np.clip(to_posts[0] @ to_posts[1], -1.0, 1.0)))
+    return _unit(to_posts[0] + to_posts[1]), half
+
+
 def guard_point(view: RobotView, step_out: float) -> np.ndarray:
     """The goalie's point: on the bisector of the angle the goal mouth makes at the ball,
     stepped out from the goal line towards the ball until the robot covers the whole
@@ -660,10 +678,7 @@ def guard_point(view: RobotView, step_out: float) -> np.ndarray:
     f = view.field
     ball = view.ball
     line = -f.half_length
-    posts = np.array([[line, f.goal_width / 2], [line, -f.goal_width / 2]])
-    to_posts = [_unit(p - ball) for p in posts]
-    bisector = _unit(to_posts[0] + to_posts[1])
-    half = 0.5 * math.acos(float(np.clip(to_posts[0] @ to_posts[1], -1.0, 1.0)))
+    bisector, half = _mouth_angle(view)
     front = line + ROBOT_RADIUS + 0.02
     if bisector[0] > -1e-3 or ball[0] <= front:  # the ball level with or behind our line
         return np.array([front, float(np.clip(ball[1], -f.goal_width / 2, f.goal_width / 2))])
@@ -680,10 +695,68 @@ def guard_point(view: RobotView, step_out: float) -> np.ndarray:
     return _inside(view, point)
 
 
+def shot_line(view: RobotView, slack: float = 0.1) -> np.ndarray | None:
+    """The direction of the shot an opponent at the ball is lined up for, read from where
+    it stands: from its centre through the ball (a kicker fires along its heading, and a
+    shooter lines up behind the ball on its aim; the tracker's positions give this within a
+    few degrees of the kick, the view has no opponent headings). None unless the opponent
+    nearest the ball is at it (:data:`SHOOTER_REACH`) and that line crosses our goal line
+    within ``slack`` (m) of the mouth."""
+    if not len(view.opponents):
+        return None
+    ball = view.ball
+    rel = ball - view.opponents
+    gaps = np.hypot(rel[:, 0], rel[:, 1])
+    k = int(np.argmin(gaps))
+    if gaps[k] > SHOOTER_REACH:
+        return None
+    u = _unit(rel[k])
+    line = -view.field.half_length
+    if u[0] > -0.1:  # not towards our goal line
+        return None
+    y_line = float(ball[1] + u[1] * (line - float(ball[0])) / float(u[0]))
+    return u if abs(y_line) <= view.field.goal_width / 2 + slack else None
+
+
+def cover_point(view: RobotView, u: np.ndarray, guard: np.ndarray) -> np.ndarray:
+    """The guard point turned about the ball towards the predicted shot (direction ``u``),
+    by no more than the angle of the mouth the robot leaves open on each side from there
+    (none once it covers the whole mouth, as at a penalty): the robot's cover stays inside
+    the mouth, the side the shot is not lined up for opened no wider than the robot's
+    width allows."""
+    ball = view.ball
+    to_guard = guard - ball
+    d_guard = float(np.hypot(*to_guard))
+    if d_guard < 1e-6:
+        return guard
+    _, half = _mouth_angle(view)
+    room = max(half - math.asin(min(1.0, TOUCH / d_guard)), 0.0)
+    bis = _angle(to_guard)
+    turn = min(max(_wrap(_angle(u) - bis), -room), room)
+    point = ball + d_guard * np.array([math.cos(bis + turn), math.sin(bis + turn)])
+    point[0] = max(point[0], -view.field.half_length + ROBOT_RADIUS + 0.02)
+    return _inside(view, point)
+
+
+def _keeper_intercept(view: RobotView) -> np.ndarray | None:
+    """:func:`_intercept` from where the goalie will be :data:`KEEPER_LEAD` s on at its
+    velocity: it meets the ball's path square to it without first braking what it was
+    doing (a goalie stepping out keeps stepping out, its whole acceleration across the
+    path)."""
+    if _intercept(view) is None:
+        return None
+    pose = view.pose.copy()
+    pose[:2] = view.position + view.velocity * KEEPER_LEAD
+    return _intercept(replace(view, pose=pose))
+
+
 class Goalie(Tactic):
     """Keeps goal: on the bisector of the ball's angle on the mouth, stepped out to narrow
-    it (:func:`guard_point`); a ball kicked at the goal is met on its tracked path; a ball
-    at rest in the defence area, with no opponent nearer, is cleared."""
+    it (:func:`guard_point`), leaning towards the shot an opponent at the ball is lined up
+    for (:func:`shot_line`, :func:`cover_point`: the 100 ms latency leaves too little of
+    a midfield shot's 0.3 s flight to reach a corner after the kick); a ball kicked at
+    the goal is met on its tracked path (:func:`_keeper_intercept`); a ball at rest in the
+    defence area, with no opponent nearer, is cleared."""
 
     name = "goalie"
     #: how far (m) the goalie may step out from its goal line (keepout's choice)
@@ -707,7 +780,7 @@ class Goalie(Tactic):
         return theirs > max(mine, 0.35)
 
     def step(self, view: RobotView, order: Order) -> Status:
-        meet = _intercept(view)
+        meet = _keeper_intercept(view)
         if meet is not None:
             self._clear = None
             order.go_to(_inside(view, meet), _angle(view.ball - meet))
@@ -719,6 +792,9 @@ class Goalie(Tactic):
             return Status.RUNNING
         self._clear = None
         point = guard_point(view, self.STEP_OUT)
+        u = shot_line(view)
+        if u is not None:  # a shot lined up: lean to it
+            point = cover_point(view, u, point)
         order.go_to(point, _angle(view.ball - point))
         return Status.RUNNING
 
@@ -780,66 +856,100 @@ def _carry(view: RobotView, order: Order, target: np.ndarray,
     return False
 
 
-class DribbleToPosition(Tactic):
-    """Take the ball (``steal``) and carry it to the coordinate, then turn to ``theta``
-    with it; succeeds there with the ball held."""
+def _behind(view: RobotView, direction: np.ndarray, gap: float) -> np.ndarray:
+    """Where to go to stand ``gap`` (m, beyond touching) behind the ball on ``direction``
+    (unit, the way the ball is to go): there, or from the ball's far side first beside and
+    behind it, wide of it (a straight run to the point behind would push the ball)."""
+    rel = view.position - view.ball
+    if float(rel @ direction) > -TOUCH:  # on the ball's far side: round it, wide
+        side = np.array([-direction[1], direction[0]])
+        side = side if float(rel @ side) >= 0 else -side
+        return _inside(view, view.ball + _unit(side - direction) * (TOUCH + 0.15))
+    return _inside(view, view.ball - direction * (TOUCH + gap))
+
+
+def _take(view: RobotView, order: Order, towards: np.ndarray) -> None:
+    """Drive onto the ball with the dribbler on from its side away from ``towards`` (where
+    the ball is to go: the robot then holds it facing that way), lined up behind it first."""
+    order.dribble = 1.0
+    ball = view.ball
+    far = float(np.hypot(*(towards - ball))) > 0.1
+    aim = _unit(towards - ball) if far else _unit(ball - view.position)
+    rel = view.position - ball
+    lateral = abs(float(rel[0] * -aim[1] + rel[1] * aim[0]))
+    if float(rel @ aim) < -TOUCH + 0.02 and lateral < 0.04:
+        order.go_to(_inside(view, ball - aim * (TOUCH - 0.01), ROBOT_RADIUS + 0.011), _angle(aim))
+    else:
+        order.go_to(_behind(view, aim, 0.1), _angle(aim))
+
+
+class _Carrier(Tactic):
+    """A tactic that takes the ball (:func:`_take`) and keeps it: the ball counts as held
+    once at the front and while it stays within reach after (the tracker's straight-line
+    prediction of a ball carried round a turn lags, so the front test alone flickers and
+    would send the robot back to take a ball it has)."""
+
+    def __init__(self, call: TacticCall | None = None) -> None:
+        super().__init__(call)
+        self._holding = False
+
+    def holding(self, view: RobotView, order: Order, towards: np.ndarray) -> bool:
+        """Whether the ball is held; if not, ``order`` takes it towards ``towards``."""
+        near = float(np.hypot(*(view.ball - view.position))) < TOUCH + 0.05
+        self._holding = view.ball_at_front(0.05) or (self._holding and near)
+        if not self._holding:
+            _take(view, order, towards)
+        return self._holding
+
+
+class DribbleToPosition(_Carrier):
+    """Take the ball and carry it to the coordinate, then turn to ``theta`` with it;
+    succeeds there with the ball held."""
 
     name = "dribble_to_position"
 
     def step(self, view: RobotView, order: Order) -> Status:
-        if not view.ball_at_front(0.05):
-            order.dribble = 1.0
-            Steal().step(view, order)
-            return Status.RUNNING
         target = _inside(view, _resolve(view, self.arg("coordinate")))
+        if not self.holding(view, order, target):
+            return Status.RUNNING
         if _carry(view, order, target, float(self.arg("theta"))):
             return Status.SUCCEEDED
         return Status.RUNNING
 
 
-class DribbleToRegion(Tactic):
+class DribbleToRegion(_Carrier):
     """Take the ball and carry it towards the region's centre; succeeds once the ball is in
-    the region, held."""
+    the region, held, and the robot has slowed to a walk (stopping at once from the carry's
+    speed would lose the ball)."""
 
     name = "dribble_to_region"
 
     def step(self, view: RobotView, order: Order) -> Status:
-        if not view.ball_at_front(0.05):
-            order.dribble = 1.0
-            Steal().step(view, order)
-            return Status.RUNNING
         region = self.arg("region")
-        if _in_region(view, region, view.ball):
-            order.hold_velocity(0.0, 0.0, 0.0)
-            order.dribble = 1.0
-            return Status.SUCCEEDED
-        _carry(view, order, _inside(view, _resolve(view, region)), None)
-        return Status.RUNNING
+        centre = _inside(view, _resolve(view, region))
+        if not self.holding(view, order, centre):
+            return Status.RUNNING
+        _carry(view, order, centre, None)
+        slow = float(np.hypot(*view.velocity)) < 0.15
+        return Status.SUCCEEDED if slow and _in_region(view, region, view.ball) \
+            else Status.RUNNING
 
 
-class SpinToRegion(Tactic):
+class SpinToRegion(_Carrier):
     """Take the ball, spin on the spot with it held until facing the region's centre, and
-    flick it there (a kick at the speed that reaches the centre at about 1 m/s); succeeds
-    once kicked. While spinning, the ball counts as held while it stays within reach (the
-    tracker's straight-line prediction of a ball carried round a circle lags)."""
+    flick it there (a kick at the speed that reaches the centre at about 0.2 m/s); succeeds
+    once kicked."""
 
     name = "spin_to_region"
-
-    def __init__(self, call: TacticCall | None = None) -> None:
-        super().__init__(call)
-        self._spinning = False
 
     def step(self, view: RobotView, order: Order) -> Status:
         if self.kicked(view):
             order.stop()
             return Status.SUCCEEDED
-        order.dribble = 1.0
-        near = float(np.hypot(*(view.ball - view.position))) < TOUCH + 0.05
-        self._spinning = view.ball_at_front(0.05) or (self._spinning and near)
-        if not self._spinning:
-            Steal().step(view, order)
-            return Status.RUNNING
         target = _resolve(view, self.arg("region"))
+        if not self.holding(view, order, view.ball + _unit(view.ball - view.position)):
+            return Status.RUNNING
+        order.dribble = 1.0
         error = _wrap(_angle(target - view.position) - float(view.pose[2]))
         order.hold_velocity(0.0, 0.0, min(max(3.0 * error, -DRIBBLE_TURN), DRIBBLE_TURN))
         if abs(error) < KICK_ALIGNMENT / 2 and view.ball_at_front(0.05):
@@ -873,16 +983,11 @@ class _BehindBall(Tactic):
 
     def step(self, view: RobotView, order: Order) -> Status:
         direction = _unit(self.aim(view) - view.ball)
-        point = _inside(view, view.ball - direction * (TOUCH + self.gap))
+        point = _behind(view, direction, self.gap)
         heading = _angle(direction)
-        rel = view.position - view.ball
-        if float(rel @ direction) > -TOUCH:  # on the ball's far side: round it, wide
-            side = np.array([-direction[1], direction[0]])
-            side = side if float(rel @ side) >= 0 else -side
-            wide = _unit(side - direction) * (TOUCH + 0.15)  # beside and behind it
-            order.go_to(_inside(view, view.ball + wide), heading)
-            return Status.RUNNING
         order.go_to(point, heading)
+        if float((view.position - view.ball) @ direction) > -TOUCH:  # still rounding it
+            return Status.RUNNING
         there = float(np.hypot(*(view.position - point))) < AT_POSITION and \
             float(np.hypot(*view.velocity)) < 0.1  # settled, not passing through
         return Status.SUCCEEDED if there and abs(_wrap(view.pose[2] - heading)) < 0.1 \
@@ -897,13 +1002,21 @@ class PositionForKick(_BehindBall):
 
 class PositionForPenalty(_BehindBall):
     """A penalty's kicker: 0.25 m behind the ball (a run-up) on its line to the best shot
-    past their goalie (:func:`best_shot`)."""
+    past their goalie (:func:`best_shot`), the corner picked once, at the start: against a
+    goalie in the middle the two corners are as good, and picking afresh each decision
+    would follow the tracker's noise from one to the other and never settle."""
 
     name = "position_for_penalty"
     gap = 0.25
 
+    def __init__(self, call: TacticCall | None = None) -> None:
+        super().__init__(call)
+        self._aim: np.ndarray | None = None
+
     def aim(self, view: RobotView) -> np.ndarray:
-        return best_shot(view)
+        if self._aim is None:
+            self._aim = best_shot(view)
+        return self._aim
 
 
 class PositionForStart(Position):
@@ -949,33 +1062,50 @@ def _deflect_heading(view: RobotView, point: np.ndarray) -> float:
 
 class PositionForDeflection(Tactic):
     """At the region's point, turned halfway between the ball and their goal (ready to
-    deflect a pass at the goal); succeeds there."""
+    deflect a pass at the goal); succeeds there, so turned and settled (not passing
+    through on the way, still turning)."""
 
     name = "position_for_deflection"
 
     def step(self, view: RobotView, order: Order) -> Status:
         point = _inside(view, _resolve(view, self.arg("region")))
-        order.go_to(point, _deflect_heading(view, point))
-        return Status.SUCCEEDED if np.hypot(*(view.position - point)) < AT_POSITION \
+        heading = _deflect_heading(view, point)
+        order.go_to(point, heading)
+        there = float(np.hypot(*(view.position - point))) < AT_POSITION and \
+            float(np.hypot(*view.velocity)) < 0.1
+        return Status.SUCCEEDED if there and abs(_wrap(view.pose[2] - heading)) < 0.1 \
             else Status.RUNNING
 
 
 class ReceiveDeflection(Tactic):
     """Meet a pass with the kicker: facing the best shot at their goal, placed so that the
     ball's tracked path crosses its kicker, the kicker armed at full speed (a one-touch
-    shot); waits facing the goal while the ball is slow. Succeeds once kicked."""
+    shot); waits facing the goal while the ball is slow. A pass that dies near it, or
+    glances off its front and stops, it shoots from where it lies (once the ball is nearer
+    it than any teammate: not still at the passer's feet). Succeeds once kicked."""
 
     name = "receive_deflection"
+    #: a slow ball this near (m), and nearer than any teammate, is shot where it lies
+    LOOSE = 0.5
+
+    def _loose(self, view: RobotView) -> bool:
+        mine = float(np.hypot(*(view.ball - view.position)))
+        rel = np.delete(view.teammates, view.index, axis=0) - view.ball
+        theirs = float(np.min(np.hypot(rel[:, 0], rel[:, 1]))) if len(rel) else math.inf
+        return mine < min(self.LOOSE, theirs)
 
     def step(self, view: RobotView, order: Order) -> Status:
         if self.kicked(view):
             order.stop()
             return Status.SUCCEEDED
+        v = view.ball_velocity
+        speed = float(np.hypot(*v))
+        if speed < KICKED_SPEED and self._loose(view):
+            kick_towards(view, order, best_shot(view), 5.0)
+            return Status.RUNNING
         aim = _unit(best_shot(view) - view.position)
         heading = _angle(aim)
         order.kick_speed = 5.0
-        v = view.ball_velocity
-        speed = float(np.hypot(*v))
         point = view.position
         if speed > KICKED_SPEED:
             u = v / speed
