@@ -702,10 +702,11 @@ def shot_line(view: RobotView, slack: float = 0.1) -> np.ndarray | None:
     few degrees of the kick, the view has no opponent headings). None unless the opponent
     nearest the ball is at it (:data:`SHOOTER_REACH`) and that line crosses our goal line
     within ``slack`` (m) of the mouth."""
-    if not len(view.opponents):
+    opponents = view.seen_opponents
+    if not len(opponents):
         return None
     ball = view.ball
-    rel = ball - view.opponents
+    rel = ball - opponents
     gaps = np.hypot(rel[:, 0], rel[:, 1])
     k = int(np.argmin(gaps))
     if gaps[k] > SHOOTER_REACH:
@@ -1090,7 +1091,8 @@ class ReceiveDeflection(Tactic):
 
     def _loose(self, view: RobotView) -> bool:
         mine = float(np.hypot(*(view.ball - view.position)))
-        rel = np.delete(view.teammates, view.index, axis=0) - view.ball
+        others = np.arange(len(view.teammates)) != view.index
+        rel = np.asarray(view.teammates)[others & view.teammate_seen] - view.ball
         theirs = float(np.min(np.hypot(rel[:, 0], rel[:, 1]))) if len(rel) else math.inf
         return mine < min(self.LOOSE, theirs)
 
