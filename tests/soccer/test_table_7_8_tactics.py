@@ -1,6 +1,8 @@
 """The tactic defects that kept Table 7.8's attackers from scoring (issue 21 item 5,
 docs/soccer/table_7_8.md), each on a scripted MuJoCo situation judged on the true state."""
 
+from dataclasses import replace
+
 import numpy as np
 
 from keepout.soccer.field import field_preset
@@ -20,6 +22,11 @@ from keepout.soccer.tactics import (
 def _view(ball, position=(0.0, 0.0), heading=0.0):
     return RobotView(np.array([*position, heading]), np.zeros(2), np.array(ball), np.zeros(2),
                      np.array([position]), np.zeros((0, 2)), 0, 0, field_preset("2002"))
+
+
+def _with(view, **robots):
+    """The view with other robots, each seen (its seen flags worked out again)."""
+    return replace(view, teammate_seen=None, opponent_seen=None, **robots)
 
 
 def test_a_ball_at_the_side_wall_is_pulled_off_it_not_rounded_for_ever():
@@ -59,7 +66,7 @@ def test_a_ball_by_the_post_is_taken_from_the_side_the_defender_leaves_open():
     straight way in (from the field, along -x) runs into the blocker, so the shooter comes
     in from the open side; with the straight way only, it stood still for good."""
     view = _view((1.375, 0.292), position=(1.1, 0.45))
-    view.opponents = np.array([[1.28, 0.15]])
+    view = _with(view, opponents=np.array([[1.28, 0.15]]))
     order = Order()
     kick_towards(view, order, np.array([1.4, 0.0]), 5.0)
     assert order.dribble > 0 and order.heading is not None
@@ -82,7 +89,7 @@ def test_a_screen_stands_between_the_defender_and_our_shot():
     beside the defender, on the side of our shot's path; the old mark stood 0.3 m from the
     defender towards our own goal, about as far from the path as the defender itself."""
     view = _view((0.3, -0.1), position=(0.0, 0.0))
-    view.opponents = np.array([[1.0, 0.3]])
+    view = _with(view, opponents=np.array([[1.0, 0.3]]))
     order = Order()
     make_tactic("mark 0 from_shot").step(view, order)
     point = np.array([order.x, order.y])
@@ -95,7 +102,7 @@ def test_a_screen_of_a_defender_on_the_path_goes_between_it_and_the_ball():
     """A defender closing the ball down along our shot's path (active_def): no room beside
     it, so the screener gets in its way to the ball."""
     view = _view((0.3, 0.0), position=(0.0, 0.5))
-    view.opponents = np.array([[0.8, 0.0]])
+    view = _with(view, opponents=np.array([[0.8, 0.0]]))
     order = Order()
     make_tactic("mark 0 from_shot").step(view, order)
     point = np.array([order.x, order.y])
@@ -106,8 +113,8 @@ def test_a_ball_at_the_wall_is_not_taken_from_where_a_teammate_screens():
     """Ball at the north wall, our screener standing on the straight way in: the shooter
     comes in from another side (it waited behind its teammate for good before)."""
     view = _view((1.088, 1.121), position=(0.9, 1.05))
-    view.teammates = np.array([[0.9, 1.05], [1.05, 0.9]])  # own row, the screener
-    view.opponents = np.array([[1.25, 0.5]])
+    view = _with(view, teammates=np.array([[0.9, 1.05], [1.05, 0.9]]),  # own, the screener
+                 opponents=np.array([[1.25, 0.5]]))
     order = Order()
     kick_towards(view, order, np.array([1.4, 0.0]), 5.0)
     assert order.dribble > 0 and order.heading is not None
