@@ -212,10 +212,13 @@ def _tactic(line: _Line) -> TacticCall:
     if spec is None:
         raise line.error(f"unknown tactic {name!r} (Table 7.6 lists the tactics)")
     arguments: list[Argument] = []
-    for param in spec.params:
-        if param.optional and line.peek() is None:
-            break
-        arguments += _argument(line, name, param)
+    try:
+        for param in spec.params:
+            if param.optional and line.peek() is None:
+                break
+            arguments += _argument(line, name, param)
+    except ParseError as error:  # name the whole signature: the user sees what is missing
+        raise line.error(f"{error.message} (usage: {spec.signature()})") from None
     line.end(f"the arguments of {name} (expected: {spec.signature()})")
     call = TacticCall(name, tuple(arguments), line.lineno)
     low, high = call.arg("min_dist"), call.arg("max_dist")

@@ -11,7 +11,13 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from keepout.soccer.play import Circle, Coordinate, Rectangle, Result, YAxis
-from keepout.soccer.play_language import ParseError, load_play, parse_bytes, parse_play
+from keepout.soccer.play_language import (
+    ParseError,
+    load_play,
+    parse_bytes,
+    parse_play,
+    parse_tactic,
+)
 from keepout.soccer.tactic_specs import TACTICS
 
 PLAYS = Path(__file__).parents[2] / "keepout" / "soccer" / "plays"
@@ -193,6 +199,20 @@ def test_malformed_plays_name_file_line_and_expectation(text, line, expected):
     assert expected in error.message
     assert str(error).startswith(f"bad.play:{line}: ")
     assert "\n" not in str(error)
+
+
+@pytest.mark.parametrize("tactic, expected", [
+    ("block 300", "(usage: block <min_dist> <max_dist> <side_pref>)"),
+    ("shoot Sideways", "(usage: shoot (aim | deflect <role> | noaim))"),
+    ("mark 0 from_nowhere", "(usage: mark <opponent> ("),
+])
+def test_a_tactic_with_wrong_arguments_is_shown_its_usage(tactic, expected):
+    """A short or wrong argument list names the tactic's whole signature, so the user sees
+    every argument still to give, not only the next one."""
+    with pytest.raises(ParseError) as caught:
+        parse_tactic(tactic)
+    assert expected in caught.value.message
+    assert "\n" not in str(caught.value)
 
 
 def test_non_utf8_bytes_are_a_parse_error_with_the_line():
