@@ -4,6 +4,7 @@ robot tracks it through a kick, and seeding."""
 from __future__ import annotations
 
 import numpy as np
+from occlusion import hide_from_camera
 
 from keepout.cli import main
 from keepout.soccer.match import Match
@@ -121,15 +122,7 @@ def test_an_opponent_not_seen_keeps_every_other_opponents_index():
                   poses={"home0": (-0.8, 0.0, 0.0), "away0": (0.6, 0.6, np.pi),
                          "away1": (0.6, -0.6, np.pi)}, ball=(0.0, 0.0))
     world = match.world
-    step_frame, hidden = world.step_frame, world.robot_names.index("away0")
-
-    def occluded(commands=None):
-        observations = step_frame(commands)
-        for observation in observations:
-            observation.poses[hidden] = np.nan  # the camera misses away0
-        return observations
-
-    world.step_frame = occluded
+    hide_from_camera(world, "away0")
     while world.time < 2.5:
         match.step()
     view = match.view(0, world.time)

@@ -1,6 +1,7 @@
 """Soccer for learners (issue 20, item 8): the PettingZoo env, and GraWoLF against a script."""
 
 import numpy as np
+from occlusion import hide_from_camera
 from pettingzoo.test import parallel_api_test
 
 from keepout.learning.grawolf import GraWoLF, keepout_config
@@ -72,15 +73,7 @@ def test_each_robot_keeps_its_observation_slot_while_another_is_not_seen():
     match = env.match = Match(["stop"] * 2, ["stop"] * 2, seed=3, seconds=5.0,
                               decision_frames=env.decision_frames)
     world = match.world
-    step_frame, hidden = world.step_frame, world.robot_names.index("away0")
-
-    def occluded(commands=None):
-        observations = step_frame(commands)
-        for observation in observations:
-            observation.poses[hidden] = np.nan  # the camera misses away0
-        return observations
-
-    world.step_frame = occluded
+    hide_from_camera(world, "away0")
     while world.time < 1.0:
         match.step()
     obs = env._observe()["home0"]
