@@ -91,6 +91,34 @@ class CommandRecord:
         self.written.add(robot)
         return fields
 
+    def command(self, robot: int, mode: CommandMode, x: float = 0.0, y: float = 0.0,
+                heading: float | None = None, vx: float = 0.0, vy: float = 0.0,
+                omega: float = 0.0, kick_speed: float = 0.0, dribble: float = 0.0) -> None:
+        """A whole command in one write (one serial bump, checked before anything is
+        written), for a caller that sets every robot every decision: ``mode``'s own fields
+        (``POSE``: x, y, heading; ``VELOCITY``: vx, vy, omega), then the ball's. The fields
+        another mode uses keep their values, as after the setters."""
+        if not 0.0 <= kick_speed < math.inf:
+            raise ValueError(f"kick speed must be finite and >= 0 m/s, got {kick_speed!r}")
+        if not 0.0 <= dribble <= 1.0:
+            raise ValueError(f"dribble must be in [0, 1], got {dribble!r}")
+        if mode == CommandMode.POSE:
+            _finite("target", x, y)
+            if heading is not None:
+                _finite("heading", heading)
+        elif mode == CommandMode.VELOCITY:
+            _finite("velocity", vx, vy, omega)
+        f = self._write(robot)
+        f["mode"][robot] = mode
+        if mode == CommandMode.POSE:
+            f["x"][robot], f["y"][robot] = x, y
+            f["heading"][robot] = math.nan if heading is None else heading
+        elif mode == CommandMode.VELOCITY:
+            f["vx"][robot], f["vy"][robot], f["omega"][robot] = vx, vy, omega
+        else:
+            f["heading"][robot] = math.nan
+        f["kick_speed"][robot], f["dribble"][robot] = kick_speed, dribble
+
     def stop(self, robot: int) -> None:
         """Brake ``robot`` to rest."""
         f = self._write(robot)

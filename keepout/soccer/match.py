@@ -35,10 +35,6 @@ from keepout.soccer.tactics import Order, RobotView, Status, Tactic, make_tactic
 from keepout.soccer.view import GameState
 from keepout.soccer.world import SoccerWorld
 
-#: the record's modes as plain ints (what :meth:`Match._write` stores)
-_STOP, _POSE, _VELOCITY = (int(m) for m in (CommandMode.STOP, CommandMode.POSE,
-                                            CommandMode.VELOCITY))
-
 #: The ball's rolling deceleration on the floor (``ball.xml``), m/s^2, which the views' ball
 #: filters predict with: the engine's measured default.
 ROLLING_DECELERATION = BallFilterConfig().rolling_deceleration
@@ -303,16 +299,10 @@ class Match:
         return xy
 
     def _write(self, i: int, order: Order, record: CommandRecord | None = None) -> None:
-        """``order`` as robot ``i``'s row of the record, straight into its field arrays (the
-        record's setters, three a decision, cost some 6 us a robot): the same fields the
-        setters write, the same checks, the row's serial bumped once and the robot noted."""
+        """``order`` as robot ``i``'s row of the record, in one write (the record's three
+        setters a decision cost some 6 us a robot), turned to the field frame for away."""
         record = self.engine.record if record is None else record
-        f = record.fields
-        kick, dribble = min(order.kick_speed, self._kick_limit), order.dribble
-        if not 0.0 <= kick < math.inf:
-            raise ValueError(f"kick speed must be finite and >= 0 m/s, got {kick!r}")
-        if not 0.0 <= dribble <= 1.0:
-            raise ValueError(f"dribble must be in [0, 1], got {dribble!r}")
+        kick = min(order.kick_speed, self._kick_limit)
         mode = order.mode
         if mode == "pose":
             x, y, heading = order.x, order.y, order.heading
@@ -320,24 +310,14 @@ class Match:
                 # heading (Python's float % is numpy's floored mod, to the bit)
                 x, y = -x, -y
                 heading = None if heading is None else math.pi - (-heading) % (2 * math.pi)
-            if heading is None:
-                heading = math.nan
-            elif not math.isfinite(heading):
-                raise ValueError(f"heading must be finite, got {heading!r}")
-            if not (math.isfinite(x) and math.isfinite(y)):
-                raise ValueError(f"target must be finite, got {(x, y)!r}")
-            f["mode"][i], f["x"][i], f["y"][i], f["heading"][i] = _POSE, x, y, heading
+            record.command(i, CommandMode.POSE, x=x, y=y, heading=heading,
+                           kick_speed=kick, dribble=order.dribble)
         elif mode == "velocity":
             sign = -1.0 if self._who[i][1] else 1.0
-            vx, vy, omega = sign * order.vx, sign * order.vy, order.omega
-            if not (math.isfinite(vx) and math.isfinite(vy) and math.isfinite(omega)):
-                raise ValueError(f"velocity must be finite, got {(vx, vy, omega)!r}")
-            f["mode"][i], f["vx"][i], f["vy"][i], f["omega"][i] = _VELOCITY, vx, vy, omega
+            record.command(i, CommandMode.VELOCITY, vx=sign * order.vx, vy=sign * order.vy,
+                           omega=order.omega, kick_speed=kick, dribble=order.dribble)
         else:
-            f["mode"][i], f["heading"][i] = _STOP, math.nan
-        f["kick_speed"][i], f["dribble"][i] = kick, dribble
-        f["serial"][i] += 1
-        record.written.add(i)
+            record.command(i, CommandMode.STOP, kick_speed=kick, dribble=order.dribble)
 
     # -- the frame ---------------------------------------------------------------------------
     def decide(self, time: float) -> None:
