@@ -2,6 +2,8 @@
 
 import math
 
+import pytest
+
 from keepout.sim import WorldConfig
 from keepout.task.config import KeepoutConfig
 from keepout.task.evaluate import evaluate
@@ -73,6 +75,7 @@ def test_a_grawolf_defender_trained_against_random_lowers_the_attackers_value():
     assert untrained.value.mean - learnt.value.mean > 0.35
 
 
+@pytest.mark.expensive
 def test_self_play_improves_the_defender_far_more_than_the_attacker(tmp_path):
     """Figure 6.9's finding: after WoLF v. WoLF self-play the learnt defender holds a random
     attacker well below what a random defender allows (R v. LL < R v. R), while the learnt
