@@ -98,10 +98,12 @@ def restart_spot(ball: np.ndarray, half_length: float, half_width: float,
                  robots: np.ndarray, clearance: float) -> np.ndarray:
     """Where a ball out of play or stuck is put back: 0.1 m inside the boundary for a ball
     out, else the nearest of the five neutral spots (centre and the four quarter points),
-    the first of them -- nearest first -- that no robot covers."""
+    the first of them -- nearest first -- that no robot covers. A stuck ball is never put
+    back beside where it stuck (a ball still at a wall, 0.1 m from it, stays stuck)."""
+    out = abs(float(ball[0])) > half_length or abs(float(ball[1])) > half_width
     x = float(np.clip(ball[0], -half_length + 0.1, half_length - 0.1))
     y = float(np.clip(ball[1], -half_width + 0.1, half_width - 0.1))
-    spots = [(x, y)] if (x, y) != (float(ball[0]), float(ball[1])) else []
+    spots = [(x, y)] if out else []
     neutral = [(0.0, 0.0)] + [(sx * half_length / 2, sy * half_width / 2)
                               for sx in (-1, 1) for sy in (-1, 1)]
     spots += sorted(neutral, key=lambda p: math.hypot(p[0] - ball[0], p[1] - ball[1]))

@@ -175,9 +175,9 @@ def _take_ball(view: RobotView, order: Order, aim: np.ndarray) -> None:
 
 def _clear_side(view: RobotView, out: np.ndarray) -> np.ndarray:
     """The direction nearest ``out`` (from the ball into the field) from which the ball can
-    be taken: the robot's point there on the field and clear of every other robot (a
-    defender, or a teammate screening it, beside a ball in a corner leaves another side
-    open)."""
+    be taken: the robot's point there on the field, and both it and the point where the
+    robot takes the ball (:func:`_take_ball`) clear of every other robot (a defender, or a
+    teammate screening it, beside a ball in a corner leaves another side open)."""
     mates = np.asarray(view.teammates, dtype=float).reshape(-1, 2)
     others = np.vstack([np.asarray(view.opponents, dtype=float).reshape(-1, 2),
                         mates[np.arange(len(mates)) != view.index]])
@@ -189,7 +189,8 @@ def _clear_side(view: RobotView, out: np.ndarray) -> np.ndarray:
         point = view.ball + side * (TOUCH + 0.1)
         if float(np.hypot(*(_inside(view, point) - point))) >= 0.01:
             continue  # off the field
-        rel = others - point
+        take = view.ball + side * (TOUCH - 0.01)
+        rel = np.vstack([others - point, others - take])
         room = float(np.hypot(rel[:, 0], rel[:, 1]).min()) if len(rel) else math.inf
         if room > 2 * ROBOT_RADIUS + 0.03:
             return side

@@ -7,6 +7,7 @@ import numpy as np
 
 from keepout.soccer.field import field_preset
 from keepout.soccer.match import Match
+from keepout.soccer.referee import restart_spot
 from keepout.soccer.tactics import (
     BALL_RADIUS,
     ROBOT_RADIUS,
@@ -122,3 +123,31 @@ def test_a_ball_at_the_wall_is_not_taken_from_where_a_teammate_screens():
     point = np.array([1.088, 1.121]) + way_in * (TOUCH + 0.1)  # where it comes in from
     for other in ((1.05, 0.9), (1.25, 0.5)):
         assert float(np.hypot(*(point - other))) > 2 * ROBOT_RADIUS
+
+
+def test_a_ball_at_the_end_wall_is_not_taken_through_a_blocker_beside_it():
+    """Ball 5 cm from their end wall, the blocker 0.17 m from it (Shoot 1 v. block, trial
+    0, docs/soccer/table_7_8.md): the straight way in is clear 0.21 m out but the point
+    where the shooter takes the ball lies in the blocker, so the planner stopped short and
+    the ball lay there; the side checked must be clear at both points."""
+    ball = np.array([1.35, 0.4])
+    blocker = np.array([1.33, 0.23])
+    view = _with(_view(tuple(ball), position=(1.0, 0.45)), opponents=np.array([blocker]))
+    order = Order()
+    kick_towards(view, order, np.array([1.4, 0.0]), 5.0)
+    assert order.dribble > 0 and order.heading is not None
+    way_in = -np.array([np.cos(order.heading), np.sin(order.heading)])
+    for reach in (TOUCH + 0.1, TOUCH - 0.01):  # where it comes in from, where it takes it
+        point = ball + way_in * reach
+        assert float(np.hypot(*(point - blocker))) > 2 * ROBOT_RADIUS + 0.03
+
+
+def test_a_ball_stuck_at_a_wall_is_restarted_at_a_neutral_spot():
+    """The referee's stuck-ball restart: a ball still 3 cm from the side wall was put back
+    only 0.1 m from the wall (about 5 cm moved), where it stuck again; a stuck ball on the
+    field goes to the nearest neutral spot no robot covers, a ball out 0.1 m inside."""
+    robots = np.array([[0.2, 1.0, 0.0], [-1.0, 0.0, 0.0]])
+    spot = restart_spot(np.array([0.6, 1.1235]), 1.4, 1.15, robots, 0.15)
+    assert tuple(spot) == (0.7, 0.575)  # the nearest quarter point
+    out = restart_spot(np.array([0.6, 1.3]), 1.4, 1.15, robots, 0.15)
+    assert np.allclose(out, (0.6, 1.05))
