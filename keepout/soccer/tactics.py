@@ -24,7 +24,7 @@ import numpy as np
 from keepout.soccer.field import FieldPreset
 from keepout.soccer.play import Circle, Coordinate, Rectangle, TacticCall
 from keepout.soccer.play_language import parse_tactic
-from keepout.soccer.shot import best_shot_y
+from keepout.soccer.shot import AIM_POINTS, best_shot_y, shot_clearances
 from keepout.soccer.tactic_specs import TACTICS
 
 ROBOT_RADIUS = 0.09  # m
@@ -321,8 +321,97 @@ def best_shot(view: RobotView) -> np.ndarray:
     return np.array([hl, y])
 
 
+def _half_mouth(view: RobotView) -> float:
+    """Half the span (m) of their goal mouth that :func:`best_shot` aims into."""
+    return view.field.goal_width / 2 - BALL_RADIUS - 0.03
+
+
+def shot_room(view: RobotView, ball: np.ndarray | None = None) -> float:
+    """The clearance (rad) of the best shot from ``ball`` (default: the ball as seen) at
+    their goal mouth, past every opponent seen (:func:`best_shot`'s measure): > 0 when
+    some aim point has a clear line, an open shot."""
+    ball = view.ball if ball is None else ball
+    opponents, seen = view.opponents, view.opponent_seen
+    if not (isinstance(opponents, np.ndarray) and opponents.ndim == 2):
+        opponents = np.reshape(np.asarray(opponents, dtype=np.float64), (-1, 2))
+    out = np.empty(AIM_POINTS)
+    shot_clearances(float(ball[0]), float(ball[1]), view.field.half_length, _half_mouth(view),
+                    opponents, np.asarray(seen, dtype=np.bool_), ROBOT_RADIUS + BALL_RADIUS,
+                    out)
+    return float(out.max())
+
+
+#: ``shoot Aim`` with no open shot dribbles the ball to the point of this circle (m, about
+#: the ball) with the most open shot (CMDragons'02's shoot: "dribbles to open shot when
+#: nothing's open", a 400 mm circle about the ball)
+DRIBBLE_CIRCLE = 0.4
+#: a new dribble point replaces the one the shooter is taking the ball to only when its
+#: shot is this much (rad) more open (it would otherwise follow the tracker's noise)
+DRIBBLE_PREFERENCE = math.radians(1.0)
+
+
+def _dribble_point(view: RobotView) -> tuple[np.ndarray, float]:
+    """The point, within :data:`DRIBBLE_CIRCLE` of the ball, to dribble it to for the most
+    open shot (:func:`shot_room` from there), and that room: points on the field, clear of
+    every opponent seen, the ball's way there not through one."""
+    ball = view.ball
+    others = view.seen_opponents
+    best, best_room = ball, shot_room(view)
+    for radius in (DRIBBLE_CIRCLE / 2, DRIBBLE_CIRCLE):
+        for k in range(12):
+            a = k * math.pi / 6
+            point = ball + radius * np.array([math.cos(a), math.sin(a)])
+            if float(np.hypot(*(_inside(view, point, ROBOT_RADIUS + BALL_RADIUS + 0.03)
+                                - point))) > 1e-9:
+                continue  # too near a wall to carry the ball to
+            blocked = False
+            for other in others:
+                rel, way = other - ball, point - ball
+                t = min(max(float(rel @ way) / float(way @ way), 0.0), 1.0)
+                if float(np.hypot(*(rel - t * way))) < 2 * ROBOT_RADIUS + 0.03:
+                    blocked = True  # on the way or at the point: the robot would meet it
+                    break
+            if blocked:
+                continue
+            room = shot_room(view, point)
+            if room > best_room:
+                best, best_room = point, room
+    return best, best_room
+
+
 class Shoot(Tactic):
+    """Table 7.6's ``shoot``: ``Aim`` kicks at the most open spot of their goal
+    (:func:`best_shot`) when a shot is open, and with none open dribbles the ball to where
+    one is (:func:`_dribble_point`; CMDragons'02's shoot Aim did so too), kicking once
+    it opens; ``NoAim`` kicks at the goal's centre at once, open or not; ``Deflect`` kicks
+    at a teammate."""
+
     name = "shoot"
+
+    def __init__(self, call: TacticCall | None = None) -> None:
+        super().__init__(call)
+        self._carrier: _Carrier | None = None
+        self._dribble_to: np.ndarray | None = None
+
+    def _dribble(self, view: RobotView, order: Order) -> None:
+        """No open shot: take the ball and carry it to the dribble point, facing the goal
+        there (the kick then needs no turn)."""
+        point, room = _dribble_point(view)
+        kept = self._dribble_to
+        if kept is not None and float(np.hypot(*(kept - view.ball))) > 0.08 and \
+                float(np.hypot(*(kept - view.ball))) < DRIBBLE_CIRCLE + 0.1 and \
+                room < shot_room(view, kept) + DRIBBLE_PREFERENCE:
+            point = kept
+        self._dribble_to = point
+        aim = _unit(point - view.ball) if float(np.hypot(*(point - view.ball))) > 0.08 \
+            else _unit(view.their_goal - view.ball)
+        if _pull_off_wall(view, order, aim):
+            return
+        self._carrier = self._carrier or _Carrier()
+        if not self._carrier.holding(view, order, point):
+            return
+        facing = _unit(np.array([view.field.half_length, 0.0]) - point)
+        _carry(view, order, point - facing * TOUCH, _angle(facing))
 
     def step(self, view: RobotView, order: Order) -> Status:
         if self.kicked(view):
@@ -330,6 +419,10 @@ class Shoot(Tactic):
             return Status.SUCCEEDED
         mode = self.arg("mode")
         if mode == "aim":
+            if shot_room(view) <= 0.0:
+                self._dribble(view, order)
+                return Status.RUNNING
+            self._dribble_to = None
             target = best_shot(view)
         elif mode == "deflect":
             j = int(self.arg("target")) % len(view.teammates)

@@ -151,3 +151,57 @@ def test_a_ball_stuck_at_a_wall_is_restarted_at_a_neutral_spot():
     assert tuple(spot) == (0.7, 0.575)  # the nearest quarter point
     out = restart_spot(np.array([0.6, 1.3]), 1.4, 1.15, robots, 0.15)
     assert np.allclose(out, (0.6, 1.05))
+
+
+def _lined_up(view):
+    """The view with the robot just behind the ball on its line to :func:`best_shot`,
+    facing along it (shoot's kick then fires this decision)."""
+    aim = best_shot(view) - view.ball
+    aim = aim / np.hypot(*aim)
+    pose = np.array([*(view.ball - aim * (TOUCH + 0.005)), np.arctan2(aim[1], aim[0])])
+    return replace(view, pose=pose, teammates=np.array([pose[:2]]))
+
+
+def test_shoot_aim_does_not_kick_into_a_shut_goal_but_dribbles_for_an_opening():
+    """shoot Aim lined up behind the ball, a defender 0.4 m ahead shadowing the whole
+    mouth: the old shooter kicked into it (85-90% of the kicks against block, docs/soccer/
+    table_7_8.md); CMDragons'02's shoot Aim dribbles to an open shot when nothing is open,
+    and kicks once one is."""
+    view = _view((0.5, 0.0))
+    shut = _lined_up(_with(view, opponents=np.array([[0.9, 0.0]])))
+    order = Order()
+    make_tactic("shoot Aim").step(shut, order)
+    assert order.kick_speed == 0.0 and order.dribble > 0
+    opened = _lined_up(_with(view, opponents=np.array([[0.9, 0.45]])))
+    order = Order()
+    make_tactic("shoot Aim").step(opened, order)
+    assert order.kick_speed > 0
+    order = Order()
+    make_tactic("shoot NoAim").step(replace(shut, pose=np.array([0.5 - TOUCH - 0.005, 0, 0])),
+                                    order)  # NoAim: no aiming, kicks all the same
+    assert order.kick_speed > 0
+
+
+def test_shoot_aim_dribbles_round_a_still_defender_before_it_kicks():
+    """Scripted (MuJoCo): the ball 0.45 m from a still defender standing square in front of
+    the goal (its shadow covers the mouth), the shooter behind the ball. The old shooter's
+    first kick hit the defender; now the ball is carried aside first and the kick passes
+    the defender to the goal line."""
+    match = Match(["shoot Aim"], ["stop"], seed=5,
+                  poses={"home0": (0.25, 0.0, 0.0), "away0": (0.85, 0.0, np.pi)},
+                  ball=(0.4, 0.0), seconds=6.0)
+    start = np.array([0.4, 0.0])
+    kicked_from, furthest, last = [], [0.0], [start]
+
+    def watch(m):
+        ball = m.world.true_ball()
+        if m.world.kicks[0] >= 1 and not kicked_from:
+            kicked_from.append(last[0])  # where the ball lay the decision before the kick
+        if kicked_from:
+            furthest[0] = max(furthest[0], float(ball[0]))
+        last[0] = ball.copy()
+
+    match.play(on_frame=watch, stop_when=lambda m: m.result.home > 0 or m.world.time > 5.0)
+    assert kicked_from, "no kick in 5 s"
+    assert float(np.hypot(*(kicked_from[0] - start))) > 0.15  # carried aside first
+    assert furthest[0] > 1.3 or match.result.home == 1  # past the defender, not into it
