@@ -537,13 +537,25 @@ class GraWoLF:
 
     def observe(self, reward: float, dt: float, done: bool = False) -> None:
         """Report reward and elapsed time ``dt`` > 0 since the last call; ``done`` ends a trial."""
+        self.observe_frames(1, reward, dt, done)
+
+    def observe_frames(self, frames: int, reward: float, dt: float, done: bool = False) -> None:
+        """``frames - 1`` calls of ``observe(0.0, dt)`` then ``observe(reward, dt, done)``, in
+        one call (a trainer reports every frame of a compiled run of frames at once): the
+        same additions in the same order, so the same bits."""
         if self._features is None:
             raise ValueError("observe() called with no action in progress; call act() first")
         if dt <= 0.0:
             raise ValueError(f"dt must be positive, got {dt}")
+        if frames < 1:
+            raise ValueError(f"frames must be at least 1, got {frames}")
+        dt = float(dt)
+        pending = self._pending_dt
+        for _ in range(frames - 1):  # rewardless frames: only the time adds up
+            pending += dt
         if reward:  # most frames pay nothing: adding 0.0 would change nothing
-            self._pending_reward += self.config.gamma ** self._pending_dt * float(reward)
-        self._pending_dt += float(dt)
+            self._pending_reward += self.config.gamma ** pending * float(reward)
+        self._pending_dt = pending + dt
         if done:
             self._learn(self._features, self._action, self._pending_reward, self._pending_dt,
                         None, None, self._time)

@@ -158,6 +158,18 @@ def decide(
     return tiles, False, result, x, y
 
 
+def observe_frames(player: Player, frames: int, reward: float, dt: float, done: bool) -> None:
+    """``frames - 1`` rewardless frames of ``dt`` then one paying ``reward`` (ending the
+    trial when ``done``) reported to ``player``: a learner's :meth:`GraWoLF.observe_frames`
+    in one call, any other player frame by frame."""
+    if isinstance(player, GraWoLF):
+        player.observe_frames(frames, reward, dt, done)
+        return
+    for _ in range(frames - 1):
+        player.observe(0.0, dt)
+    player.observe(reward, dt, done=done)
+
+
 def start_poses(bearing: float, config: KeepoutConfig) -> dict[str, tuple[float, float, float]]:
     """Attacker ``start_distance`` from the centre at ``bearing``, defender half-way, both
     facing the centre and the attacker respectively (rad)."""
@@ -251,11 +263,9 @@ class KeepoutMatch:
             frames, outcome = trial.run_frames(1 if on_frame else trial.frames_to_decision())
             for side in SIDES:
                 if trial.views[side].action is not None:
-                    player = players[side]
-                    for _ in range(frames - 1):
-                        player.observe(0.0, trial.frame_dt)
                     reward = 0.0 if outcome is None else getattr(PAYOFFS[outcome], side)
-                    player.observe(reward, trial.frame_dt, done=outcome is not None)
+                    observe_frames(players[side], frames, reward, trial.frame_dt,
+                                   outcome is not None)
             if on_frame is not None:
                 on_frame(trial)
         return trial.result()
