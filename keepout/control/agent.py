@@ -395,8 +395,8 @@ class RobotController:
         (the nearest reachable point) with an :class:`UnreachableTargetWarning`; ``target``
         is then the clamped point, the one the robot drives to and can arrive at.
         """
-        goal = self._goal
         if xy is None:
+            goal = self._goal
             self.target, self.heading = None, None
             goal[GOAL_MODE], goal[GOAL_HEADING], goal[GOAL_HOLD] = MODE_STOP, math.nan, math.nan
             return
@@ -406,6 +406,15 @@ class RobotController:
         x, y = target.tolist()
         if not math.isfinite(x + y):
             raise ValueError(f"target must be two finite numbers (m), got {xy!r}")
+        self.aim(x, y, heading, target, stacklevel=3)
+
+    def aim(self, x: float, y: float, heading: float | None = None,
+            target: np.ndarray | None = None, *, stacklevel: int = 2) -> None:
+        """:meth:`set_target` for a target already read as two finite floats (the engine's
+        command record, whose writes are checked), so that the engine does not make an
+        array of them to read them back: the same checks of the field and the reach, the
+        same warning (``stacklevel``: whose line it names). ``target``: the array of ``(x, y)``
+        to hold, if the caller has one."""
         if not self.field.contains((x, y)):
             raise ValueError(
                 f"target {[x, y]} lies outside the field "
@@ -420,10 +429,12 @@ class RobotController:
                 f"target {[x, y]} of {self.name!r} is nearer a wall than the robot can reach "
                 f"(|x| <= {xmax:.3f}, |y| <= {ymax:.3f}: its radius plus the wall clearance "
                 f"inside the walls); clamped to {[reach_x, reach_y]}",
-                UnreachableTargetWarning, stacklevel=2)
+                UnreachableTargetWarning, stacklevel=stacklevel)
             x, y = reach_x, reach_y
-            target = np.array([x, y])
-        self.target, self.heading = target, heading
+            target = None
+        self.target = np.array([x, y]) if target is None else target
+        self.heading = heading
+        goal = self._goal
         goal[GOAL_MODE], goal[GOAL_X], goal[GOAL_Y] = MODE_POSE, x, y
         goal[GOAL_HEADING] = math.nan if heading is None else heading
         goal[GOAL_HOLD] = math.nan  # the heading an omni robot keeps: taken at the next frame

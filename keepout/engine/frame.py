@@ -101,6 +101,16 @@ def robot_arrays(tracked: TrackerArrays, arrays: FrameArrays, predicted: np.ndar
     return RobotArrays(tracked, arrays, predicted, wheels, executed, layout)
 
 
+@numba.njit(cache=True)
+def put_robot(robots, i: int, tracked: TrackerArrays, arrays: FrameArrays,  # noqa: ANN001
+              predicted: np.ndarray, wheels: np.ndarray, executed: np.ndarray,
+              layout: np.ndarray) -> None:
+    """``robots[i]`` (a typed list) a new :class:`RobotArrays` of these, in one compiled
+    call through its entry point: from Python a typed list's item set and a new bundle's
+    typing cost some 40 us each, and each robot's is new at every episode."""
+    robots[i] = RobotArrays(tracked, arrays, predicted, wheels, executed, layout)
+
+
 @structref.register
 class EngineArraysType(BundleType):
     """numba's type of :class:`EngineArrays`."""

@@ -37,6 +37,7 @@ from keepout.engine.frame import (
     RobotArrays,
     Stepping,
     engine_arrays,
+    put_robot,
     robot_arrays,
     rule,
     run_frames,
@@ -110,6 +111,8 @@ class Engine:
         self._held: list = []  # what each was built from
         self._bundle: tuple | None = None  # engine_arrays(), and what it was built from
         self._run: tuple | None = None  # (the bundle's type, run_frames's entry point)
+        self._put: tuple | None = None  # (its bundles' types, put_robot's entry point)
+        self._build: object = None  # engine_arrays's entry point (its arguments' types hold)
         self._stale = True  # an array the bundle holds, or a counter, may have been replaced
         self._obstacles: list = []  # each controller's extra obstacles the bundle holds
         config = world.config
@@ -198,11 +201,11 @@ class Engine:
         if not record.written:
             return
         rows = record.array
-        for i in sorted(record.written):
+        for i in sorted(record.written) if len(record.written) > 1 else record.written:
             controller = self.controllers[i]
             mode, x, y, heading, vx, vy, omega, *_ = rows[i].item()  # COMMAND_DTYPE's order
-            if mode == CommandMode.POSE:
-                controller.set_target((x, y), None if math.isnan(heading) else heading)
+            if mode == CommandMode.POSE:  # (the record's writes checked x, y are finite)
+                controller.aim(x, y, None if math.isnan(heading) else heading)
             elif mode == CommandMode.VELOCITY:
                 controller.hold_velocity(vx, vy, omega)
             else:
@@ -270,12 +273,11 @@ class Engine:
 
     def _import(self) -> None:
         """The engine's per-robot results back into the controllers' objects."""
-        for i, (controller, (predicted, _, executed)) in enumerate(
-                zip(self.controllers, self._buffers, strict=True)):
+        for controller, (predicted, _, executed), last, n_commands in zip(
+                self.controllers, self._buffers, self.last_seen.tolist(),
+                self.n_commands.tolist(), strict=True):
             controller.frame_done(0, 0, predicted, executed)
-            last = float(self.last_seen[i])
-            controller.tracker.folded(None if last == -math.inf else last,
-                                      int(self.n_commands[i]))
+            controller.tracker.folded(None if last == -math.inf else last, n_commands)
 
     def _prepare(self) -> None:
         """What the next frame needs of Python: room in both delay lines, each robot's
@@ -300,7 +302,7 @@ class Engine:
         key = (robots, camera.noise, camera.seen, line.due, arrivals.due)
         held = self._bundle
         if held is None or any(a is not b for a, b in zip(key, held[1], strict=True)):
-            bundle = engine_arrays(
+            arguments = (
                 robots, self.n_commands, self.last_seen, self.refill_after, self.latency,
                 self.own_row, self.world_row, self.ball_means, self.ball_covariances,
                 self.ball_status, self._ball_numbers, line.due, line.rows, line.ring,
@@ -309,7 +311,9 @@ class Engine:
                 camera.cursor, camera.sigma, camera.ball_sigma, camera.strips, camera.seen,
                 self._frame, arrivals.due,
                 arrivals.rows, arrivals.ring, self.record.array, self.referee_params)
-            self._bundle = held = (bundle, key)
+            if self._build is None:  # every argument keeps its type: the engine's own arrays
+                self._build = entry_point(engine_arrays, *arguments)
+            self._bundle = held = (self._build(*arguments), key)
         return held[0]
 
     def _robot_list(self) -> None:
@@ -325,8 +329,19 @@ class Engine:
         for i in range(len(self.controllers)):
             sources = self._sources(i)
             if any(a is not b for a, b in zip(sources, self._held[i], strict=True)):
-                self._robots[i] = self._robot(i)
+                self._put_robot(i, sources)
                 self._held[i] = sources
+
+    def _put_robot(self, i: int, sources: tuple) -> None:
+        """Robot ``i``'s :class:`~keepout.engine.frame.RobotArrays` built again from
+        ``sources`` into the typed list, in one compiled call (:func:`put_robot`'s entry
+        point, resolved again when its bundles' types change)."""
+        tracked, arrays, layout = sources
+        arguments = (self._robots, i, tracked, arrays, *self._buffers[i], layout)
+        types = (numba_type(tracked), numba_type(arrays))
+        if self._put is None or self._put[0] != types:
+            self._put = (types, entry_point(put_robot, *arguments))
+        self._put[1](*arguments)
 
     def _sources(self, i: int) -> tuple:
         tracker = self.controllers[i].tracker
