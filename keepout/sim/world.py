@@ -295,15 +295,16 @@ class World:
         self,
         poses: Mapping[str, Pose] | None = None,
         ball_position: Sequence[float] | None = None,
-        seed: int | Sequence[int] | None = None,
+        seed: int | Sequence[int] | np.random.Generator | None = None,
     ) -> list[Observation]:
         """Place robots (and ball) at rest, zero every command, empty both delay lines.
 
         Poses and ball position default to those the world was built with.
 
-        ``seed`` (if given) restarts the camera's random stream, so that an episode can be
-        replayed on its own (e.g. trial ``k`` of a resumed run). Returns the observations
-        available at once: none, since the first frame has not been captured yet.
+        ``seed`` (if given: a seed or a Generator, taken as ``default_rng`` takes it) restarts
+        the camera's random stream, so that an episode can be replayed on its own (e.g.
+        trial ``k`` of a resumed run). Returns the observations available at once: none,
+        since the first frame has not been captured yet.
         """
         full = self._check_poses(self._initial_poses if poses is None else poses)
         if ball_position is None:

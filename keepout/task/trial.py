@@ -23,6 +23,7 @@ from keepout.learning.grawolf import GraWoLF, act_kernel
 from keepout.learning.policy import Decision
 from keepout.learning.policy import Learner as Player
 from keepout.learning.tiles import tiles_kernel
+from keepout.seeding import spawned_generators
 from keepout.sim import World, WorldConfig
 from keepout.task.config import KeepoutConfig
 from keepout.task.geometry import (
@@ -44,6 +45,7 @@ from keepout.task.rules import (
 
 ATTACKER, DEFENDER = "attacker", "defender"
 SIDES = (ATTACKER, DEFENDER)
+_SIDE_ROW = {side: i for i, side in enumerate(SIDES)}  # each side's row in the engine
 _XY_VELOCITY = np.array([0, 1, 3, 4])  # [x, y, vx, vy] of a tracked [x, y, theta, vx, vy, omega]
 _NO_TILES = np.zeros((0, 0), dtype=np.int64)  # a side's tiles before its first decision
 _UNIFORM_BLOCK = 64  # uniforms drawn at once for a compiled learner (two a decision)
@@ -279,15 +281,15 @@ class Trial:
         self.match = match
         self.config = config = match.config
         self.world = world = match.world
-        sequence = np.random.SeedSequence(seed)
-        start_seed, camera_seed, *side_seeds = sequence.spawn(2 + 2 * len(SIDES))
-        self.bearing = float(np.random.default_rng(start_seed).uniform(-np.pi, np.pi))
-        world.reset(start_poses(self.bearing, config), seed=camera_seed)
+        # the children of SeedSequence(seed).spawn(6), each as default_rng makes it
+        start_rng, camera_rng, *side_rngs = spawned_generators(seed, 2 + 2 * len(SIDES))
+        self.bearing = float(start_rng.uniform(-np.pi, np.pi))
+        world.reset(start_poses(self.bearing, config), seed=camera_rng)
         self.agents = match.agents
         self.player_rngs: dict[str, np.random.Generator] = {}
         for i, side in enumerate(SIDES):
-            self.agents[side].reset(np.random.default_rng(side_seeds[2 * i]))
-            self.player_rngs[side] = np.random.default_rng(side_seeds[2 * i + 1])
+            self.agents[side].reset(side_rngs[2 * i])
+            self.player_rngs[side] = side_rngs[2 * i + 1]
         self.engine = match.engine
         self.engine.reset()
         # a compiled player's uniforms, drawn a block at a time from its generator
@@ -405,7 +407,7 @@ class Trial:
             return
         self._cursors[side] = cursor + 2
         action = player.acted(tiles, result)
-        self._chose(side, action, np.array([x, y]), player.last_decision)
+        self._chose(side, action, x, y, player.last_decision)
         self.views[side].tiles = tiles
 
     def choose(self, side: str, action: int, decision: Decision | None = None) -> np.ndarray:
@@ -416,19 +418,21 @@ class Trial:
             self.state(side)
         if not 0 <= action < self.config.n_actions:
             raise ValueError(f"action must lie in 0..{self.config.n_actions - 1}, got {action!r}")
-        target = np.array(navigation_target(view.points, int(action), view.attacker,
-                                            side == DEFENDER, *self._target_limit))
-        self._chose(side, action, target, decision)
-        return target
+        x, y = navigation_target(view.points, int(action), view.attacker, side == DEFENDER,
+                                 *self._target_limit)
+        return self._chose(side, action, x, y, decision)
 
-    def _chose(self, side: str, action: int, target: np.ndarray,
-               decision: Decision | None) -> None:
-        self.engine.record.go_to(SIDES.index(side), float(target[0]), float(target[1]))
+    def _chose(self, side: str, action: int, x: float, y: float,
+               decision: Decision | None) -> np.ndarray:
+        """Send ``side`` to ``(x, y)`` for ``action`` (the record's write) and note it in
+        its view; returns the target."""
+        self.engine.record.go_to(_SIDE_ROW[side], x, y)
         view = self.views[side]
-        view.action, view.target = int(action), target
+        view.action, view.target = int(action), np.array([x, y])
         view.probabilities = None if decision is None else decision.probabilities
         view.entropies.append(0.0 if decision is None else decision.entropy)
         view.decisions += 1
+        return view.target
 
     def frames_to_decision(self) -> int:
         """Frames until the next decision falls due for either side (at least one)."""
