@@ -340,6 +340,7 @@ class RobotController:
         self.name = name
         self.kind = kind
         self.field = field
+        self._half_field = (field.half_length, field.half_width)  # m (the field is frozen)
         self.command_latency = float(config.command_latency)
         tc = tracker_config or TrackerConfig(
             position_noise=max(config.tracking_noise, 1e-4),
@@ -415,7 +416,8 @@ class RobotController:
         array of them to read them back: the same checks of the field and the reach, the
         same warning (``stacklevel``: whose line it names). ``target``: the array of ``(x, y)``
         to hold, if the caller has one."""
-        if not self.field.contains((x, y)):
+        half_x, half_y = self._half_field  # (FieldGeometry.contains, inline)
+        if not (abs(x) <= half_x and abs(y) <= half_y):
             raise ValueError(
                 f"target {[x, y]} lies outside the field "
                 f"(|x| <= {self.field.half_length}, |y| <= {self.field.half_width})"

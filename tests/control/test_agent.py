@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import warnings
 
 import numpy as np
@@ -173,6 +174,25 @@ def test_a_target_the_body_cannot_reach_is_clamped_with_a_warning_and_reached(ki
                               parked=(-0.5, -0.5, 0.0), duration=4.0)
     assert result.arrival_error < 0.03 and result.reached
     assert not result.touched
+
+
+def test_aim_is_set_target_for_two_floats():
+    """The engine's way in (``aim``, two floats read from the command record) checks and
+    clamps as ``set_target`` does, and both warnings name their caller's line."""
+    world, _, cfg = _world()
+    agent = Agent("a", world.kind("a"), cfg, world.field, 0)
+    for call in (lambda: agent.set_target((1.4, 0.3)), lambda: agent.aim(1.4, 0.3)):
+        with pytest.warns(UnreachableTargetWarning) as caught:
+            call()
+        assert caught[0].filename == __file__
+        clamped = agent.target.copy()
+    agent.set_target((1.4, 0.3))
+    np.testing.assert_array_equal(agent.target, clamped)
+    agent.aim(0.25, -0.5, 1.0)
+    assert agent.target.tolist() == [0.25, -0.5] and agent.heading == 1.0
+    for x in (1.5, math.nan, math.inf):
+        with pytest.raises(ValueError, match="outside the field"):
+            agent.aim(x, 0.0)
 
 
 def test_a_reset_agent_behaves_as_a_new_one():

@@ -247,6 +247,36 @@ def test_episode_interface_rules():
         learner.act(np.array([0.5, 1.5]), rng)
 
 
+def test_observe_frames_is_observe_frame_by_frame_to_the_bit():
+    """A run of frames reported at once (the trainer's compiled runs) adds the same times in
+    the same order as one observe per frame: 7 frames of 1/30 s sum to another float than
+    6/30 + 1/30 does, and a reward is discounted by the time before its frame."""
+    features = [np.array([[0, 1], [2, 3], [4, 5]]), np.array([[1, 2], [3, 4], [5, 6]])]
+    learners = [GraWoLF(config(lam=0.5, initial_weight=0.1)) for _ in range(2)]
+    for runs in ([7, 2], [6, 11, 1]):
+        for learner in learners:
+            learner.begin_episode()
+        rngs = [np.random.default_rng(3), np.random.default_rng(3)]
+        for k, frames in enumerate(runs):
+            done, reward = k == len(runs) - 1, 0.5 * (k + 1)
+            for way, learner in enumerate(learners):
+                learner.act(features[k % 2], rngs[way])
+                if way:
+                    learner.observe_frames(frames, reward, 1 / 30, done)
+                    continue
+                for _ in range(frames - 1):
+                    learner.observe(0.0, 1 / 30)
+                learner.observe(reward, 1 / 30, done)
+            if not done:  # the same time and reward so far, to the bit
+                assert learners[0].pending[1:] == learners[1].pending[1:]
+        assert learners[0].table.tobytes() == learners[1].table.tobytes()
+        assert learners[0].fingerprint() == learners[1].fingerprint()
+    with pytest.raises(ValueError, match="frames must be at least 1"):
+        learners[0].begin_episode()
+        learners[0].act(features[0], np.random.default_rng(0))
+        learners[0].observe_frames(0, 0.0, 1 / 30)
+
+
 def test_same_seed_same_run():
     runs = []
     for _ in range(2):
