@@ -186,7 +186,8 @@ def test_aim_is_set_target_for_two_floats():
             call()
         assert caught[0].filename == __file__
         clamped = agent.target.copy()
-    agent.set_target((1.4, 0.3))
+    with pytest.warns(UnreachableTargetWarning):
+        agent.set_target((1.4, 0.3))
     np.testing.assert_array_equal(agent.target, clamped)
     agent.aim(0.25, -0.5, 1.0)
     assert agent.target.tolist() == [0.25, -0.5] and agent.heading == 1.0
