@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from keepout.soccer.tactic_specs import TACTICS, ParamKind
+from keepout.soccer.vec2 import sign_or_one
 
 
 class Result(enum.Enum):
@@ -54,9 +55,14 @@ class Coordinate:
     def resolve(self, ball: np.ndarray, y_sign: float = 1.0) -> np.ndarray:
         """The field point, given the ball's position and the sign the play's y-axis takes
         (+1 or -1; ignored for a ``FIXED`` axis)."""
-        sign = 1.0 if self.y_axis is YAxis.FIXED else float(np.sign(y_sign) or 1.0)
-        point = np.array([self.x, sign * self.y])
-        return point + np.asarray(ball, dtype=float)[:2] if self.ball_relative else point
+        return np.array(self.resolve_xy(*np.asarray(ball, dtype=float)[:2].tolist(), y_sign))
+
+    def resolve_xy(self, ball_x: float, ball_y: float,
+                   y_sign: float = 1.0) -> tuple[float, float]:
+        """:meth:`resolve` in Python floats (what a tactic's decision computes with)."""
+        sign = 1.0 if self.y_axis is YAxis.FIXED else sign_or_one(y_sign)
+        x, y = float(self.x), sign * self.y
+        return (x + ball_x, y + ball_y) if self.ball_relative else (x, float(y))
 
     def text(self) -> str:
         flags = ("B" if self.ball_relative else "") + self.y_axis.value

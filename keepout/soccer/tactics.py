@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import enum
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -26,6 +26,7 @@ from keepout.soccer.play import Circle, Coordinate, Rectangle, TacticCall
 from keepout.soccer.play_language import parse_tactic
 from keepout.soccer.shot import best_shot_y
 from keepout.soccer.tactic_specs import TACTICS
+from keepout.soccer.vec2 import hypot, sign_or_one, unit, xy
 
 ROBOT_RADIUS = 0.09  # m
 BALL_RADIUS = 0.0215  # m
@@ -137,25 +138,37 @@ def _wrap(a: float) -> float:
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
-    x, y = float(v[0]), float(v[1])
-    n = math.hypot(x, y)
-    return np.array([1.0, 0.0]) if n < 1e-9 else np.array([x / n, y / n])
+    return np.array(unit(*xy(v)))
+
+
+def _inside_xy(view: RobotView, x: float, y: float,
+               margin: float = ROBOT_RADIUS + 0.03) -> tuple[float, float]:
+    """(x, y) clamped to the field, ``margin`` in from its walls (floats: :func:`_inside`)."""
+    f = view.field
+    hl, hw = f.half_length - margin, f.half_width - margin
+    return min(max(x, -hl), hl), min(max(y, -hw), hw)
 
 
 def _inside(view: RobotView, point: np.ndarray, margin: float = ROBOT_RADIUS + 0.03) -> np.ndarray:
-    hl, hw = view.field.half_length - margin, view.field.half_width - margin
-    return np.array([min(max(point[0], -hl), hl), min(max(point[1], -hw), hw)])
+    return np.array(_inside_xy(view, *xy(point), margin))
+
+
+def _resolve_xy(view: RobotView, value: Coordinate | Rectangle | Circle) -> tuple[float, float]:
+    """A coordinate or a region's centre, on the field (a region's point to go to)."""
+    bx, by = xy(view.ball)
+    y_sign = sign_or_one(by)
+    if isinstance(value, Coordinate):
+        return value.resolve_xy(bx, by, y_sign)
+    if isinstance(value, Rectangle):
+        sx, sy = value.start.resolve_xy(bx, by, y_sign)
+        ex, ey = value.end.resolve_xy(bx, by, y_sign)
+        return (sx + ex) / 2, (sy + ey) / 2
+    return value.centre.resolve_xy(bx, by, y_sign)
 
 
 def _resolve(view: RobotView, value: Coordinate | Rectangle | Circle) -> np.ndarray:
-    """A coordinate or a region's centre, on the field (a region's point to go to)."""
-    y_sign = float(np.sign(view.ball[1]) or 1.0)
-    if isinstance(value, Coordinate):
-        return value.resolve(view.ball, y_sign)
-    if isinstance(value, Rectangle):
-        return (value.start.resolve(view.ball, y_sign) + value.end.resolve(view.ball,
-                                                                            y_sign)) / 2
-    return value.centre.resolve(view.ball, y_sign)
+    """:func:`_resolve_xy` as an array."""
+    return np.array(_resolve_xy(view, value))
 
 
 WALL_PULL_SPEED = 0.25  # m/s, backing away from a wall with the ball on the dribbler
@@ -165,12 +178,30 @@ ROUND_BALL = TOUCH + 0.12  # m, ball centre to the point a kicker rounds the bal
 def _take_ball(view: RobotView, order: Order, aim: np.ndarray) -> None:
     """Drive onto the ball along ``aim`` (from the side ``-aim``), dribbler on: first to a
     point behind it, then through it."""
+    _take_ball_xy(view, order, *xy(aim))
+
+
+def _take_ball_xy(view: RobotView, order: Order, ax: float, ay: float) -> None:
+    """:func:`_take_ball` in floats."""
     order.dribble = 1.0
-    rel = view.position - view.ball
-    if float(rel @ aim) > -TOUCH + 0.02:
-        order.go_to(_inside(view, view.ball - aim * (TOUCH + 0.1)), _angle(aim))
+    bx, by = xy(view.ball)
+    px, py = xy(view.pose)
+    heading = math.atan2(ay, ax)
+    if (px - bx) * ax + (py - by) * ay > -TOUCH + 0.02:
+        gap = TOUCH + 0.1
     else:
-        order.go_to(_inside(view, view.ball - aim * (TOUCH - 0.01)), _angle(aim))
+        gap = TOUCH - 0.01
+    order.go_to(_inside_xy(view, bx - ax * gap, by - ay * gap), heading)
+
+
+def _others_xy(view: RobotView) -> list[tuple[float, float]]:
+    """Every other robot own tracker has placed (finite rows), opponents first then
+    teammates, as floats."""
+    mates = np.asarray(view.teammates, dtype=float).reshape(-1, 2).tolist()
+    opponents = np.asarray(view.opponents, dtype=float).reshape(-1, 2).tolist()
+    me = view.index
+    return [(x, y) for x, y in opponents + [m for j, m in enumerate(mates) if j != me]
+            if math.isfinite(x) and math.isfinite(y)]
 
 
 def _clear_side(view: RobotView, out: np.ndarray) -> np.ndarray:
@@ -178,23 +209,26 @@ def _clear_side(view: RobotView, out: np.ndarray) -> np.ndarray:
     be taken: the robot's point there on the field and clear of every other robot (a
     defender, or a teammate screening it, beside a ball in a corner leaves another side
     open)."""
-    mates = np.asarray(view.teammates, dtype=float).reshape(-1, 2)
-    others = np.vstack([np.asarray(view.opponents, dtype=float).reshape(-1, 2),
-                        mates[np.arange(len(mates)) != view.index]])
-    others = others[np.isfinite(others).all(axis=1)]
-    best, best_room = out, -math.inf
+    return np.array(_clear_side_xy(view, *xy(out)))
+
+
+def _clear_side_xy(view: RobotView, ox: float, oy: float) -> tuple[float, float]:
+    """:func:`_clear_side` in floats."""
+    others = _others_xy(view)
+    bx, by = xy(view.ball)
+    best, best_room = (ox, oy), -math.inf
     for turn in (0.0, 0.5, -0.5, 1.0, -1.0, 1.4, -1.4):
         c, s = math.cos(turn), math.sin(turn)
-        side = np.array([c * out[0] - s * out[1], s * out[0] + c * out[1]])
-        point = view.ball + side * (TOUCH + 0.1)
-        if float(np.hypot(*(_inside(view, point) - point))) >= 0.01:
+        sx, sy = c * ox - s * oy, s * ox + c * oy
+        x, y = bx + sx * (TOUCH + 0.1), by + sy * (TOUCH + 0.1)
+        ix, iy = _inside_xy(view, x, y)
+        if hypot(ix - x, iy - y) >= 0.01:
             continue  # off the field
-        rel = others - point
-        room = float(np.hypot(rel[:, 0], rel[:, 1]).min()) if len(rel) else math.inf
+        room = min((hypot(rx - x, ry - y) for rx, ry in others), default=math.inf)
         if room > 2 * ROBOT_RADIUS + 0.03:
-            return side
+            return sx, sy
         if room > best_room:
-            best, best_room = side, room
+            best, best_room = (sx, sy), room
     return best  # none clear: the most open
 
 
@@ -202,16 +236,23 @@ def _pull_off_wall(view: RobotView, order: Order, aim: np.ndarray) -> bool:
     """A ball too near a wall (or a corner) to get behind on the line ``aim``: the 2002 field's
     sloped walls (§7.1.1) rolled such a ball back out; ours are upright, so the robot takes
     it from the field side and backs away with it on the dribbler. True while it does."""
-    ball = view.ball
-    behind = ball - aim * ROUND_BALL
-    if float(np.hypot(*(_inside(view, behind) - behind))) < 0.02:
+    return _pull_off_wall_xy(view, order, *xy(aim))
+
+
+def _pull_off_wall_xy(view: RobotView, order: Order, ax: float, ay: float) -> bool:
+    """:func:`_pull_off_wall` in floats."""
+    bx, by = xy(view.ball)
+    x, y = bx - ax * ROUND_BALL, by - ay * ROUND_BALL
+    ix, iy = _inside_xy(view, x, y)
+    if hypot(ix - x, iy - y) < 0.02:
         return False
-    out = _clear_side(view, _unit(_inside(view, ball, 0.45) - ball))
+    ix, iy = _inside_xy(view, bx, by, 0.45)
+    ox, oy = _clear_side_xy(view, *unit(ix - bx, iy - by))
     if not view.ball_at_front(0.05):
-        _take_ball(view, order, -out)
+        _take_ball_xy(view, order, -ox, -oy)
         return True
-    order.hold_velocity(*(out * WALL_PULL_SPEED),
-                        3.0 * _wrap(_angle(-out) - float(view.pose[2])))
+    order.hold_velocity(ox * WALL_PULL_SPEED, oy * WALL_PULL_SPEED,
+                        3.0 * _wrap(math.atan2(-oy, -ox) - float(view.pose[2])))
     order.dribble = 1.0
     return True
 
@@ -220,26 +261,34 @@ def kick_towards(view: RobotView, order: Order, target: np.ndarray, speed: float
     """Get behind the ball on the line to ``target``, then drive through it with the kicker
     armed: it fires when the ball is at the front (the heading then points at the target).
     A ball the robot cannot get behind for the wall is first pulled off it."""
-    ball = view.ball
-    aim = _unit(np.asarray(target) - ball)
-    if _pull_off_wall(view, order, aim):
+    kick_towards_xy(view, order, *xy(target), speed)
+
+
+def kick_towards_xy(view: RobotView, order: Order, tx: float, ty: float, speed: float) -> None:
+    """:func:`kick_towards`, the target as floats (and computing in floats)."""
+    bx, by = xy(view.ball)
+    ax, ay = unit(tx - bx, ty - by)
+    if _pull_off_wall_xy(view, order, ax, ay):
         return
-    heading = _angle(aim)
-    behind = ball - aim * (TOUCH + 0.01)
-    rel = view.position - ball
-    along = float(rel @ aim)  # < 0: behind the ball
-    lateral = abs(float(rel[0] * -aim[1] + rel[1] * aim[0]))
-    aligned = abs(_wrap(view.pose[2] - heading)) < KICK_ALIGNMENT
+    heading = math.atan2(ay, ax)
+    px, py, theta = view.pose.tolist() if isinstance(view.pose, np.ndarray) else \
+        (float(v) for v in view.pose)
+    rx, ry = px - bx, py - by
+    along = rx * ax + ry * ay  # < 0: behind the ball
+    lateral = abs(rx * -ay + ry * ax)
+    aligned = abs(_wrap(theta - heading)) < KICK_ALIGNMENT
     if along > -TOUCH + 0.02 or lateral > 0.06:
         # on the wrong side or off the line: round the ball to a point further behind it
-        order.go_to(_inside(view, ball - aim * ROUND_BALL), heading)
+        order.go_to(_inside_xy(view, bx - ax * ROUND_BALL, by - ay * ROUND_BALL), heading)
         return
     if aligned and lateral < 0.03:
-        order.go_to(_inside(view, ball + aim * 0.1, ROBOT_RADIUS + 0.011), heading)
+        order.go_to(_inside_xy(view, bx + ax * 0.1, by + ay * 0.1, ROBOT_RADIUS + 0.011),
+                    heading)
         order.kick_speed = speed
         order.dribble = 0.5
     else:
-        order.go_to(_inside(view, behind), heading)
+        gap = TOUCH + 0.01
+        order.go_to(_inside_xy(view, bx - ax * gap, by - ay * gap), heading)
 
 
 def pass_speed(distance: float, arrive: float = 1.0, limit: float = 5.0) -> float:
@@ -405,9 +454,9 @@ class Clear(Tactic):
         if self.kicked(view):
             order.stop()
             return Status.SUCCEEDED
-        away = _unit(view.ball - view.our_goal)
-        target = view.ball + away * 2.0
-        kick_towards(view, order, target, 5.0)
+        bx, by = xy(view.ball)
+        ux, uy = unit(bx - (-view.field.half_length), by - 0.0)
+        kick_towards_xy(view, order, bx + ux * 2.0, by + uy * 2.0, 5.0)
         return Status.RUNNING
 
 
@@ -500,33 +549,44 @@ def _intercept(view: RobotView, slack: float = 0.1) -> np.ndarray | None:
     """Where to meet a ball kicked at our goal: the point of its tracked path nearest the
     robot, kept in front of our goal line; None unless it is moving fast enough towards our
     goal that its path crosses the goal line within ``slack`` of the mouth."""
-    ball, v = view.ball, view.ball_velocity
-    speed = float(np.hypot(*v))
+    meet = _intercept_xy(view, *xy(view.pose), slack)
+    return None if meet is None else np.array(meet)
+
+
+def _intercept_xy(view: RobotView, px: float, py: float,
+                  slack: float = 0.1) -> tuple[float, float] | None:
+    """:func:`_intercept` in floats, for a robot at (``px``, ``py``)."""
+    bx, by = xy(view.ball)
+    vx, vy = xy(view.ball_velocity)
+    speed = hypot(vx, vy)
     line = -view.field.half_length
-    if speed < KICKED_SPEED or v[0] >= -0.1 * speed:
+    if speed < KICKED_SPEED or vx >= -0.1 * speed:
         return None
-    t = (line - float(ball[0])) / float(v[0])  # s to the goal line
-    y_line = float(ball[1] + v[1] * t)
+    t = (line - bx) / vx  # s to the goal line
+    y_line = by + vy * t
     if abs(y_line) > view.field.goal_width / 2 + slack:
         return None
-    u = v / speed
-    along = float((view.position - ball) @ u)
+    ux, uy = vx / speed, vy / speed
+    along = (px - bx) * ux + (py - by) * uy
     front = line + ROBOT_RADIUS + 0.02
-    reach = (front - float(ball[0])) / float(u[0])  # along the path to where x = front
+    reach = (front - bx) / ux  # along the path to where x = front
     along = min(max(along, 0.0), max(reach, 0.0))
-    return ball + u * along
+    return bx + ux * along, by + uy * along
 
 
 def _ball_goal_line(view: RobotView, lo: float, hi: float) -> np.ndarray:
     """On the ball's line to our goal's centre, ``lo``..``hi`` from the centre but never at
     or beyond the ball (a ball inside ``lo``: half-way between it and the goal)."""
-    goal = view.our_goal
-    d = float(np.hypot(*(view.ball - goal)))
+    gx = -view.field.half_length
+    bx, by = xy(view.ball)
+    dx, dy = bx - gx, by - 0.0
+    d = hypot(dx, dy)
     if d - TOUCH - 0.05 < lo:
         out = max(d / 2, ROBOT_RADIUS + 0.03)
     else:
         out = min(d - TOUCH - 0.05, hi)
-    return goal + _unit(view.ball - goal) * out
+    ux, uy = unit(dx, dy)
+    return np.array([gx + ux * out, 0.0 + uy * out])
 
 
 class Block(Tactic):
@@ -588,12 +648,17 @@ class Mark(Tactic):
             point = _screen_point(view, opponent)
             order.go_to(_inside(view, point), _angle(view.ball - point))
             return Status.RUNNING
-        towards = {"from_ball": view.ball, "from_our_goal": view.our_goal,
-                   "from_their_goal": view.their_goal}[source]
+        bx, by = xy(view.ball)
+        hl = view.field.half_length
+        tx, ty = {"from_ball": (bx, by), "from_our_goal": (-hl, 0.0),
+                  "from_their_goal": (hl, 0.0)}[source]
         gap = 0.25
-        point = opponent + _unit(towards - opponent) * min(
-            gap, max(float(np.hypot(*(towards - opponent))) - TOUCH, 0.0))
-        order.go_to(_inside(view, point), _angle(view.ball - point))
+        ox, oy = xy(opponent)
+        dx, dy = tx - ox, ty - oy
+        ux, uy = unit(dx, dy)
+        reach = min(gap, max(hypot(dx, dy) - TOUCH, 0.0))
+        x, y = ox + ux * reach, oy + uy * reach
+        order.go_to(_inside_xy(view, x, y), math.atan2(by - y, bx - x))
         return Status.RUNNING
 
 
@@ -603,10 +668,11 @@ class PositionForPass(Tactic):
     name = "position_for_pass"
 
     def step(self, view: RobotView, order: Order) -> Status:
-        point = _inside(view, _resolve(view, self.arg("region")))
-        order.go_to(point, _angle(view.ball - point))
-        return Status.SUCCEEDED if np.hypot(*(view.position - point)) < AT_POSITION \
-            else Status.RUNNING
+        x, y = _inside_xy(view, *_resolve_xy(view, self.arg("region")))
+        bx, by = xy(view.ball)
+        order.go_to((x, y), math.atan2(by - y, bx - x))
+        px, py = xy(view.pose)
+        return Status.SUCCEEDED if hypot(px - x, py - y) < AT_POSITION else Status.RUNNING
 
 
 class PositionForRebound(PositionForPass):
@@ -661,11 +727,19 @@ KEEPER_LEAD = 0.2
 def _mouth_angle(view: RobotView) -> tuple[np.ndarray, float]:
     """The bisector (unit, from the ball) of the angle our goal mouth makes at the ball,
     and half that angle (rad)."""
-    line = -view.field.half_length
-    posts = np.array([[line, view.field.goal_width / 2], [line, -view.field.goal_width / 2]])
-    to_posts = [_unit(p - view.ball) for p in posts]
-    half = 0.5 * math.acos(float(np.clip(to_posts[0] @ to_posts[1], -1.0, 1.0)))
-    return _unit(to_posts[0] + to_posts[1]), half
+    bisector, half = _mouth_angle_xy(view)
+    return np.array(bisector), half
+
+
+def _mouth_angle_xy(view: RobotView) -> tuple[tuple[float, float], float]:
+    """:func:`_mouth_angle` in floats."""
+    f = view.field
+    line, post = -f.half_length, f.goal_width / 2
+    bx, by = xy(view.ball)
+    ax, ay = unit(line - bx, post - by)
+    cx, cy = unit(line - bx, -f.goal_width / 2 - by)
+    half = 0.5 * math.acos(min(max(ax * cx + ay * cy, -1.0), 1.0))
+    return unit(ax + cx, ay + cy), half
 
 
 def guard_point(view: RobotView, step_out: float) -> np.ndarray:
@@ -675,24 +749,31 @@ def guard_point(view: RobotView, step_out: float) -> np.ndarray:
     reach (the angle narrowed as far as is safe). A goalie off that line heads for it
     first, square to it (the quickest way to cover the ball's straight line), and steps
     out along it as it arrives."""
+    return np.array(_guard_point_xy(view, step_out, _mouth_angle_xy(view)))
+
+
+def _guard_point_xy(view: RobotView, step_out: float,
+                    mouth: tuple[tuple[float, float], float]) -> tuple[float, float]:
+    """:func:`guard_point` in floats, given :func:`_mouth_angle_xy`."""
     f = view.field
-    ball = view.ball
+    bx, by = xy(view.ball)
     line = -f.half_length
-    bisector, half = _mouth_angle(view)
+    (ux, uy), half = mouth
     front = line + ROBOT_RADIUS + 0.02
-    if bisector[0] > -1e-3 or ball[0] <= front:  # the ball level with or behind our line
-        return np.array([front, float(np.clip(ball[1], -f.goal_width / 2, f.goal_width / 2))])
-    to_line = (front - float(ball[0])) / float(bisector[0])  # ball to the front line, m
+    if ux > -1e-3 or bx <= front:  # the ball level with or behind our line
+        return front, min(max(by, -f.goal_width / 2), f.goal_width / 2)
+    to_line = (front - bx) / ux  # ball to the front line, m
     cover = TOUCH / max(math.sin(half), 1e-6)  # at this distance from the ball it covers all
     distance = min(max(cover, to_line - step_out, TOUCH + 0.12), to_line)
-    rel = view.position - ball
-    along = float(rel @ bisector)
-    off = abs(float(rel[0] * bisector[1] - rel[1] * bisector[0]))
+    px, py = xy(view.pose)
+    rx, ry = px - bx, py - by
+    along = rx * ux + ry * uy
+    off = abs(rx * uy - ry * ux)
     distance = min(max(distance, along - 0.1 - 2 * off), to_line)
-    point = ball + bisector * distance
-    if point[0] < front + 0.1:  # on the goal line: between the posts
-        point[1] = min(max(point[1], -f.goal_width / 2), f.goal_width / 2)
-    return _inside(view, point)
+    x, y = bx + ux * distance, by + uy * distance
+    if x < front + 0.1:  # on the goal line: between the posts
+        y = min(max(y, -f.goal_width / 2), f.goal_width / 2)
+    return _inside_xy(view, x, y)
 
 
 def shot_line(view: RobotView, slack: float = 0.1) -> np.ndarray | None:
@@ -702,21 +783,33 @@ def shot_line(view: RobotView, slack: float = 0.1) -> np.ndarray | None:
     few degrees of the kick, the view has no opponent headings). None unless the opponent
     nearest the ball is at it (:data:`SHOOTER_REACH`) and that line crosses our goal line
     within ``slack`` (m) of the mouth."""
-    opponents = view.seen_opponents
-    if not len(opponents):
+    u = _shot_line_xy(view, slack)
+    return None if u is None else np.array(u)
+
+
+def _seen_opponents_xy(view: RobotView) -> list[tuple[float, float]]:
+    """:attr:`RobotView.seen_opponents` as floats."""
+    opponents = np.asarray(view.opponents, dtype=float).reshape(-1, 2).tolist()
+    return [(x, y) for (x, y), seen in zip(opponents, np.asarray(view.opponent_seen).tolist(),
+                                           strict=True) if seen]
+
+
+def _shot_line_xy(view: RobotView, slack: float = 0.1) -> tuple[float, float] | None:
+    """:func:`shot_line` in floats."""
+    bx, by = xy(view.ball)
+    nearest, gap = None, math.inf
+    for ox, oy in _seen_opponents_xy(view):
+        d = hypot(bx - ox, by - oy)
+        if nearest is None or d < gap:
+            nearest, gap = (bx - ox, by - oy), d
+    if nearest is None or gap > SHOOTER_REACH:
         return None
-    ball = view.ball
-    rel = ball - opponents
-    gaps = np.hypot(rel[:, 0], rel[:, 1])
-    k = int(np.argmin(gaps))
-    if gaps[k] > SHOOTER_REACH:
-        return None
-    u = _unit(rel[k])
+    ux, uy = unit(*nearest)
     line = -view.field.half_length
-    if u[0] > -0.1:  # not towards our goal line
+    if ux > -0.1:  # not towards our goal line
         return None
-    y_line = float(ball[1] + u[1] * (line - float(ball[0])) / float(u[0]))
-    return u if abs(y_line) <= view.field.goal_width / 2 + slack else None
+    y_line = by + uy * (line - bx) / ux
+    return (ux, uy) if abs(y_line) <= view.field.goal_width / 2 + slack else None
 
 
 def cover_point(view: RobotView, u: np.ndarray, guard: np.ndarray) -> np.ndarray:
@@ -725,18 +818,25 @@ def cover_point(view: RobotView, u: np.ndarray, guard: np.ndarray) -> np.ndarray
     (none once it covers the whole mouth, as at a penalty): the robot's cover stays inside
     the mouth, the side the shot is not lined up for opened no wider than the robot's
     width allows."""
-    ball = view.ball
-    to_guard = guard - ball
-    d_guard = float(np.hypot(*to_guard))
+    return np.array(_cover_point_xy(view, xy(u), xy(guard), _mouth_angle_xy(view)[1]))
+
+
+def _cover_point_xy(view: RobotView, u: tuple[float, float], guard: tuple[float, float],
+                    half: float) -> tuple[float, float]:
+    """:func:`cover_point` in floats, given half the mouth's angle at the ball."""
+    bx, by = xy(view.ball)
+    gx, gy = guard
+    tx, ty = gx - bx, gy - by
+    d_guard = hypot(tx, ty)
     if d_guard < 1e-6:
         return guard
-    _, half = _mouth_angle(view)
     room = max(half - math.asin(min(1.0, TOUCH / d_guard)), 0.0)
-    bis = _angle(to_guard)
-    turn = min(max(_wrap(_angle(u) - bis), -room), room)
-    point = ball + d_guard * np.array([math.cos(bis + turn), math.sin(bis + turn)])
-    point[0] = max(point[0], -view.field.half_length + ROBOT_RADIUS + 0.02)
-    return _inside(view, point)
+    bis = math.atan2(ty, tx)
+    turn = min(max(_wrap(math.atan2(u[1], u[0]) - bis), -room), room)
+    x = bx + d_guard * math.cos(bis + turn)
+    y = by + d_guard * math.sin(bis + turn)
+    x = max(x, -view.field.half_length + ROBOT_RADIUS + 0.02)
+    return _inside_xy(view, x, y)
 
 
 def _keeper_intercept(view: RobotView) -> np.ndarray | None:
@@ -744,11 +844,17 @@ def _keeper_intercept(view: RobotView) -> np.ndarray | None:
     velocity: it meets the ball's path square to it without first braking what it was
     doing (a goalie stepping out keeps stepping out, its whole acceleration across the
     path)."""
-    if _intercept(view) is None:
+    meet = _keeper_intercept_xy(view)
+    return None if meet is None else np.array(meet)
+
+
+def _keeper_intercept_xy(view: RobotView) -> tuple[float, float] | None:
+    """:func:`_keeper_intercept` in floats."""
+    px, py = xy(view.pose)
+    if _intercept_xy(view, px, py) is None:
         return None
-    pose = view.pose.copy()
-    pose[:2] = view.position + view.velocity * KEEPER_LEAD
-    return _intercept(replace(view, pose=pose))
+    vx, vy = xy(view.velocity)
+    return _intercept_xy(view, px + vx * KEEPER_LEAD, py + vy * KEEPER_LEAD)
 
 
 class Goalie(Tactic):
@@ -770,21 +876,24 @@ class Goalie(Tactic):
         self._clear: Clear | None = None
 
     def _should_clear(self, view: RobotView) -> bool:
-        ball = view.ball
+        bx, by = xy(view.ball)
         depth, half_width = self.AREA
-        inside = ball[0] < -view.field.half_length + depth and abs(ball[1]) < half_width
-        if not inside or float(np.hypot(*view.ball_velocity)) > 0.3:
+        inside = bx < -view.field.half_length + depth and abs(by) < half_width
+        if not inside or hypot(*xy(view.ball_velocity)) > 0.3:
             return False
-        mine = float(np.hypot(*(view.position - ball)))
-        rel = view.seen_opponents - ball
-        theirs = float(np.min(np.hypot(rel[:, 0], rel[:, 1]))) if len(rel) else math.inf
+        px, py = xy(view.pose)
+        mine = hypot(px - bx, py - by)
+        theirs = min((hypot(ox - bx, oy - by) for ox, oy in _seen_opponents_xy(view)),
+                     default=math.inf)
         return theirs > max(mine, 0.35)
 
     def step(self, view: RobotView, order: Order) -> Status:
-        meet = _keeper_intercept(view)
+        bx, by = xy(view.ball)
+        meet = _keeper_intercept_xy(view)
         if meet is not None:
             self._clear = None
-            order.go_to(_inside(view, meet), _angle(view.ball - meet))
+            mx, my = meet
+            order.go_to(_inside_xy(view, mx, my), math.atan2(by - my, bx - mx))
             return Status.RUNNING
         if self._should_clear(view):
             self._clear = self._clear or Clear()
@@ -792,11 +901,13 @@ class Goalie(Tactic):
                 self._clear = None
             return Status.RUNNING
         self._clear = None
-        point = guard_point(view, self.STEP_OUT)
-        u = shot_line(view)
+        mouth = _mouth_angle_xy(view)
+        point = _guard_point_xy(view, self.STEP_OUT, mouth)
+        u = _shot_line_xy(view)
         if u is not None:  # a shot lined up: lean to it
-            point = cover_point(view, u, point)
-        order.go_to(point, _angle(view.ball - point))
+            point = _cover_point_xy(view, u, point, mouth[1])
+        x, y = point
+        order.go_to(point, math.atan2(by - y, bx - x))
         return Status.RUNNING
 
 
