@@ -45,6 +45,11 @@ class ERRTConfig:
         goal_margin: how far beyond an obstacle's grown circle a target inside it is moved
             (the moved goal is then kept while it stays outside the circle:
             :func:`settle_goal`), m.
+        pool_blocks: how many refills' worth of random numbers the navigator draws at once
+            (:meth:`Navigator.refill`): a plan moves on to the next block where a refill
+            would have drawn a new pool, so the numbers a plan uses are the same for any
+            value (when nothing else draws from the navigator's Generator), and a compiled
+            caller goes back to Python for a refill this many times less often.
     """
 
     p_goal: float = 0.1
@@ -56,13 +61,14 @@ class ERRTConfig:
     clearance: float = 0.02
     wall_clearance: float = 0.01
     goal_margin: float = 0.02
+    pool_blocks: int = 1
 
     def __post_init__(self) -> None:
         if not (0 <= self.p_goal and 0 <= self.p_waypoint and self.p_goal + self.p_waypoint <= 1):
             raise ValueError(
                 f"need p_goal, p_waypoint >= 0 with sum <= 1, got {self.p_goal}, {self.p_waypoint}"
             )
-        for name in ("step", "max_nodes", "max_iterations", "cache_size"):
+        for name in ("step", "max_nodes", "max_iterations", "cache_size", "pool_blocks"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"ERRTConfig.{name} must be positive, got {getattr(self, name)!r}")
         if self.clearance < 0 or self.wall_clearance < 0 or not self.goal_margin >= 0:
@@ -415,6 +421,19 @@ def shortcut(path: np.ndarray, circles: np.ndarray, bounds: np.ndarray, first: i
 
 
 @numba.njit(cache=True)
+def pool_cursor(cursor: int, need: int, rows: int) -> int:
+    """Where a plan starts reading a pool of ``rows`` rows drawn as blocks of ``2 * need``
+    (:attr:`ERRTConfig.pool_blocks`): a cursor past ``need`` into its block, where a
+    refill of one block would have drawn a new pool, moves to the next block's start if
+    the pool holds one (else :meth:`Navigator.refill` has drawn a new pool first)."""
+    block = 2 * need
+    start = (cursor // block) * block
+    if cursor - start > need and start + 2 * block <= rows:
+        return start + block
+    return cursor
+
+
+@numba.njit(cache=True)
 def plan_path(
     start: np.ndarray,
     goal: np.ndarray,
@@ -455,7 +474,7 @@ def plan_path(
         path[first + 1, 0] = points[0, 0]
         path[first + 1, 1] = points[0, 1]
         return first + 2, 0, True, True, escaped
-    cursor = counts[1]
+    cursor = pool_cursor(counts[1], int(settings[3]) + nodes.shape[0] + 2, pool.shape[0])
     n, goal_node, best, used = grow_tree(
         points[1], points[0], circles, bounds, cache[: counts[0]],
         pool[cursor : cursor + int(settings[3])], settings[0], settings[1], settings[2],
@@ -564,11 +583,14 @@ class Navigator:
         """
         if self.counts[1] > self._last_safe_cursor:
             # at most one row per tree extension, then one per waypoint the path leaves
-            # in a full cache (a path holds at most max_nodes + 2 points)
+            # in a full cache (a path holds at most max_nodes + 2 points); blocks of twice
+            # that, a plan moving on to the next block once one more plan might not fit
+            # (:func:`pool_cursor`), the last block's such point the refill's
             need = self.config.max_iterations + self.config.max_nodes + 2
-            self.pool = self._rng.random((2 * need, 4))
+            blocks = self.config.pool_blocks
+            self.pool = self._rng.random((blocks * 2 * need, 4))
             self.counts[1] = 0
-            self._last_safe_cursor = need  # from here on one more plan might not fit
+            self._last_safe_cursor = (blocks - 1) * 2 * need + need
 
     @property
     def cache(self) -> np.ndarray:

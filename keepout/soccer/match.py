@@ -24,6 +24,7 @@ import numpy as np
 from numba.typed import List
 
 from keepout.compiled import entry_point
+from keepout.control.errt import ERRTConfig
 from keepout.control.tracker import predict_mean_into
 from keepout.engine import BallFilterConfig, Engine, controllers_for
 from keepout.engine.ball import ball_extrapolate_into
@@ -43,6 +44,11 @@ ROLLING_DECELERATION = BallFilterConfig().rolling_deceleration
 #: choices: the referee's "ball in play" once it has moved, and a limit for a kick never
 #: taken).
 KICKOFF_MOVED, KICKOFF_LIMIT = 0.05, 10.0
+#: each robot's navigator draws this many refills' worth of random numbers at once
+#: (:attr:`~keepout.control.errt.ERRTConfig.pool_blocks`: the same plans; ten robots
+#: replanning every frame otherwise send the compiled frames back to Python for a refill
+#: about one frame in three)
+POOL_BLOCKS = 8
 
 
 @dataclass
@@ -173,7 +179,8 @@ class Match:
                                  poses=poses, ball_position=ball)
         self.seed = seed
         self.decision_frames = decision_frames
-        self.controllers = controllers_for(self.world, [seed, 3])
+        self.controllers = controllers_for(self.world, [seed, 3],
+                                           errt_config=ERRTConfig(pool_blocks=POOL_BLOCKS))
         self.engine = Engine(self.world, self.controllers, referee=soccer_referee.address,
                              referee_params=self.world.task_params,
                              ball_filter=BallFilterConfig(
