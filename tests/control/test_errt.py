@@ -246,6 +246,31 @@ def test_the_random_pool_always_holds_a_whole_plan():
         assert nav.counts[1] <= len(nav.pool)
 
 
+def test_pool_blocks_give_the_same_plans_with_fewer_refills():
+    """A pool drawn as several refills' blocks at once: every plan the same, to the bit, as
+    with a pool drawn one refill at a time (a plan moves to the next block where a refill
+    drew a new pool), and the pool replaced several times less often."""
+    config = dict(cache_size=4, max_iterations=30, step=0.3, max_nodes=40)
+    navs = [_navigator(5, **config), _navigator(5, pool_blocks=4, **config)]
+    refills = [0, 0]
+    held = [None, None]
+    rng = np.random.default_rng(2)
+    for _ in range(300):
+        obstacles = np.column_stack([rng.uniform(-1, 1, (6, 2)), rng.uniform(0.1, 0.3, 6)])
+        start, goal = rng.uniform(-1.0, 1.0, 2), rng.uniform(-1.0, 1.0, 2)
+        plans = []
+        for k, nav in enumerate(navs):
+            plans.append(nav.plan(start, goal, obstacles))
+            refills[k] += nav.pool is not held[k]
+            held[k] = nav.pool
+        np.testing.assert_array_equal(plans[0].path, plans[1].path)
+        np.testing.assert_array_equal(plans[0].nodes, plans[1].nodes)
+    assert refills[0] > 10  # refills happened, and crossed blocks
+    assert refills[1] <= refills[0] / 3
+    with pytest.raises(ValueError, match="pool_blocks"):
+        ERRTConfig(pool_blocks=0)
+
+
 @pytest.mark.parametrize("offset", [(0.0, 0.0), (0.03, -0.02), (0.0, 0.15), (-0.12, -0.1)])
 def test_a_target_inside_a_jittering_obstacle_keeps_one_goal(offset):
     """A target inside a tracked robot: its estimate jitters by a centimetre a frame, and
