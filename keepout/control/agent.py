@@ -400,10 +400,14 @@ class RobotController:
             self.target, self.heading = None, None
             goal[GOAL_MODE], goal[GOAL_HEADING], goal[GOAL_HOLD] = MODE_STOP, math.nan, math.nan
             return
-        target = np.asarray(xy, dtype=float)
-        if target.shape != (2,):
-            raise ValueError(f"target must be two finite numbers (m), got {xy!r}")
-        x, y = target.tolist()
+        if type(xy) is tuple and len(xy) == 2 and type(xy[0]) is float and type(xy[1]) is float:
+            x, y = xy  # a pair of floats (the engine's command record): no array round trip
+            target = None
+        else:
+            target = np.asarray(xy, dtype=float)
+            if target.shape != (2,):
+                raise ValueError(f"target must be two finite numbers (m), got {xy!r}")
+            x, y = target.tolist()
         if not math.isfinite(x + y):
             raise ValueError(f"target must be two finite numbers (m), got {xy!r}")
         if not self.field.contains((x, y)):
@@ -422,8 +426,9 @@ class RobotController:
                 f"inside the walls); clamped to {[reach_x, reach_y]}",
                 UnreachableTargetWarning, stacklevel=2)
             x, y = reach_x, reach_y
-            target = np.array([x, y])
-        self.target, self.heading = target, heading
+            target = None
+        self.target = np.array([x, y]) if target is None else target
+        self.heading = heading
         goal[GOAL_MODE], goal[GOAL_X], goal[GOAL_Y] = MODE_POSE, x, y
         goal[GOAL_HEADING] = math.nan if heading is None else heading
         goal[GOAL_HOLD] = math.nan  # the heading an omni robot keeps: taken at the next frame

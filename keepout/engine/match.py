@@ -60,6 +60,9 @@ def controllers_for(world: World, seed: int | Sequence[int] | None = None,
             for name, s in zip(names, seeds, strict=True)]
 
 
+_POSE, _VELOCITY = int(CommandMode.POSE), int(CommandMode.VELOCITY)  # the record's modes
+
+
 class FramesRun(NamedTuple):
     """What :meth:`Engine.advance` did: frames run and the referee's ruling (0: none)."""
 
@@ -197,17 +200,20 @@ class Engine:
         record = self.record
         if not record.written:
             return
-        rows = record.array
-        for i in sorted(record.written):
+        written = record.written
+        # every row at once when most were written (a decision writes every robot's)
+        rows = record.array.tolist() if 2 * len(written) > len(record) else None
+        for i in sorted(written):
             controller = self.controllers[i]
-            mode, x, y, heading, vx, vy, omega, *_ = rows[i].item()  # COMMAND_DTYPE's order
-            if mode == CommandMode.POSE:
+            mode, x, y, heading, vx, vy, omega, *_ = (  # COMMAND_DTYPE's order
+                record.array[i].item() if rows is None else rows[i])
+            if mode == _POSE:
                 controller.set_target((x, y), None if math.isnan(heading) else heading)
-            elif mode == CommandMode.VELOCITY:
+            elif mode == _VELOCITY:
                 controller.hold_velocity(vx, vy, omega)
             else:
                 controller.set_target(None)
-        record.written.clear()
+        written.clear()
 
     def _object_frame(self) -> int:
         """One frame through the objects' methods (before every tracker is ready)."""

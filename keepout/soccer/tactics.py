@@ -204,6 +204,17 @@ def _others_xy(view: RobotView) -> list[tuple[float, float]]:
             if math.isfinite(x) and math.isfinite(y)]
 
 
+def _nearest(points: list[tuple[float, float]], x: float, y: float) -> float:
+    """``min(hypot(px - x, py - y))`` over ``points`` (inf for none), the same double: the
+    squared distances pick the few that can be nearest (within rounding of the least), and
+    :func:`hypot` is taken of those only."""
+    squares = [((px - x) * (px - x) + (py - y) * (py - y), px, py) for px, py in points]
+    if not squares:
+        return math.inf
+    bound = min(squares)[0] * (1.0 + 1e-12)
+    return min(hypot(px - x, py - y) for d, px, py in squares if d <= bound)
+
+
 def _clear_side(view: RobotView, out: np.ndarray) -> np.ndarray:
     """The direction nearest ``out`` (from the ball into the field) from which the ball can
     be taken: the robot's point there on the field and clear of every other robot (a
@@ -224,7 +235,7 @@ def _clear_side_xy(view: RobotView, ox: float, oy: float) -> tuple[float, float]
         ix, iy = _inside_xy(view, x, y)
         if hypot(ix - x, iy - y) >= 0.01:
             continue  # off the field
-        room = min((hypot(rx - x, ry - y) for rx, ry in others), default=math.inf)
+        room = _nearest(others, x, y)
         if room > 2 * ROBOT_RADIUS + 0.03:
             return sx, sy
         if room > best_room:
