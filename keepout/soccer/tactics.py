@@ -588,6 +588,11 @@ def _intercept_xy(view: RobotView, px: float, py: float,
 def _ball_goal_line(view: RobotView, lo: float, hi: float) -> np.ndarray:
     """On the ball's line to our goal's centre, ``lo``..``hi`` from the centre but never at
     or beyond the ball (a ball inside ``lo``: half-way between it and the goal)."""
+    return np.array(_ball_goal_line_xy(view, lo, hi))
+
+
+def _ball_goal_line_xy(view: RobotView, lo: float, hi: float) -> tuple[float, float]:
+    """:func:`_ball_goal_line` in floats."""
     gx = -view.field.half_length
     bx, by = xy(view.ball)
     dx, dy = bx - gx, by - 0.0
@@ -597,7 +602,7 @@ def _ball_goal_line(view: RobotView, lo: float, hi: float) -> np.ndarray:
     else:
         out = min(d - TOUCH - 0.05, hi)
     ux, uy = unit(dx, dy)
-    return np.array([gx + ux * out, 0.0 + uy * out])
+    return gx + ux * out, 0.0 + uy * out
 
 
 class Block(Tactic):
@@ -608,16 +613,20 @@ class Block(Tactic):
     name = "block"
 
     def step(self, view: RobotView, order: Order) -> Status:
-        meet = _intercept(view)
+        bx, by = xy(view.ball)
+        meet = _intercept_xy(view, *xy(view.pose))
         if meet is not None:
-            order.go_to(_inside(view, meet), _angle(view.ball - meet))
+            mx, my = meet
+            order.go_to(_inside_xy(view, mx, my), math.atan2(by - my, bx - mx))
             return Status.RUNNING
-        point = _ball_goal_line(view, float(self.arg("min_dist")), float(self.arg("max_dist")))
+        x, y = _ball_goal_line_xy(view, float(self.arg("min_dist")),
+                                  float(self.arg("max_dist")))
         side = int(self.arg("side_pref"))
         if side:
-            normal = _unit(view.ball - view.our_goal)
-            point = point + side * ROBOT_RADIUS * np.array([-normal[1], normal[0]])
-        order.go_to(_inside(view, point), _angle(view.ball - point))
+            nx, ny = unit(bx - (-view.field.half_length), by - 0.0)
+            offset = side * ROBOT_RADIUS
+            x, y = x + offset * -ny, y + offset * nx
+        order.go_to(_inside_xy(view, x, y), math.atan2(by - y, bx - x))
         return Status.RUNNING
 
 
