@@ -61,6 +61,9 @@ def controllers_for(world: World, seed: int | Sequence[int] | None = None,
             for name, s in zip(names, seeds, strict=True)]
 
 
+_POSE, _VELOCITY = int(CommandMode.POSE), int(CommandMode.VELOCITY)  # the record's modes
+
+
 class FramesRun(NamedTuple):
     """What :meth:`Engine.advance` did: frames run and the referee's ruling (0: none)."""
 
@@ -200,17 +203,20 @@ class Engine:
         record = self.record
         if not record.written:
             return
-        rows = record.array
-        for i in sorted(record.written) if len(record.written) > 1 else record.written:
+        written = record.written
+        # every row at once when most were written (a decision writes every robot's)
+        rows = record.array.tolist() if 2 * len(written) > len(record) else None
+        for i in sorted(written) if len(written) > 1 else written:
             controller = self.controllers[i]
-            mode, x, y, heading, vx, vy, omega, *_ = rows[i].item()  # COMMAND_DTYPE's order
-            if mode == CommandMode.POSE:  # (the record's writes checked x, y are finite)
+            mode, x, y, heading, vx, vy, omega, *_ = (  # COMMAND_DTYPE's order
+                record.array[i].item() if rows is None else rows[i])
+            if mode == _POSE:  # (the record's writes checked x, y are finite)
                 controller.aim(x, y, None if math.isnan(heading) else heading)
-            elif mode == CommandMode.VELOCITY:
+            elif mode == _VELOCITY:
                 controller.hold_velocity(vx, vy, omega)
             else:
                 controller.set_target(None)
-        record.written.clear()
+        written.clear()
 
     def _object_frame(self) -> int:
         """One frame through the objects' methods (before every tracker is ready)."""
