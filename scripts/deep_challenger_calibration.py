@@ -22,6 +22,7 @@ from __future__ import annotations
 import argparse
 import time
 from dataclasses import replace
+from functools import cache
 
 import numpy as np
 
@@ -57,17 +58,25 @@ def goofspiel(args: argparse.Namespace, seed: int) -> list[tuple[int, float, flo
     return out
 
 
+@cache
+def _frozen_a(policy: int, train_steps: int) -> np.ndarray:
+    """A's behaviour table after WoLF self-play from seed ``policy`` (once per policy)."""
+    from keepout.learning.games.gridsoccer import GridSoccer, behaviour_table, soccer_config, train
+    from keepout.learning.phc import PHCVariant, PolicyHillClimber
+
+    a, b = (PolicyHillClimber(soccer_config(PHCVariant.WOLF)) for _ in "ab")
+    train(GridSoccer(np.random.default_rng(policy)), a, b, train_steps)
+    return behaviour_table(a)
+
+
 def gridsoccer(args: argparse.Namespace, seed: int) -> list[tuple[int, float, float]]:
     """Policy ``seed // --ppo-seeds`` (WoLF self-play from that seed), PPO seed
     ``seed % --ppo-seeds``: A's exact percent won at each checkpoint of one PPO run."""
-    from keepout.learning.games.gridsoccer import GridSoccer, behaviour_table, soccer_config, train
     from keepout.learning.games.gridsoccer_exact import best_response, induced_model, percent_won
-    from keepout.learning.phc import PHCVariant, PolicyHillClimber
 
     policy, ppo_seed = divmod(seed, args.ppo_seeds)
-    a, b = (PolicyHillClimber(soccer_config(PHCVariant.WOLF)) for _ in "ab")
-    train(GridSoccer(np.random.default_rng(policy)), a, b, args.train_steps)
-    table = behaviour_table(a)
+    ppo_seed += args.first_ppo_seed
+    table = _frozen_a(policy, args.train_steps)
     model_a = induced_model(table)
     exact = best_response(table).percent_won
     print(f"policy {policy}: WoLF after {args.train_steps} steps, exact best response leaves "
@@ -80,7 +89,7 @@ def gridsoccer(args: argparse.Namespace, seed: int) -> list[tuple[int, float, fl
 
     settings = replace(deep.GRIDSOCCER, **({"gamma": args.gamma} if args.gamma else {}))
     deep.gridsoccer_model(table, max(args.steps), ppo_seed, settings, args.steps, report,
-                          args.encoding)
+                          args.encoding, args.spread)
     return out
 
 
@@ -123,6 +132,10 @@ def main() -> None:
                         help="runs (grid soccer: policies x --ppo-seeds)")
     parser.add_argument("--ppo-seeds", type=int, default=1,
                         help="grid soccer: PPO seeds per frozen policy")
+    parser.add_argument("--first-ppo-seed", type=int, default=0,
+                        help="grid soccer: PPO seeds run from this one (add seeds to a run)")
+    parser.add_argument("--spread", type=float, default=deep.GRIDSOCCER_SPREAD,
+                        help="grid soccer: share of training games from a random state")
     parser.add_argument("--gamma", type=float, default=None,
                         help="grid soccer: PPO's discount (default deep.GRIDSOCCER's)")
     parser.add_argument("--encoding", choices=("state", "cells"),
@@ -134,6 +147,7 @@ def main() -> None:
     args = parser.parse_args()
     start = time.time()
     rows: dict[int, list[float]] = {}
+    best: dict[int, dict[int, float]] = {}  # grid soccer: steps -> policy -> best share
     if args.game == "gridsoccer":
         args.seeds *= args.ppo_seeds
     for seed in range(args.seeds):
@@ -141,12 +155,20 @@ def main() -> None:
                "gridsoccer-discount": discount_bound}[args.game]
         for steps, value, share in run(args, seed):
             rows.setdefault(steps, []).append(share)
+            if args.game == "gridsoccer":
+                kept = best.setdefault(steps, {})
+                policy = seed // args.ppo_seeds
+                kept[policy] = max(kept.get(policy, -np.inf), share)
             print(f"seed {seed}, {'gamma' if args.game.endswith('discount') else 'PPO'} "
                   f"{steps}: value {value:+.4f}, share of exact "
                   f"{100 * share:.1f}% ({time.time() - start:.0f} s)", flush=True)
     for steps, shares in rows.items():
         print(f"{steps}: share of exact {sample(100 * np.array(shares))}, min "
               f"{100 * min(shares):.1f}%")
+    for steps, by in best.items():  # a challenger searches: the best of its PPO seeds
+        shares = np.array(list(by.values()))
+        print(f"{steps}: best of {args.ppo_seeds} PPO seeds per policy, share of exact "
+              f"{sample(100 * shares)}, min {100 * shares.min():.1f}%")
 
 
 if __name__ == "__main__":

@@ -36,6 +36,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--deep-steps", type=numbers.count, default=None,
                         help="deep challenger's training steps (defaults: goofspiel 100000, "
                              "grid soccer 200000, keepout 100000 decisions; README)")
+    parser.add_argument("--deep-tries", type=numbers.count, default=1,
+                        help="grid soccer: PPO seeds the deep challenger trains, keeping the "
+                             "one that finds the lowest value (default 1; README)")
     parser.add_argument("--cards", type=numbers.at_least(2), default=4, help="goofspiel's n")
     parser.add_argument("--side", choices=SIDES,
                         help="keepout: the side POLICY plays; the challenger plays the other")
@@ -112,7 +115,7 @@ def _small_game(args: argparse.Namespace) -> int:
         results = gridsoccer_challenges(learner, args.challenger or ["grawolf", "exact"],
                                         args.trials or CHALLENGER_STEPS,
                                         args.eval_trials or 100_000, args.seed,
-                                        args.deep_steps)
+                                        args.deep_steps, args.deep_tries)
         unit = "% of goals"
     import dataclasses
 

@@ -148,10 +148,11 @@ def sampled_values(n: int, one, two, games: int, rng: np.random.Generator) -> np
 
 
 def gridsoccer_challenges(policy, kinds: Sequence[str], challenger_steps: int,
-                          eval_steps: int, seed: int, deep_steps: int | None = None
-                          ) -> list[ChallengeResult]:
+                          eval_steps: int, seed: int, deep_steps: int | None = None,
+                          deep_tries: int = 1) -> list[ChallengeResult]:
     """A frozen grid-soccer policy (A's seat, a PolicyHillClimber) against each kind; the
-    values are A's percent of goals (a deep challenger's scored exactly on the MDP)."""
+    values are A's percent of goals (a deep challenger's scored exactly on the MDP; the
+    best of ``deep_tries`` PPO seeds)."""
     from keepout.learning.games.gridsoccer import (
         behaviour_table,
         evaluate_challenger,
@@ -178,9 +179,11 @@ def gridsoccer_challenges(policy, kinds: Sequence[str], challenger_steps: int,
 
             steps = deep_steps or DEEP_STEPS["gridsoccer"]
             table = behaviour_table(policy)
-            pi_b = gridsoccer_challenger(table, steps, seed)
+            pi_b = gridsoccer_challenger(table, steps, seed, tries=deep_tries)
+            tried = f", best of {deep_tries} seeds" if deep_tries > 1 else ""
             out.append(ChallengeResult(kind, percent_won(induced_model(table), pi_b), 0.0,
-                                       f"PPO, {steps} steps; scored on the induced MDP"))
+                                       f"PPO, {steps} steps{tried}; scored on the induced "
+                                       "MDP"))
         else:
             out.append(ChallengeResult(kind, best_response(behaviour_table(policy)).percent_won,
                                        0.0, "MDP induced by the frozen policy, solved"))

@@ -202,25 +202,43 @@ GRIDSOCCER_ENCODING = "state"
 """The deep grid-soccer challenger's observation: the joint state one-hot (README: with
 the cells one-hot, PPO recovered far less of the exploitability)."""
 
+GRIDSOCCER_SPREAD = 0.0
+"""The share of the deep grid-soccer challenger's training games started from a uniformly
+drawn state rather than kick-off (exploring starts; evaluation always starts at kick-off)."""
+
 
 def gridsoccer_challenger(pi_a: np.ndarray, steps: int, seed: int,
                           settings: PPOSettings = GRIDSOCCER,
-                          encoding: str = GRIDSOCCER_ENCODING) -> np.ndarray:
+                          encoding: str = GRIDSOCCER_ENCODING, tries: int = 1) -> np.ndarray:
     """A PPO challenger in grid soccer's B seat against A's behaviour table ``pi_a``; its
-    greedy policy as a deterministic table ``(N_STATES, N_ACTIONS)``."""
-    return gridsoccer_table(gridsoccer_model(pi_a, steps, seed, settings, encoding=encoding),
-                            encoding)
+    greedy policy as a deterministic table ``(N_STATES, N_ACTIONS)``.
+
+    A challenger is a search for the worst case, and one PPO run can settle early on a poor
+    move (README): with ``tries`` > 1, PPO seeds ``seed .. seed + tries - 1`` each train
+    ``steps`` and the one that holds A to the fewest goals (scored exactly on the induced
+    MDP) is kept, at ``tries`` times the cost."""
+    if int(tries) != tries or tries < 1:
+        raise ValueError(f"deep challenger tries must be a positive integer, got {tries!r}")
+    from keepout.learning.games.gridsoccer_exact import induced_model, percent_won
+
+    model_a = induced_model(pi_a)
+    tables = [gridsoccer_table(gridsoccer_model(pi_a, steps, seed + k, settings,
+                                                encoding=encoding), encoding)
+              for k in range(int(tries))]
+    return min(tables, key=lambda table: percent_won(model_a, table))
 
 
 def gridsoccer_model(pi_a: np.ndarray, steps: int, seed: int,
                      settings: PPOSettings = GRIDSOCCER, at_steps: Sequence[int] = (),
                      report: Callable[[object], None] | None = None,
-                     encoding: str = GRIDSOCCER_ENCODING):
+                     encoding: str = GRIDSOCCER_ENCODING, spread: float = GRIDSOCCER_SPREAD):
     """The PPO model behind :func:`gridsoccer_challenger`, trained on ``settings.n_envs``
     games of ``keepout/GridSoccer-v0`` stepped together
     (:class:`~keepout.learning.games.gridsoccer_batch.BatchGridSoccer`, observations in
-    ``encoding``); ``at_steps`` and ``report`` as :func:`train_ppo`'s."""
-    return train_ppo(None, steps, seed, settings, make_vec=gridsoccer_vec(pi_a, encoding),
+    ``encoding``, a share ``spread`` of games from a random state); ``at_steps`` and
+    ``report`` as :func:`train_ppo`'s."""
+    return train_ppo(None, steps, seed, settings,
+                     make_vec=gridsoccer_vec(pi_a, encoding, spread),
                      at_steps=at_steps, report=report)
 
 
@@ -284,7 +302,7 @@ def keepout_challenger(policy: str, side: str, steps: int, eval_trials: int, see
     return KeepoutChallenge(np.array(returns), np.array(scored, dtype=float))
 
 
-def gridsoccer_vec(opponent, encoding: str = GRIDSOCCER_ENCODING
+def gridsoccer_vec(opponent, encoding: str = GRIDSOCCER_ENCODING, spread: float = 0.0
                    ) -> Callable[[int, int], object]:
     """A maker of :class:`~keepout.learning.games.gridsoccer_batch.BatchGridSoccer` as a
     Stable-Baselines3 VecEnv (``make_vec`` of :func:`train_ppo`)."""
@@ -296,7 +314,8 @@ def gridsoccer_vec(opponent, encoding: str = GRIDSOCCER_ENCODING
 
     class GridSoccerVec(VecEnv):
         def __init__(self, copies: int, seed: int) -> None:
-            self.game = BatchGridSoccer(opponent, copies, seed, encoding=encoding)
+            self.game = BatchGridSoccer(opponent, copies, seed, encoding=encoding,
+                                        spread=spread)
             self.render_mode = None
             super().__init__(copies, spaces.Box(0.0, 1.0, self.game.table.shape[1:],
                                                 np.float32), spaces.Discrete(N_ACTIONS))

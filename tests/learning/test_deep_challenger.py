@@ -87,6 +87,23 @@ def test_deep_challenger_same_seed_same_policy():
     assert np.array_equal(first, gridsoccer_challenger(table, 128, 5, tiny))
 
 
+def test_deep_gridsoccer_challenger_keeps_the_best_of_its_tries():
+    """``tries``: PPO seeds seed, seed + 1, ... each train, and the one holding A to the
+    fewest goals (exact, on the induced MDP) is kept; a count below 1 is refused."""
+    from keepout.learning.deep import PPOSettings, gridsoccer_challenger
+    from keepout.learning.games.gridsoccer_exact import induced_model, percent_won
+
+    tiny = PPOSettings(n_envs=2, n_steps=64, batch_size=64, n_epochs=2)
+    table = np.random.default_rng(4).dirichlet(np.ones(N_ACTIONS), size=N_STATES)
+    model = induced_model(table)
+    single = [percent_won(model, gridsoccer_challenger(table, 256, seed, tiny))
+              for seed in (5, 6, 7)]
+    best = percent_won(model, gridsoccer_challenger(table, 256, 5, tiny, tries=3))
+    assert best == min(single)
+    with pytest.raises(ValueError, match="deep challenger tries must be a positive integer"):
+        gridsoccer_challenger(table, 256, 5, tiny, tries=0)
+
+
 def test_gridsoccer_env_rewards_b_and_ends_a_game_at_a_goal():
     env = gymnasium.make("keepout/GridSoccer-v0", opponent="random", max_steps=50).unwrapped
     obs, _ = env.reset(seed=1)

@@ -84,3 +84,22 @@ def test_state_encoding_is_one_joint_one_hot_in_both_envs():
     assert obs.shape == (N_STATES,) and obs[env.game.state] == 1.0 and obs.sum() == 1.0
     with pytest.raises(ValueError, match="grid soccer encodings are cells, state"):
         GridSoccerEnv(encoding="pixels")
+
+
+def test_exploring_starts_draw_reachable_states_and_keep_the_rest_at_kickoff():
+    """``spread``: that share of games starts from a uniformly drawn reachable state (the
+    two players apart), the rest from kick-off; a share outside [0, 1] is refused."""
+    from keepout.learning.games.gridsoccer_batch import reachable_states
+    from keepout.learning.games.gridsoccer_exact import START_STATES, _decode
+
+    reachable = reachable_states()
+    assert len(reachable) == 760 and all(_decode(s)[0] != _decode(s)[1] for s in reachable)
+    game = BatchGridSoccer("random", 4000, 2, encoding="state", spread=1.0)
+    drawn = game.reset().argmax(axis=1)
+    assert np.isin(drawn, reachable).all() and len(np.unique(drawn)) > 700
+    half = BatchGridSoccer("random", 4000, 2, encoding="state", spread=0.5)
+    at_kickoff = np.isin(half.reset().argmax(axis=1), START_STATES).mean()
+    assert at_kickoff == pytest.approx(0.5, abs=0.05)
+    assert np.isin(BatchGridSoccer("random", 64, 2).state, START_STATES).all()
+    with pytest.raises(ValueError, match=r"spread must be a share in \[0, 1\], got 1.5"):
+        BatchGridSoccer("random", 8, 0, spread=1.5)

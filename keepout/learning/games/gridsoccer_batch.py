@@ -7,8 +7,10 @@ table of every (state, A's action, B's action, order) outcome that the exact mod
 table as :class:`~keepout.learning.games.gridsoccer_env.GridSoccerEnv` does; a game starts
 from :data:`~keepout.learning.games.gridsoccer.START` with possession drawn at random, ends
 at the first goal (B's reward +1, A's goal -1) or is truncated after ``max_steps``.
-Observations are :func:`~keepout.learning.games.gridsoccer_env.observe`'s, in either
-encoding.
+With ``spread`` > 0 that share of games starts instead from a state drawn uniformly from
+the reachable ones (exploring starts, for training only: a challenger that only ever
+starts at kick-off learns late what the states beyond it are worth). Observations are
+:func:`~keepout.learning.games.gridsoccer_env.observe`'s, in either encoding.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ from functools import cache
 
 import numpy as np
 
-from keepout.learning.games.gridsoccer import N_ACTIONS, N_STATES
+from keepout.learning.games.gridsoccer import COLS, N_ACTIONS, N_STATES, ROWS
 from keepout.learning.games.gridsoccer_env import observe, opponent_table
 
 
@@ -31,6 +33,13 @@ def observations(encoding: str = "cells") -> np.ndarray:
 
 
 OBSERVATIONS = observations("cells")
+
+
+@cache
+def reachable_states() -> np.ndarray:
+    """The states a game can be in: the two players on different cells (760 of 800)."""
+    cells = np.arange(N_STATES) // 2
+    return np.flatnonzero(cells // (ROWS * COLS) != cells % (ROWS * COLS))
 
 
 @dataclass(frozen=True)
@@ -47,28 +56,37 @@ class BatchStep:
 
 class BatchGridSoccer:
     """``copies`` games of B against A's frozen ``opponent`` (a behaviour table, a saved
-    PHC policy or ``"random"``), each reset as soon as it ends."""
+    PHC policy or ``"random"``), each reset as soon as it ends; a share ``spread`` of them
+    from a uniformly drawn reachable state, the rest from kick-off."""
 
     def __init__(self, opponent, copies: int, seed: int, max_steps: int = 1000,
-                 encoding: str = "cells") -> None:
+                 encoding: str = "cells", spread: float = 0.0) -> None:
         from keepout.learning.games.gridsoccer_exact import START_STATES, _outcomes
 
         if int(copies) != copies or copies < 1:
             raise ValueError(f"copies must be a positive integer, got {copies!r}")
         if int(max_steps) != max_steps or max_steps < 1:
             raise ValueError(f"max_steps must be a positive integer, got {max_steps!r}")
+        if not 0.0 <= spread <= 1.0:
+            raise ValueError(f"spread must be a share in [0, 1], got {spread!r}")
         self.table = observations(encoding)
         self.cumulative = np.cumsum(opponent_table(opponent), axis=1)
         # successor of (s, x, y, order), flattened in that order (-1: A scored, -2: B)
         self.next = _outcomes()[3]
         self.starts = np.array(START_STATES)
+        self.spread = float(spread)
+        self.reachable = reachable_states()
         self.copies, self.max_steps = int(copies), int(max_steps)
         self.rng = np.random.default_rng(seed)
         self.state = self._starts(self.copies)
         self.steps = np.zeros(self.copies, dtype=np.int64)
 
     def _starts(self, k: int) -> np.ndarray:
-        return self.starts[self.rng.integers(2, size=k)]
+        kick_off = self.starts[self.rng.integers(2, size=k)]
+        if not self.spread:
+            return kick_off
+        drawn = self.reachable[self.rng.integers(len(self.reachable), size=k)]
+        return np.where(self.rng.random(k) < self.spread, drawn, kick_off)
 
     def observe(self) -> np.ndarray:
         return self.table[self.state]
