@@ -70,11 +70,12 @@ def _frozen_a(policy: int, train_steps: int) -> np.ndarray:
 
 
 def gridsoccer(args: argparse.Namespace, seed: int) -> list[tuple[int, float, float]]:
-    """Policy ``seed // --ppo-seeds`` (WoLF self-play from that seed), PPO seed
-    ``seed % --ppo-seeds``: A's exact percent won at each checkpoint of one PPO run."""
+    """Policy ``seed % --seeds`` (WoLF self-play from that seed), PPO seed
+    ``--first-ppo-seed + seed // --seeds`` (every policy's first PPO seed, then every
+    policy's second, ...): A's exact percent won at each checkpoint of one PPO run."""
     from keepout.learning.games.gridsoccer_exact import best_response, induced_model, percent_won
 
-    policy, ppo_seed = divmod(seed, args.ppo_seeds)
+    ppo_seed, policy = divmod(seed, args.policies)
     ppo_seed += args.first_ppo_seed
     table = _frozen_a(policy, args.train_steps)
     model_a = induced_model(table)
@@ -148,6 +149,7 @@ def main() -> None:
     start = time.time()
     rows: dict[int, list[float]] = {}
     best: dict[int, dict[int, float]] = {}  # grid soccer: steps -> policy -> best share
+    args.policies = args.seeds
     if args.game == "gridsoccer":
         args.seeds *= args.ppo_seeds
     for seed in range(args.seeds):
@@ -157,7 +159,7 @@ def main() -> None:
             rows.setdefault(steps, []).append(share)
             if args.game == "gridsoccer":
                 kept = best.setdefault(steps, {})
-                policy = seed // args.ppo_seeds
+                policy = seed % args.policies
                 kept[policy] = max(kept.get(policy, -np.inf), share)
             print(f"seed {seed}, {'gamma' if args.game.endswith('discount') else 'PPO'} "
                   f"{steps}: value {value:+.4f}, share of exact "
