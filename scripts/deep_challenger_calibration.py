@@ -9,12 +9,15 @@ WoLF-PHC trains ``--train-steps`` in self-play from each of ``--seeds`` seeds, A
 (its ε-projected behaviour) and ``--ppo-seeds`` PPO runs each train as B through
 ``keepout/GridSoccer-v0`` (its games stepped together, ``gridsoccer_batch``), scored exactly
 on the induced MDP at each checkpoint of ``--steps``; share = (50 - A's percent won) /
-(50 - A's percent against the exact best response). Shares are summarised with 95%
-intervals over the runs.
+(50 - A's percent against the exact best response). Every policy's first PPO seed runs
+before any policy's second (``--first-ppo-seed`` adds seeds to an earlier run); the best
+of the PPO seeds per policy is summarised too (a challenger searching for the worst case;
+``deep.gridsoccer_challenger(tries=k)``); ``--spread`` starts that share of training games
+from a random state. Shares are summarised with 95% intervals over the runs.
 
     python scripts/deep_challenger_calibration.py --game goofspiel --steps 25000 50000 100000
-    python scripts/deep_challenger_calibration.py --game gridsoccer --seeds 2 --ppo-seeds 2 \
-        --steps 100000 200000 400000
+    python scripts/deep_challenger_calibration.py --game gridsoccer --seeds 4 --ppo-seeds 2 \
+        --steps 100000 150000 200000
 """
 
 from __future__ import annotations

@@ -80,6 +80,9 @@ def main() -> None:
     parser.add_argument("--eval-games", type=int, default=1_000)
     parser.add_argument("--deep-steps", type=int, default=0,
                         help="PPO steps of the deep challenger (0: leave it out)")
+    parser.add_argument("--skip-random", action="store_true",
+                        help="leave out the random policy R (its challengers cost as much "
+                             "as a learner's)")
     parser.add_argument("--small", action="store_true",
                         help="4 runs of 10,000 training games")
     args = parser.parse_args()
@@ -105,10 +108,11 @@ def main() -> None:
             worst = min(found, key=found.get)
             finders.setdefault(name, []).append(worst)
             print(f"run {run}, {name}: worst case found by {worst}", flush=True)
-        for kind, v in worst_cases(n, UniformPolicy(), run, args.thesis_games,
-                                   args.full_games, args.eval_games,
-                                   args.deep_steps).items():
-            values[kind].setdefault("random", []).append(v)
+        if not args.skip_random:
+            for kind, v in worst_cases(n, UniformPolicy(), run, args.thesis_games,
+                                       args.full_games, args.eval_games,
+                                       args.deep_steps).items():
+                values[kind].setdefault("random", []).append(v)
         print(f"run {run} done ({time.time() - start:.0f} s)", flush=True)
         if run >= 1:
             report(values, n, run + 1, args)
@@ -121,7 +125,7 @@ def report(values: dict[str, dict[str, list[float]]], n: int, runs: int, args) -
     print(f"\ngoofspiel n = {n}: worst-case value (fraction of the points) after "
           f"{args.train_games} self-play games, {runs} runs, 95% intervals over runs; "
           f"thesis challenger {args.thesis_games} games, full-strength {args.full_games}")
-    names = (*VARIANTS, "random")
+    names = (*VARIANTS, *(() if args.skip_random else ("random",)))
     print("| challenger | " + " | ".join(names) + " | WoLF > Fast (p) | WoLF > Slow (p) |")
     print("|---" * (len(names) + 3) + "|")
     for kind, by in values.items():
