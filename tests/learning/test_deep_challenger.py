@@ -176,6 +176,32 @@ def test_goofspiel_command_prints_each_kind_and_the_worst(tmp_path, capsys):
     assert values["exact"] <= values["deep"] + 1e-12  # nothing beats the exact answer
 
 
+def test_gridsoccer_command_keeps_the_best_of_the_deep_tries(tmp_path, capsys):
+    """``--deep-tries 2``: the deep row says it kept the best of 2 PPO seeds, and is no
+    better for A than the single seed it started from; ``--deep-tries 0`` is refused."""
+    from keepout.cli import main
+    from keepout.learning.games.gridsoccer import GridSoccer, soccer_config, train
+    from keepout.learning.phc import PHCVariant, PolicyHillClimber
+
+    a, b = (PolicyHillClimber(soccer_config(PHCVariant.WOLF)) for _ in "ab")
+    train(GridSoccer(np.random.default_rng(1)), a, b, 2000)
+    path = tmp_path / "a.npz"
+    a.save(path)
+    argv = ["challenge", str(path), "--game", "gridsoccer", "--challenger", "exact",
+            "--challenger", "deep", "--deep-steps", "256"]
+    values = []
+    for tries in ("1", "2"):
+        assert main([*argv, "--deep-tries", tries]) == 0
+        out = capsys.readouterr().out
+        assert ("best of 2 seeds" in out) == (tries == "2")
+        values.append(float(out.split("  deep")[1].split()[0]))
+        assert float(out.split("  exact")[1].split()[0]) <= values[-1] + 1e-9
+    assert values[1] <= values[0] + 1e-9
+    with pytest.raises(SystemExit):
+        main([*argv, "--deep-tries", "0"])
+    assert "--deep-tries: must be a whole number, at least 1" in capsys.readouterr().err
+
+
 def test_the_game_envs_and_challenge_command_never_import_torch():
     import subprocess
     import sys
