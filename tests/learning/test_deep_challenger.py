@@ -87,6 +87,23 @@ def test_deep_challenger_same_seed_same_policy():
     assert np.array_equal(first, gridsoccer_challenger(table, 128, 5, tiny))
 
 
+def test_deep_gridsoccer_challenger_keeps_the_best_of_its_tries():
+    """``tries``: PPO seeds seed, seed + 1, ... each train, and the one holding A to the
+    fewest goals (exact, on the induced MDP) is kept; a count below 1 is refused."""
+    from keepout.learning.deep import PPOSettings, gridsoccer_challenger
+    from keepout.learning.games.gridsoccer_exact import induced_model, percent_won
+
+    tiny = PPOSettings(n_envs=2, n_steps=64, batch_size=64, n_epochs=2)
+    table = np.random.default_rng(4).dirichlet(np.ones(N_ACTIONS), size=N_STATES)
+    model = induced_model(table)
+    single = [percent_won(model, gridsoccer_challenger(table, 256, seed, tiny))
+              for seed in (5, 6, 7)]
+    best = percent_won(model, gridsoccer_challenger(table, 256, 5, tiny, tries=3))
+    assert best == min(single)
+    with pytest.raises(ValueError, match="deep challenger tries must be a positive integer"):
+        gridsoccer_challenger(table, 256, 5, tiny, tries=0)
+
+
 def test_gridsoccer_env_rewards_b_and_ends_a_game_at_a_goal():
     env = gymnasium.make("keepout/GridSoccer-v0", opponent="random", max_steps=50).unwrapped
     obs, _ = env.reset(seed=1)
@@ -157,6 +174,32 @@ def test_goofspiel_command_prints_each_kind_and_the_worst(tmp_path, capsys):
               for kind in ("grawolf", "exact", "deep")}
     assert out.split("worst case found by: ")[1].split()[0] == min(values, key=values.get)
     assert values["exact"] <= values["deep"] + 1e-12  # nothing beats the exact answer
+
+
+def test_gridsoccer_command_keeps_the_best_of_the_deep_tries(tmp_path, capsys):
+    """``--deep-tries 2``: the deep row says it kept the best of 2 PPO seeds, and is no
+    better for A than the single seed it started from; ``--deep-tries 0`` is refused."""
+    from keepout.cli import main
+    from keepout.learning.games.gridsoccer import GridSoccer, soccer_config, train
+    from keepout.learning.phc import PHCVariant, PolicyHillClimber
+
+    a, b = (PolicyHillClimber(soccer_config(PHCVariant.WOLF)) for _ in "ab")
+    train(GridSoccer(np.random.default_rng(1)), a, b, 2000)
+    path = tmp_path / "a.npz"
+    a.save(path)
+    argv = ["challenge", str(path), "--game", "gridsoccer", "--challenger", "exact",
+            "--challenger", "deep", "--deep-steps", "256"]
+    values = []
+    for tries in ("1", "2"):
+        assert main([*argv, "--deep-tries", tries]) == 0
+        out = capsys.readouterr().out
+        assert ("best of 2 seeds" in out) == (tries == "2")
+        values.append(float(out.split("  deep")[1].split()[0]))
+        assert float(out.split("  exact")[1].split()[0]) <= values[-1] + 1e-9
+    assert values[1] <= values[0] + 1e-9
+    with pytest.raises(SystemExit):
+        main([*argv, "--deep-tries", "0"])
+    assert "--deep-tries: must be a whole number, at least 1" in capsys.readouterr().err
 
 
 def test_the_game_envs_and_challenge_command_never_import_torch():
