@@ -390,15 +390,25 @@ def shot_room(view: RobotView, ball: np.ndarray | None = None) -> float:
     """The clearance (rad) of the best shot from ``ball`` (default: the ball as seen) at
     their goal mouth, past every opponent seen (:func:`best_shot`'s measure): > 0 when
     some aim point has a clear line, an open shot."""
-    ball = view.ball if ball is None else ball
+    bx, by = xy(view.ball if ball is None else ball)
+    return _shot_rooms(view)(bx, by)
+
+
+def _shot_rooms(view: RobotView):
+    """:func:`shot_room` from any point ``(x, y)`` of ``view``'s field, the opponents and
+    the goal read once (the dribble point tries 24 such points a decision)."""
     opponents, seen = view.opponents, view.opponent_seen
     if not (isinstance(opponents, np.ndarray) and opponents.ndim == 2):
         opponents = np.reshape(np.asarray(opponents, dtype=np.float64), (-1, 2))
+    seen = np.asarray(seen, dtype=np.bool_)
+    half_length, half_mouth = view.field.half_length, _half_mouth(view)
     out = np.empty(AIM_POINTS)
-    shot_clearances(float(ball[0]), float(ball[1]), view.field.half_length, _half_mouth(view),
-                    opponents, np.asarray(seen, dtype=np.bool_), ROBOT_RADIUS + BALL_RADIUS,
-                    out)
-    return float(out.max())
+
+    def room(x: float, y: float) -> float:
+        shot_clearances(x, y, half_length, half_mouth, opponents, seen,
+                        ROBOT_RADIUS + BALL_RADIUS, out)
+        return float(out.max())
+    return room
 
 
 #: ``shoot Aim`` with no open shot dribbles the ball to the point of this circle (m, about
@@ -415,28 +425,32 @@ def _dribble_point(view: RobotView) -> tuple[np.ndarray, float]:
     open shot (:func:`shot_room` from there), and that room: points on the field, clear of
     every opponent seen, the ball's way there not through one."""
     ball = view.ball
-    others = view.seen_opponents
-    best, best_room = ball, shot_room(view)
+    bx, by = xy(ball)
+    others = np.asarray(view.seen_opponents, dtype=float).reshape(-1, 2).tolist()
+    room_at = _shot_rooms(view)
+    margin = ROBOT_RADIUS + BALL_RADIUS + 0.03
+    best, best_room = None, room_at(bx, by)
     for radius in (DRIBBLE_CIRCLE / 2, DRIBBLE_CIRCLE):
         for k in range(12):
             a = k * math.pi / 6
-            point = ball + radius * np.array([math.cos(a), math.sin(a)])
-            if float(np.hypot(*(_inside(view, point, ROBOT_RADIUS + BALL_RADIUS + 0.03)
-                                - point))) > 1e-9:
+            px, py = bx + radius * math.cos(a), by + radius * math.sin(a)
+            ix, iy = _inside_xy(view, px, py, margin)
+            if hypot(ix - px, iy - py) > 1e-9:
                 continue  # too near a wall to carry the ball to
-            blocked = False
-            for other in others:
-                rel, way = other - ball, point - ball
-                t = min(max(float(rel @ way) / float(way @ way), 0.0), 1.0)
-                if float(np.hypot(*(rel - t * way))) < 2 * ROBOT_RADIUS + 0.03:
-                    blocked = True  # on the way or at the point: the robot would meet it
-                    break
-            if blocked:
-                continue
-            room = shot_room(view, point)
+            wx, wy = px - bx, py - by
+            if any(_meets(ox - bx, oy - by, wx, wy) for ox, oy in others):
+                continue  # on the way or at the point: the robot would meet it
+            room = room_at(px, py)
             if room > best_room:
-                best, best_room = point, room
-    return best, best_room
+                best, best_room = (px, py), room
+    return (ball if best is None else np.array(best)), best_room
+
+
+def _meets(rx: float, ry: float, wx: float, wy: float) -> bool:
+    """An opponent at ``(rx, ry)`` from the ball within two robots' radii (and a margin)
+    of the ball's way ``(wx, wy)`` to a dribble point."""
+    t = min(max((rx * wx + ry * wy) / (wx * wx + wy * wy), 0.0), 1.0)
+    return hypot(rx - t * wx, ry - t * wy) < 2 * ROBOT_RADIUS + 0.03
 
 
 class Shoot(Tactic):
