@@ -428,14 +428,14 @@ def _dribble_point(view: RobotView) -> tuple[np.ndarray, float]:
     bx, by = xy(ball)
     others = np.asarray(view.seen_opponents, dtype=float).reshape(-1, 2).tolist()
     room_at = _shot_rooms(view)
-    margin = ROBOT_RADIUS + BALL_RADIUS + 0.03
+    margin = ROBOT_RADIUS + BALL_RADIUS + 0.03  # (_inside_xy's margin)
+    reach_x, reach_y = view.field.half_length - margin, view.field.half_width - margin
     best, best_room = None, room_at(bx, by)
     for radius in (DRIBBLE_CIRCLE / 2, DRIBBLE_CIRCLE):
         for k in range(12):
             a = k * math.pi / 6
             px, py = bx + radius * math.cos(a), by + radius * math.sin(a)
-            ix, iy = _inside_xy(view, px, py, margin)
-            if hypot(ix - px, iy - py) > 1e-9:
+            if not (-reach_x <= px <= reach_x and -reach_y <= py <= reach_y):
                 continue  # too near a wall to carry the ball to
             wx, wy = px - bx, py - by
             if any(_meets(ox - bx, oy - by, wx, wy) for ox, oy in others):
@@ -450,7 +450,11 @@ def _meets(rx: float, ry: float, wx: float, wy: float) -> bool:
     """An opponent at ``(rx, ry)`` from the ball within two robots' radii (and a margin)
     of the ball's way ``(wx, wy)`` to a dribble point."""
     t = min(max((rx * wx + ry * wy) / (wx * wx + wy * wy), 0.0), 1.0)
-    return hypot(rx - t * wx, ry - t * wy) < 2 * ROBOT_RADIUS + 0.03
+    dx, dy = rx - t * wx, ry - t * wy
+    return dx * dx + dy * dy < _MEET_SQUARED
+
+
+_MEET_SQUARED = (2 * ROBOT_RADIUS + 0.03) ** 2
 
 
 class Shoot(Tactic):
