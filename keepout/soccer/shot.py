@@ -1,11 +1,13 @@
-"""The clearance of a shot at each aim point of their goal mouth, compiled (issue 20's
-benchmark: ``shoot Aim`` runs every decision, and the numpy version spent some 40-180 us a
-call on (11, m) temporaries for at most five opponents).
+"""The clearance of a shot at each aim point of their goal mouth, and ``shoot Aim``'s
+dribble point, compiled (issue 20's benchmark: ``shoot Aim`` runs every decision, and the
+numpy versions spent some 40-180 us (the clearances) and 600-800 us (the dribble point) a
+call on small temporaries for at most five opponents).
 
 :func:`best_shot_y` is what :func:`keepout.soccer.tactics.best_shot` calls: scalar loops over
 the 11 aim points and the seen opponents (each opponent's bearing and width once, each
 line's direction once), one small scratch array. The numpy version it replaced is
-kept as the tests' oracle (``tests/oracles/best_shot.py``).
+kept as the tests' oracle (``tests/oracles/best_shot.py``; the dribble point's in
+``tests/oracles/dribble_point.py``).
 """
 
 from __future__ import annotations
@@ -83,3 +85,56 @@ def shot_clearances(ball_x: float, ball_y: float, half_length: float, half_mouth
     scratch = np.empty((4, AIM_POINTS))
     _clearances_into(ball_x, ball_y, half_length, half_mouth, opponents, seen, reach, scratch)
     out[:] = scratch[0]
+
+
+@numba.njit(cache=True)
+def _best_clearance(ball_x: float, ball_y: float, half_length: float, half_mouth: float,
+                    opponents: np.ndarray, seen: np.ndarray, reach: float,
+                    scratch: np.ndarray) -> float:
+    """The largest clearance (rad) of any aim point from ``(ball_x, ball_y)``."""
+    _clearances_into(ball_x, ball_y, half_length, half_mouth, opponents, seen, reach, scratch)
+    best = scratch[0, 0]
+    for k in range(1, AIM_POINTS):
+        best = max(best, scratch[0, k])
+    return best
+
+
+@numba.njit(cache=True)
+def dribble_point(ball_x: float, ball_y: float, reach_x: float, reach_y: float,
+                  half_length: float, half_mouth: float, opponents: np.ndarray,
+                  seen: np.ndarray, reach: float, circle: float,
+                  meet_squared: float) -> tuple[float, float, float, bool]:
+    """``shoot Aim``'s dribble for an opening: of 12 points on each of two circles (radius
+    ``circle`` / 2 and ``circle``) about the ball, inside ``|x| <= reach_x, |y| <= reach_y``
+    and with no seen opponent within ``sqrt(meet_squared)`` of the ball's straight way there,
+    the one whose best shot is the most open (the ball's own spot first; a point must beat
+    it). Returns (x, y, that clearance, whether a point beat the ball's spot)."""
+    scratch = np.empty((4, AIM_POINTS))
+    best_x, best_y, moved = ball_x, ball_y, False
+    best_room = _best_clearance(ball_x, ball_y, half_length, half_mouth, opponents, seen,
+                                reach, scratch)
+    for ring in range(2):
+        radius = circle / 2 if ring == 0 else circle
+        for k in range(12):
+            a = k * math.pi / 6
+            px, py = ball_x + radius * math.cos(a), ball_y + radius * math.sin(a)
+            if not (-reach_x <= px <= reach_x and -reach_y <= py <= reach_y):
+                continue  # too near a wall to carry the ball to
+            wx, wy = px - ball_x, py - ball_y
+            blocked = False
+            for j in range(opponents.shape[0]):
+                if not seen[j]:
+                    continue
+                rx, ry = opponents[j, 0] - ball_x, opponents[j, 1] - ball_y
+                t = min(max((rx * wx + ry * wy) / (wx * wx + wy * wy), 0.0), 1.0)
+                dx, dy = rx - t * wx, ry - t * wy
+                if dx * dx + dy * dy < meet_squared:
+                    blocked = True  # on the way or at the point: the robot would meet it
+                    break
+            if blocked:
+                continue
+            room = _best_clearance(px, py, half_length, half_mouth, opponents, seen, reach,
+                                   scratch)
+            if room > best_room:
+                best_x, best_y, best_room, moved = px, py, room, True
+    return best_x, best_y, best_room, moved

@@ -24,7 +24,7 @@ import numpy as np
 from keepout.soccer.field import FieldPreset
 from keepout.soccer.play import Circle, Coordinate, Rectangle, TacticCall
 from keepout.soccer.play_language import parse_tactic
-from keepout.soccer.shot import AIM_POINTS, best_shot_y, shot_clearances
+from keepout.soccer.shot import AIM_POINTS, best_shot_y, dribble_point, shot_clearances
 from keepout.soccer.tactic_specs import TACTICS
 from keepout.soccer.vec2 import hypot, sign_or_one, unit, xy
 
@@ -390,25 +390,20 @@ def shot_room(view: RobotView, ball: np.ndarray | None = None) -> float:
     """The clearance (rad) of the best shot from ``ball`` (default: the ball as seen) at
     their goal mouth, past every opponent seen (:func:`best_shot`'s measure): > 0 when
     some aim point has a clear line, an open shot."""
-    bx, by = xy(view.ball if ball is None else ball)
-    return _shot_rooms(view)(bx, by)
+    ball = view.ball if ball is None else ball
+    opponents, seen = _opponent_arrays(view)
+    out = np.empty(AIM_POINTS)
+    shot_clearances(float(ball[0]), float(ball[1]), view.field.half_length, _half_mouth(view),
+                    opponents, seen, ROBOT_RADIUS + BALL_RADIUS, out)
+    return float(out.max())
 
 
-def _shot_rooms(view: RobotView):
-    """:func:`shot_room` from any point ``(x, y)`` of ``view``'s field, the opponents and
-    the goal read once (the dribble point tries 24 such points a decision)."""
+def _opponent_arrays(view: RobotView) -> tuple[np.ndarray, np.ndarray]:
+    """The view's opponents as an (m, 2) float array and their seen flags, for the kernels."""
     opponents, seen = view.opponents, view.opponent_seen
     if not (isinstance(opponents, np.ndarray) and opponents.ndim == 2):
         opponents = np.reshape(np.asarray(opponents, dtype=np.float64), (-1, 2))
-    seen = np.asarray(seen, dtype=np.bool_)
-    half_length, half_mouth = view.field.half_length, _half_mouth(view)
-    out = np.empty(AIM_POINTS)
-
-    def room(x: float, y: float) -> float:
-        shot_clearances(x, y, half_length, half_mouth, opponents, seen,
-                        ROBOT_RADIUS + BALL_RADIUS, out)
-        return float(out.max())
-    return room
+    return opponents, np.asarray(seen, dtype=np.bool_)
 
 
 #: ``shoot Aim`` with no open shot dribbles the ball to the point of this circle (m, about
@@ -423,38 +418,16 @@ DRIBBLE_PREFERENCE = math.radians(1.0)
 def _dribble_point(view: RobotView) -> tuple[np.ndarray, float]:
     """The point, within :data:`DRIBBLE_CIRCLE` of the ball, to dribble it to for the most
     open shot (:func:`shot_room` from there), and that room: points on the field, clear of
-    every opponent seen, the ball's way there not through one."""
+    every opponent seen, the ball's way there not through one (the kernel
+    :func:`keepout.soccer.shot.dribble_point`)."""
     ball = view.ball
-    bx, by = xy(ball)
-    others = np.asarray(view.seen_opponents, dtype=float).reshape(-1, 2).tolist()
-    room_at = _shot_rooms(view)
-    margin = ROBOT_RADIUS + BALL_RADIUS + 0.03  # (_inside_xy's margin)
-    reach_x, reach_y = view.field.half_length - margin, view.field.half_width - margin
-    best, best_room = None, room_at(bx, by)
-    for radius in (DRIBBLE_CIRCLE / 2, DRIBBLE_CIRCLE):
-        for k in range(12):
-            a = k * math.pi / 6
-            px, py = bx + radius * math.cos(a), by + radius * math.sin(a)
-            if not (-reach_x <= px <= reach_x and -reach_y <= py <= reach_y):
-                continue  # too near a wall to carry the ball to
-            wx, wy = px - bx, py - by
-            if any(_meets(ox - bx, oy - by, wx, wy) for ox, oy in others):
-                continue  # on the way or at the point: the robot would meet it
-            room = room_at(px, py)
-            if room > best_room:
-                best, best_room = (px, py), room
-    return (ball if best is None else np.array(best)), best_room
-
-
-def _meets(rx: float, ry: float, wx: float, wy: float) -> bool:
-    """An opponent at ``(rx, ry)`` from the ball within two robots' radii (and a margin)
-    of the ball's way ``(wx, wy)`` to a dribble point."""
-    t = min(max((rx * wx + ry * wy) / (wx * wx + wy * wy), 0.0), 1.0)
-    dx, dy = rx - t * wx, ry - t * wy
-    return dx * dx + dy * dy < _MEET_SQUARED
-
-
-_MEET_SQUARED = (2 * ROBOT_RADIUS + 0.03) ** 2
+    opponents, seen = _opponent_arrays(view)
+    margin = ROBOT_RADIUS + BALL_RADIUS + 0.03  # as far from a wall as the ball is carried
+    x, y, room, moved = dribble_point(
+        float(ball[0]), float(ball[1]), view.field.half_length - margin,
+        view.field.half_width - margin, view.field.half_length, _half_mouth(view), opponents,
+        seen, ROBOT_RADIUS + BALL_RADIUS, DRIBBLE_CIRCLE, (2 * ROBOT_RADIUS + 0.03) ** 2)
+    return (np.array([x, y]) if moved else ball), room
 
 
 class Shoot(Tactic):

@@ -7,8 +7,9 @@ import pytest
 
 from keepout.soccer.field import field_preset
 from keepout.soccer.shot import AIM_POINTS, shot_clearances
-from keepout.soccer.tactics import BALL_RADIUS, ROBOT_RADIUS, RobotView, best_shot
+from keepout.soccer.tactics import BALL_RADIUS, ROBOT_RADIUS, RobotView, _dribble_point, best_shot
 from tests.oracles.best_shot import numpy_best_shot, numpy_clearances
+from tests.oracles.dribble_point import numpy_dribble_point
 
 
 def _random_view(rng: np.random.Generator, preset: str) -> RobotView:
@@ -62,3 +63,22 @@ def test_the_aim_moves_off_an_opponent_on_the_middle_line():
     blocked = RobotView(np.array([0.3, 0.0, 0.0]), np.zeros(2), ball, np.zeros(2),
                         np.full((1, 2), np.nan), np.array([[1.0, 0.0]]), 0, 0, field)
     assert abs(best_shot(blocked)[1]) > 0.15  # to a post, away from the blocker
+
+
+@pytest.mark.parametrize("preset", ["2002", "division_b"])
+def test_the_dribble_point_kernel_picks_the_numpy_point(preset):
+    """Over random views (balls by the walls too, opponents crowding the ball) the kernel
+    picks the oracle's point and room; a near-tie the last ulp may decide is counted, not
+    compared."""
+    rng = np.random.default_rng(21)
+    ties = moved = 0
+    for _ in range(1500):
+        view = _random_view(rng, preset)
+        point, room = _dribble_point(view)
+        expected_point, expected_room = numpy_dribble_point(view)
+        assert room == pytest.approx(expected_room, abs=1e-12)
+        if not np.array_equal(point, expected_point):
+            ties += 1
+            continue
+        moved += not np.array_equal(point, view.ball)
+    assert ties < 10 and moved > 300, (ties, moved)
