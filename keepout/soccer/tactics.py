@@ -215,16 +215,11 @@ def _nearest(points: list[tuple[float, float]], x: float, y: float) -> float:
     return min(hypot(px - x, py - y) for d, px, py in squares if d <= bound)
 
 
-def _clear_side(view: RobotView, out: np.ndarray) -> np.ndarray:
-    """The direction nearest ``out`` (from the ball into the field) from which the ball can
+def _clear_side(view: RobotView, ox: float, oy: float) -> tuple[float, float]:
+    """The direction nearest ``(ox, oy)`` (from the ball into the field) from which the ball can
     be taken: the robot's point there on the field, and both it and the point where the
     robot takes the ball (:func:`_take_ball`) clear of every other robot (a defender, or a
     teammate screening it, beside a ball in a corner leaves another side open)."""
-    return np.array(_clear_side_xy(view, *xy(out)))
-
-
-def _clear_side_xy(view: RobotView, ox: float, oy: float) -> tuple[float, float]:
-    """:func:`_clear_side` in floats."""
     others = _others_xy(view)
     bx, by = xy(view.ball)
     best, best_room = (ox, oy), -math.inf
@@ -259,7 +254,7 @@ def _pull_off_wall_xy(view: RobotView, order: Order, ax: float, ay: float) -> bo
     if hypot(ix - x, iy - y) < 0.02:
         return False
     ix, iy = _inside_xy(view, bx, by, 0.45)
-    ox, oy = _clear_side_xy(view, *unit(ix - bx, iy - by))
+    ox, oy = _clear_side(view, *unit(ix - bx, iy - by))
     if not view.ball_at_front(0.05):
         _take_ball_xy(view, order, -ox, -oy)
         return True
@@ -370,13 +365,8 @@ def best_shot(view: RobotView) -> np.ndarray:
     """The point of their goal mouth farthest (in angle, from the ball) from every opponent
     ahead of the ball: the Aim of ``shoot Aim`` (compiled: :mod:`keepout.soccer.shot`)."""
     ball, hl = view.ball, view.field.half_length
-    opponents, seen = view.opponents, view.opponent_seen
-    if not (isinstance(opponents, np.ndarray) and opponents.ndim == 2):
-        opponents = np.reshape(np.asarray(opponents, dtype=np.float64), (-1, 2))
-    if not isinstance(seen, np.ndarray):
-        seen = np.asarray(seen, dtype=np.bool_)
-    y = best_shot_y(float(ball[0]), float(ball[1]), hl,
-                    view.field.goal_width / 2 - BALL_RADIUS - 0.03, opponents, seen,
+    opponents, seen = _opponent_arrays(view)
+    y = best_shot_y(float(ball[0]), float(ball[1]), hl, _half_mouth(view), opponents, seen,
                     ROBOT_RADIUS + BALL_RADIUS)
     return np.array([hl, y])
 
@@ -641,17 +631,12 @@ class DefendLane(Tactic):
         return Status.RUNNING
 
 
-def _intercept(view: RobotView, slack: float = 0.1) -> np.ndarray | None:
+def _intercept(view: RobotView, px: float, py: float,
+               slack: float = 0.1) -> tuple[float, float] | None:
     """Where to meet a ball kicked at our goal: the point of its tracked path nearest the
     robot, kept in front of our goal line; None unless it is moving fast enough towards our
-    goal that its path crosses the goal line within ``slack`` of the mouth."""
-    meet = _intercept_xy(view, *xy(view.pose), slack)
-    return None if meet is None else np.array(meet)
-
-
-def _intercept_xy(view: RobotView, px: float, py: float,
-                  slack: float = 0.1) -> tuple[float, float] | None:
-    """:func:`_intercept` in floats, for a robot at (``px``, ``py``)."""
+    goal that its path crosses the goal line within ``slack`` of the mouth; the robot at
+    (``px``, ``py``)."""
     bx, by = xy(view.ball)
     vx, vy = xy(view.ball_velocity)
     speed = hypot(vx, vy)
@@ -670,14 +655,9 @@ def _intercept_xy(view: RobotView, px: float, py: float,
     return bx + ux * along, by + uy * along
 
 
-def _ball_goal_line(view: RobotView, lo: float, hi: float) -> np.ndarray:
+def _ball_goal_line(view: RobotView, lo: float, hi: float) -> tuple[float, float]:
     """On the ball's line to our goal's centre, ``lo``..``hi`` from the centre but never at
     or beyond the ball (a ball inside ``lo``: half-way between it and the goal)."""
-    return np.array(_ball_goal_line_xy(view, lo, hi))
-
-
-def _ball_goal_line_xy(view: RobotView, lo: float, hi: float) -> tuple[float, float]:
-    """:func:`_ball_goal_line` in floats."""
     gx = -view.field.half_length
     bx, by = xy(view.ball)
     dx, dy = bx - gx, by - 0.0
@@ -699,12 +679,12 @@ class Block(Tactic):
 
     def step(self, view: RobotView, order: Order) -> Status:
         bx, by = xy(view.ball)
-        meet = _intercept_xy(view, *xy(view.pose))
+        meet = _intercept(view, *xy(view.pose))
         if meet is not None:
             mx, my = meet
             order.go_to(_inside_xy(view, mx, my), math.atan2(by - my, bx - mx))
             return Status.RUNNING
-        x, y = _ball_goal_line_xy(view, float(self.arg("min_dist")),
+        x, y = _ball_goal_line(view, float(self.arg("min_dist")),
                                   float(self.arg("max_dist")))
         side = int(self.arg("side_pref"))
         if side:
@@ -829,15 +809,9 @@ SHOOTER_REACH = TOUCH + 0.06
 KEEPER_LEAD = 0.2
 
 
-def _mouth_angle(view: RobotView) -> tuple[np.ndarray, float]:
+def _mouth_angle(view: RobotView) -> tuple[tuple[float, float], float]:
     """The bisector (unit, from the ball) of the angle our goal mouth makes at the ball,
     and half that angle (rad)."""
-    bisector, half = _mouth_angle_xy(view)
-    return np.array(bisector), half
-
-
-def _mouth_angle_xy(view: RobotView) -> tuple[tuple[float, float], float]:
-    """:func:`_mouth_angle` in floats."""
     f = view.field
     line, post = -f.half_length, f.goal_width / 2
     bx, by = xy(view.ball)
@@ -847,19 +821,14 @@ def _mouth_angle_xy(view: RobotView) -> tuple[tuple[float, float], float]:
     return unit(ax + cx, ay + cy), half
 
 
-def guard_point(view: RobotView, step_out: float) -> np.ndarray:
+def guard_point(view: RobotView, step_out: float,
+                mouth: tuple[tuple[float, float], float]) -> tuple[float, float]:
     """The goalie's point: on the bisector of the angle the goal mouth makes at the ball,
     stepped out from the goal line towards the ball until the robot covers the whole
     mouth, but no more than ``step_out`` (m) and never nearer the ball than a robot's
     reach (the angle narrowed as far as is safe). A goalie off that line heads for it
     first, square to it (the quickest way to cover the ball's straight line), and steps
-    out along it as it arrives."""
-    return np.array(_guard_point_xy(view, step_out, _mouth_angle_xy(view)))
-
-
-def _guard_point_xy(view: RobotView, step_out: float,
-                    mouth: tuple[tuple[float, float], float]) -> tuple[float, float]:
-    """:func:`guard_point` in floats, given :func:`_mouth_angle_xy`."""
+    out along it as it arrives. ``mouth``: :func:`_mouth_angle` of the view."""
     f = view.field
     bx, by = xy(view.ball)
     line = -f.half_length
@@ -917,18 +886,13 @@ def _shot_line_xy(view: RobotView, slack: float = 0.1) -> tuple[float, float] | 
     return (ux, uy) if abs(y_line) <= view.field.goal_width / 2 + slack else None
 
 
-def cover_point(view: RobotView, u: np.ndarray, guard: np.ndarray) -> np.ndarray:
+def cover_point(view: RobotView, u: tuple[float, float], guard: tuple[float, float],
+                half: float) -> tuple[float, float]:
     """The guard point turned about the ball towards the predicted shot (direction ``u``),
     by no more than the angle of the mouth the robot leaves open on each side from there
     (none once it covers the whole mouth, as at a penalty): the robot's cover stays inside
     the mouth, the side the shot is not lined up for opened no wider than the robot's
-    width allows."""
-    return np.array(_cover_point_xy(view, xy(u), xy(guard), _mouth_angle_xy(view)[1]))
-
-
-def _cover_point_xy(view: RobotView, u: tuple[float, float], guard: tuple[float, float],
-                    half: float) -> tuple[float, float]:
-    """:func:`cover_point` in floats, given half the mouth's angle at the ball."""
+    width allows. ``half``: half the angle of the mouth at the ball."""
     bx, by = xy(view.ball)
     gx, gy = guard
     tx, ty = gx - bx, gy - by
@@ -944,22 +908,16 @@ def _cover_point_xy(view: RobotView, u: tuple[float, float], guard: tuple[float,
     return _inside_xy(view, x, y)
 
 
-def _keeper_intercept(view: RobotView) -> np.ndarray | None:
+def _keeper_intercept(view: RobotView) -> tuple[float, float] | None:
     """:func:`_intercept` from where the goalie will be :data:`KEEPER_LEAD` s on at its
     velocity: it meets the ball's path square to it without first braking what it was
     doing (a goalie stepping out keeps stepping out, its whole acceleration across the
     path)."""
-    meet = _keeper_intercept_xy(view)
-    return None if meet is None else np.array(meet)
-
-
-def _keeper_intercept_xy(view: RobotView) -> tuple[float, float] | None:
-    """:func:`_keeper_intercept` in floats."""
     px, py = xy(view.pose)
-    if _intercept_xy(view, px, py) is None:
+    if _intercept(view, px, py) is None:
         return None
     vx, vy = xy(view.velocity)
-    return _intercept_xy(view, px + vx * KEEPER_LEAD, py + vy * KEEPER_LEAD)
+    return _intercept(view, px + vx * KEEPER_LEAD, py + vy * KEEPER_LEAD)
 
 
 class Goalie(Tactic):
@@ -994,7 +952,7 @@ class Goalie(Tactic):
 
     def step(self, view: RobotView, order: Order) -> Status:
         bx, by = xy(view.ball)
-        meet = _keeper_intercept_xy(view)
+        meet = _keeper_intercept(view)
         if meet is not None:
             self._clear = None
             mx, my = meet
@@ -1006,11 +964,11 @@ class Goalie(Tactic):
                 self._clear = None
             return Status.RUNNING
         self._clear = None
-        mouth = _mouth_angle_xy(view)
-        point = _guard_point_xy(view, self.STEP_OUT, mouth)
+        mouth = _mouth_angle(view)
+        point = guard_point(view, self.STEP_OUT, mouth)
         u = _shot_line_xy(view)
         if u is not None:  # a shot lined up: lean to it
-            point = _cover_point_xy(view, u, point, mouth[1])
+            point = cover_point(view, u, point, mouth[1])
         x, y = point
         order.go_to(point, math.atan2(by - y, bx - x))
         return Status.RUNNING
