@@ -137,6 +137,12 @@ class Engine:
         self.ball_status[:] = 0.0
         self.record.clear()
 
+    @property
+    def compiled(self) -> bool:
+        """Whether the frames run as compiled calls (every robot's tracker has seen every
+        robot): what a task's own compiled loop round :func:`run_frames` waits for."""
+        return self._compiled
+
     # -- views ---------------------------------------------------------------------------
 
     def ball(self, robot: int, time: float | None = None) -> np.ndarray | None:

@@ -225,6 +225,9 @@ class KeepoutMatch:
                              referee=keepout_referee.address,
                              referee_params=referee_params(self.config, touch))
         self._decisions: dict[str, tuple] = {}  # side: (its player, decide's entry point)
+        from keepout.task.decision_loop import DecisionLoop  # (it builds on this module)
+
+        self._loop = DecisionLoop(self)  # two learners' trials, decisions and frames compiled
 
     def decision_entry(self, side: str, player: GraWoLF, arguments: tuple) -> object:
         """:func:`decide`'s entry point (:func:`~keepout.compiled.entry_point`) for
@@ -257,8 +260,12 @@ class KeepoutMatch:
         trial = self.begin(seed)
         for player in players.values():
             player.begin_episode()
+        loop = self._loop if self._loop.takes(self, players, on_frame) else None
         while trial.outcome is None:
             trial.sense()
+            if loop is not None and self.engine.compiled:  # the rest in compiled calls
+                loop.finish(trial, players)
+                break
             for side in SIDES:
                 if trial.decision_due(side):
                     trial.decide(side, players[side])
