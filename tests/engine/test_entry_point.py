@@ -32,7 +32,10 @@ def _match_after(trials: int) -> tuple[KeepoutMatch, dict]:
     return match, players
 
 
-def test_the_engine_resolves_its_entry_points_once_for_many_trials():
+def test_the_engine_resolves_its_entry_points_once_for_many_trials(monkeypatch):
+    from keepout.task.decision_loop import DecisionLoop
+
+    monkeypatch.setattr(DecisionLoop, "takes", staticmethod(lambda *_: False))  # decide apart
     match, players = _match_after(2)
     engine = match.engine
     run, decisions = engine._run, dict(match._decisions)
@@ -41,6 +44,18 @@ def test_the_engine_resolves_its_entry_points_once_for_many_trials():
     assert engine._run[1] is run[1], "a new episode's bundle has the same type"
     assert all(match._decisions[s][1] is decisions[s][1] for s in SIDES)
     assert engine._run[0] is numba_type(engine._bundle[0])
+
+
+def test_the_trial_loop_resolves_its_entry_point_once_for_many_trials():
+    match, players = _match_after(2)
+    loop = match._loop
+    run, sides = loop._run, [side.bundle for side in loop._sides]
+    assert run is not None and all(side is not None for side in sides)
+    assert match.engine._run is None, "two learners' trials run in the loop's calls"
+    match.run_trial(players, [3, 2])
+    assert loop._run[1] is run[1], "a new trial's bundles have the same types"
+    assert all(side.bundle is held for side, held in zip(loop._sides, sides, strict=True)), (
+        "and are kept")
 
 
 def test_obstacles_set_between_compiled_calls_reach_the_compiled_frames():
