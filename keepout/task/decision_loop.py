@@ -399,8 +399,9 @@ class DecisionLoop:
         if cursor < len(uniforms):  # a block the trial's own decisions began
             held.uniforms[:] = uniforms
             c[CURSOR] = cursor
-        else:
-            c[CURSOR] = block
+        else:  # the block its next act would draw, drawn now: the side's generator draws
+            trial.player_rngs[side].random(out=held.uniforms)  # nothing else meanwhile
+            c[CURSOR] = 0
         return bundle
 
     def _answer(self, trial: Trial, i: int, reason: int, block: int) -> SideArrays:
