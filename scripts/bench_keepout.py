@@ -26,6 +26,7 @@ from keepout.task.training import Run, TrainConfig
 from keepout.task.trial import start_poses
 
 CATEGORIES = (  # first match wins: (label, substring of the function's file or name)
+    ("decision loop, compiled: decisions, frames, physics", "decision_loop/run_decisions"),
     ("physics (mj_step)", "mj_step"),
     ("engine frames: every robot's stack, trackers, camera", "keepout/engine/"),
     ("world: camera, delay lines, contacts", "keepout/sim/"),

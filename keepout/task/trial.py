@@ -255,7 +255,9 @@ class KeepoutMatch:
 
         A side decides every ``decision_period`` unless its active tiles are unchanged
         since its last decision (§6.4.2); its player then learns from the rewards and
-        durations reported each frame.
+        durations reported each frame. Two compiled learners with no hook play the trial,
+        once its frames run compiled, in the decision loop's calls
+        (:mod:`keepout.task.decision_loop`): the same trial, to the bit.
         """
         trial = self.begin(seed)
         for player in players.values():
@@ -263,8 +265,8 @@ class KeepoutMatch:
         loop = self._loop if self._loop.takes(self, players, on_frame) else None
         while trial.outcome is None:
             trial.sense()
-            if loop is not None and self.engine.compiled:  # the rest in compiled calls
-                loop.finish(trial, players)
+            if loop is not None and self.engine.compiled and all(map(trial.ready, SIDES)):
+                loop.finish(trial, players)  # the rest of the trial in the loop's calls
                 break
             for side in SIDES:
                 if trial.decision_due(side):
