@@ -5,7 +5,7 @@ chunk of trials at a time, so both see the same machine load), and a profile of 
 time goes.
 
 Usage: ``python scripts/bench_keepout.py [--trials 200] [--chunk 25] [--attacker wolf
---defender wolf]``.
+--defender wolf] [--split]``.
 """
 
 from __future__ import annotations
@@ -82,6 +82,47 @@ def interleaved(run: Run, twin: Run, trials: int, chunk: int) -> tuple[float, fl
     return simulated, train_wall, raw_wall
 
 
+def frame_split(run: Run, twin: Run, trials: int, chunk: int) -> None:
+    """:func:`interleaved` with explicit timers round the timed run's compiled decision-loop
+    calls and its first frames through the objects (not profiled, so the Python is not
+    slowed): prints each part's microseconds per frame and the rest (a trial's set-up, the
+    loop's loads, stops and stores, the result) per trial."""
+    spent = {"loop": 0.0, "loop frames": 0, "objects": 0.0, "object frames": 0}
+    loop, engine = run.match._loop, run.match.engine
+    entry, advance = loop._entry, engine.advance
+
+    def timed_entry(*arguments):  # noqa: ANN002, ANN202
+        call = entry(*arguments)
+
+        def timed(*values):  # noqa: ANN002, ANN202
+            start = time.perf_counter()
+            stop = call(*values)
+            spent["loop"] += time.perf_counter() - start
+            spent["loop frames"] += stop.frames
+            return stop
+        return timed
+
+    def timed_advance(frames: int = 1):  # noqa: ANN202
+        start = time.perf_counter()
+        done = advance(frames)
+        spent["objects"] += time.perf_counter() - start
+        spent["object frames"] += done.frames
+        return done
+
+    loop._entry, engine.advance = timed_entry, timed_advance
+    simulated, wall, raw_wall = interleaved(run, twin, trials, chunk)
+    frames = spent["loop frames"] + spent["object frames"]
+    rest = wall - spent["loop"] - spent["objects"]
+    print(f"{frames} frames ({frames / trials:.1f} a trial), ratio {raw_wall / wall:.2f}; "
+          f"microseconds per frame: all {wall / frames * 1e6:.1f}, raw physics "
+          f"{raw_wall / frames * 1e6:.1f}")
+    print(f"  decision loop, compiled: {spent['loop'] / frames * 1e6:.1f}")
+    print(f"  first frames through the objects: {spent['objects'] / frames * 1e6:.1f} "
+          f"({spent['object frames'] / trials:.1f} a trial)")
+    print(f"  the rest: {rest / frames * 1e6:.1f} ({rest / trials * 1e6:.0f} a trial, "
+          f"{rest / wall:.1%} of the time)")
+
+
 def categorise(stats: pstats.Stats) -> dict[str, float]:
     totals: dict[str, float] = defaultdict(float)
     for (filename, _, name), (_, _, tottime, _, _) in stats.stats.items():
@@ -101,6 +142,8 @@ def main() -> None:
     parser.add_argument("--profile-trials", type=int, default=40)
     parser.add_argument("--chunk", type=int, default=25,
                         help="trials trained between raw replays (see interleaved)")
+    parser.add_argument("--split", action="store_true",
+                        help="time the parts of a frame instead (see frame_split)")
     args = parser.parse_args()
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
@@ -110,6 +153,9 @@ def main() -> None:
         interleaved(Run(config, Path(folder) / "warm-up"), Run(config, Path(folder) / "twin-0"),
                     3, 3)  # numba kernels, caches
         run, twin = Run(config, Path(folder) / "timed"), Run(config, Path(folder) / "twin")
+        if args.split:
+            frame_split(run, twin, args.trials, args.chunk)
+            return
         simulated, wall, raw_wall = interleaved(run, twin, args.trials, args.chunk)
         profiled = Run(TrainConfig(attacker=args.attacker, defender=args.defender,
                                    trials=args.profile_trials, checkpoint_every=10**9, seed=7),
