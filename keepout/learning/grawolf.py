@@ -169,6 +169,20 @@ def _step_kernel(table: np.ndarray, trace_idx: np.ndarray, trace_coef: np.ndarra
 
 
 @numba.njit(cache=True)
+def pending_after(reward_sum: float, duration: float, frames: int, reward: float, dt: float,
+                  gamma: float) -> tuple[float, float]:
+    """A pending step's discounted reward and duration after ``frames - 1`` rewardless
+    frames of ``dt`` then one paying ``reward``, each reward discounted by the time already
+    spent in the step (``gamma ** elapsed``): :meth:`GraWoLF.observe_frames`'s sums, and the
+    keepout decision loop's (:mod:`keepout.task.decision_loop`), in one place."""
+    for _ in range(frames - 1):  # rewardless frames: only the time adds up
+        duration += dt
+    if reward != 0.0:  # most frames pay nothing: adding 0.0 would change nothing
+        reward_sum += gamma ** duration * reward
+    return reward_sum, duration + dt
+
+
+@numba.njit(cache=True)
 def act_kernel(features: np.ndarray, u_explore: float, u_pick: float, table: np.ndarray,
                 epsilon: float, learn: bool, trace_idx: np.ndarray, trace_coef: np.ndarray,
                 n_trace: int, log_keep: float, t: int, schedules: np.ndarray, gamma: float,
@@ -549,13 +563,9 @@ class GraWoLF:
             raise ValueError(f"dt must be positive, got {dt}")
         if frames < 1:
             raise ValueError(f"frames must be at least 1, got {frames}")
-        dt = float(dt)
-        pending = self._pending_dt
-        for _ in range(frames - 1):  # rewardless frames: only the time adds up
-            pending += dt
-        if reward:  # most frames pay nothing: adding 0.0 would change nothing
-            self._pending_reward += self.config.gamma ** pending * float(reward)
-        self._pending_dt = pending + dt
+        self._pending_reward, self._pending_dt = pending_after(
+            self._pending_reward, self._pending_dt, int(frames), float(reward), float(dt),
+            float(self.config.gamma))
         if done:
             self._learn(self._features, self._action, self._pending_reward, self._pending_dt,
                         None, None, self._time)

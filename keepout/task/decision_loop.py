@@ -34,7 +34,7 @@ from keepout.compiled import BundleType, define_bundle, entry_point, numba_type
 from keepout.control.agent import GOAL_HEADING, GOAL_HOLD, GOAL_MODE, GOAL_X, GOAL_Y, MODE_POSE
 from keepout.engine.command import CommandMode
 from keepout.engine.frame import run_frames
-from keepout.learning.grawolf import GraWoLF, _step_kernel
+from keepout.learning.grawolf import GraWoLF, _step_kernel, pending_after
 from keepout.learning.policy import Decision
 from keepout.task import trial as trial_module
 from keepout.task.geometry import STATE_DIMS, action_coordinates, unit_offsets
@@ -177,14 +177,10 @@ def _decide_side(s, e, step: int, i: int, p: SideArrays, numbers: np.ndarray,  #
 
 @numba.njit(cache=True)
 def _observe(p: SideArrays, frames: int, reward: float, dt: float) -> None:
-    """:meth:`GraWoLF.observe_frames` on the side's pending step (the same additions)."""
+    """:meth:`GraWoLF.observe_frames` on the side's pending step (:func:`pending_after`)."""
     r = p.reals
-    pending = r[PENDING_DT]
-    for _ in range(frames - 1):
-        pending += dt
-    if reward != 0.0:
-        r[PENDING_REWARD] += p.settings[GAMMA] ** pending * reward
-    r[PENDING_DT] = pending + dt
+    r[PENDING_REWARD], r[PENDING_DT] = pending_after(r[PENDING_REWARD], r[PENDING_DT], frames,
+                                                     reward, dt, p.settings[GAMMA])
 
 
 @numba.njit(cache=True)
