@@ -183,6 +183,31 @@ def pending_after(reward_sum: float, duration: float, frames: int, reward: float
 
 
 @numba.njit(cache=True)
+def epsilon_pick(pi: np.ndarray, u_explore: float, u_pick: float,
+                 epsilon: float) -> tuple[int, bool]:
+    """The epsilon-greedy pick from the two uniforms as :func:`sample_epsilon_greedy` makes
+    it: ``(action, explored)``, for the compiled callers (a learner's act, a frozen policy's
+    decision in the keepout decision loop)."""
+    n = pi.shape[0]
+    explored = u_explore < epsilon
+    if explored:
+        return min(int(u_pick * n), n - 1), True
+    # the first action whose running total exceeds u_pick of the whole, as bisect_right
+    total = 0.0
+    cumulative = np.empty(n)
+    for a in range(n):
+        total += pi[a]
+        cumulative[a] = total
+    threshold = u_pick * cumulative[n - 1]
+    action = n - 1
+    for a in range(n):
+        if cumulative[a] > threshold:
+            action = a
+            break
+    return action, False
+
+
+@numba.njit(cache=True)
 def act_kernel(features: np.ndarray, u_explore: float, u_pick: float, table: np.ndarray,
                 epsilon: float, learn: bool, trace_idx: np.ndarray, trace_coef: np.ndarray,
                 n_trace: int, log_keep: float, t: int, schedules: np.ndarray, gamma: float,
@@ -196,22 +221,7 @@ def act_kernel(features: np.ndarray, u_explore: float, u_pick: float, table: np.
     the step from ``previous`` with the pick as a'. Returns ``(action, explored, pi, h)``
     followed by the step's results (zeros without a step)."""
     pi, h = gibbs(table[:, 1], features)
-    n = pi.shape[0]
-    explored = u_explore < epsilon
-    if explored:
-        action = min(int(u_pick * n), n - 1)
-    else:  # the first action whose running total exceeds u_pick of the whole, as bisect_right
-        total = 0.0
-        cumulative = np.empty(n)
-        for a in range(n):
-            total += pi[a]
-            cumulative[a] = total
-        threshold = u_pick * cumulative[n - 1]
-        action = n - 1
-        for a in range(n):
-            if cumulative[a] > threshold:
-                action = a
-                break
+    action, explored = epsilon_pick(pi, u_explore, u_pick, epsilon)
     if not learn:
         return action, explored, pi, h, n_trace, log_keep, 0.0, False, 0.0, 0.0
     n_trace, log_keep, td, winning, delta, alpha = _step_kernel(

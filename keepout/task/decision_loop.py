@@ -1,4 +1,5 @@
-"""A keepout trial's decision periods in one compiled call, for two compiled learners.
+"""A keepout trial's decision periods in one compiled call, for compiled learners and
+frozen policies.
 
 Trained, a trial spends most of its time in two compiled calls each decision period: each
 side's decision (:func:`~keepout.task.trial.decide`) and the engine's frames
@@ -34,12 +35,17 @@ from keepout.compiled import BundleType, define_bundle, entry_point, numba_type
 from keepout.control.agent import GOAL_HEADING, GOAL_HOLD, GOAL_MODE, GOAL_X, GOAL_Y, MODE_POSE
 from keepout.engine.command import CommandMode
 from keepout.engine.frame import run_frames
-from keepout.learning.grawolf import GraWoLF, _step_kernel, pending_after
-from keepout.learning.policy import Decision
+from keepout.learning.grawolf import GraWoLF, _step_kernel, epsilon_pick, pending_after
+from keepout.learning.policy import Decision, GibbsPolicy, gibbs
 from keepout.task import trial as trial_module
-from keepout.task.geometry import STATE_DIMS, action_coordinates, unit_offsets
+from keepout.task.geometry import (
+    STATE_DIMS,
+    action_coordinates,
+    navigation_target,
+    unit_offsets,
+)
 from keepout.task.rules import OUTCOMES, PAYOFFS
-from keepout.task.trial import ATTACKER, DEFENDER, SIDES, Trial, decide
+from keepout.task.trial import ATTACKER, DEFENDER, SIDES, Trial, decide, decision_tiles
 
 # a side's numbers, the rows of SideArrays.reals: its learner's pending step (reward so far,
 # its duration, the trial time it began), the running log-sum behind theta_bar, the last
@@ -52,10 +58,12 @@ N_REALS = 10
 # action, whether it explored and the last step was winning; what the call did since the
 # objects were last brought up to date (a step, a decision attempted, decisions taken,
 # entropies buffered); the uniforms' cursor, frames since its last decision, the opponent's
-# row in its tracker, whether Python aimed its last target (clamped, with a warning)
+# row in its tracker, whether Python aimed its last target (clamped, with a warning), whether
+# it has chosen this trial (``tiles`` hold its last choice's; a learner's ACTED, a frozen
+# policy's alone, which learns nothing)
 (TRACE_LEN, UPDATES, WINNING_UPDATES, ACTED, ACTION, LAST_ACTION, EXPLORED, WINNING, STEPPED,
- VIEWED, DECISIONS, ENTROPIES, CURSOR, SINCE, OPPONENT_ROW, AIMED) = range(16)
-N_COUNTS = 16
+ VIEWED, DECISIONS, ENTROPIES, CURSOR, SINCE, OPPONENT_ROW, AIMED, TILED) = range(17)
+N_COUNTS = 17
 # a learner's settings, the rows of SideArrays.settings
 EPSILON, GAMMA, LAM, TOLERANCE = range(4)
 # the trial's numbers (``numbers``) and clock (``clock``)
@@ -68,6 +76,12 @@ STOPS = ("done", "prepare", "uniforms", "trace", "aim", "failed", "flush")
 _GO = -1  # a decision that needs nothing of Python
 _ENTROPY_CAPACITY = 128  # decisions' entropies held between two flushes
 _POSE = int(CommandMode.POSE)
+# a frozen policy's learner fields, and a learner's theta field (read-only, as a frozen
+# policy's theta is: the two sides' bundles then have one type)
+_NO_TABLE, _NO_SCHEDULES = np.zeros((0, 4)), np.zeros((4, 3))
+_NO_TRACE, _NO_COEFFICIENTS = np.zeros(0, dtype=np.intp), np.zeros(0)
+_NO_THETA = np.zeros(0)
+_NO_THETA.flags.writeable = False
 
 
 class LoopStop(NamedTuple):
@@ -92,68 +106,88 @@ class SideArraysType(BundleType):
 
 
 class SideArrays(structref.StructRefProxy):
-    """One side's learner and decision arrays as one argument: the learner's own (its
+    """One side's player and decision arrays as one argument: a learner's own (its
     parameter ``table``, trace entries ``trace_idx`` / ``trace_coef``, ``schedules``), its
     ``settings`` (:data:`EPSILON` ...), ``wolf_test`` and ``always_winning`` (the variant),
     its block of ``uniforms``, the side's ``reals`` and ``counts`` (the field constants
-    above), the tiles of its last act, its probabilities, buffered ``entropies``, and
-    scratch for the view's ``state``, ``points``, ``inputs`` and ``attacker``."""
+    above), the tiles of its last act, its probabilities, buffered ``entropies``, scratch
+    for the view's ``state``, ``points``, ``inputs`` and ``attacker``; for a frozen policy
+    (``frozen``) its ``theta`` (the learner's fields then empty, and a learner's
+    ``theta``)."""
 
 
 define_bundle(SideArrays, SideArraysType, (
     "table", "trace_idx", "trace_coef", "schedules", "settings", "wolf_test",
     "always_winning", "uniforms", "reals", "counts", "tiles", "pi", "entropies", "state",
-    "points", "inputs", "attacker",
+    "points", "inputs", "attacker", "theta", "frozen",
 ))
 
 
 @numba.njit(cache=True)
 def side_arrays(table, trace_idx, trace_coef, schedules, settings, wolf_test,  # noqa: ANN001
                 always_winning, uniforms, reals, counts, tiles, pi, entropies, state, points,
-                inputs, attacker) -> SideArrays:
+                inputs, attacker, theta, frozen) -> SideArrays:
     return SideArrays(table, trace_idx, trace_coef, schedules, settings, wolf_test,
                       always_winning, uniforms, reals, counts, tiles, pi, entropies, state,
-                      points, inputs, attacker)
+                      points, inputs, attacker, theta, frozen)
 
 
 @numba.njit(cache=True)
 def _decide_side(s, e, step: int, i: int, p: SideArrays, numbers: np.ndarray,  # noqa: ANN001
                  offsets: np.ndarray, coordinates: np.ndarray, tile_ints: np.ndarray,
                  tile_floats: np.ndarray, tile_words: np.ndarray, table_size: np.uint64) -> int:
-    """Side ``i``'s decision, as :meth:`Trial.decide` with :meth:`GraWoLF.acted` and
-    :meth:`Trial._chose`, then its target into the record and the controller's goal as
-    :meth:`Engine.apply_record` and :meth:`RobotController.aim` put it. Returns ``_GO``, or
-    why Python is wanted (after the decision): ``AIM``, a target the controller would clamp
-    or refuse (left unwritten), ``TRACE``, no room for the next step's trace."""
+    """Side ``i``'s decision, as :meth:`Trial.decide` with :meth:`GraWoLF.acted` (a frozen
+    policy: :meth:`GibbsPolicy.act`) and :meth:`Trial._chose`, then its target into the
+    record and the controller's goal as :meth:`Engine.apply_record` and
+    :meth:`RobotController.aim` put it. Returns ``_GO``, or why Python is wanted (after the
+    decision): ``AIM``, a target the controller would clamp or refuse (left unwritten),
+    ``TRACE``, no room for the next step's trace."""
     c, r = p.counts, p.reals
     tracked = e.robots[i].tracked
     learn = c[ACTED] != 0
-    previous = p.tiles if learn else np.empty((0, 0), np.int64)
-    tiles, unchanged, result, x, y = decide(
-        step * s.physics_dt + e.latency[i], tracked.means, tracked.times, e.own_row[i],
-        c[OPPONENT_ROW], tracked.command_times, tracked.commands, e.n_commands[i],
-        tracked.response, i == 0, numbers[LINE_FACTOR], offsets, coordinates, p.state,
-        p.points, p.inputs, p.attacker, previous, tile_ints, tile_floats, tile_words,
-        table_size, p.uniforms, c[CURSOR], numbers[LIMIT_X], numbers[LIMIT_Y],
-        (p.table, p.settings[EPSILON], learn, p.trace_idx, p.trace_coef, c[TRACE_LEN],
-         r[LOG_KEEP], c[UPDATES], p.schedules, p.settings[GAMMA], p.settings[LAM],
-         p.settings[TOLERANCE], p.wolf_test, p.always_winning, previous, c[ACTION],
-         r[PENDING_REWARD], r[PENDING_DT], r[TIME]))
-    c[VIEWED] = 1
-    if unchanged:
-        return _GO
+    previous = p.tiles if c[TILED] else np.empty((0, 0), np.int64)
+    land, cursor = step * s.physics_dt + e.latency[i], c[CURSOR]
+    if p.frozen:
+        tiles, unchanged = decision_tiles(
+            land, tracked.means, tracked.times, e.own_row[i], c[OPPONENT_ROW],
+            tracked.command_times, tracked.commands, e.n_commands[i], tracked.response, i == 0,
+            numbers[LINE_FACTOR], offsets, coordinates, p.state, p.points, p.inputs,
+            p.attacker, previous, tile_ints, tile_floats, tile_words, table_size)
+        c[VIEWED] = 1
+        if unchanged:
+            return _GO
+        pi, h = gibbs(p.theta, tiles)
+        action, explored = epsilon_pick(pi, p.uniforms[cursor], p.uniforms[cursor + 1],
+                                        p.settings[EPSILON])
+        x, y = navigation_target(p.points, action, p.attacker, i == 1, numbers[LIMIT_X],
+                                 numbers[LIMIT_Y])
+    else:
+        tiles, unchanged, result, x, y = decide(
+            land, tracked.means, tracked.times, e.own_row[i], c[OPPONENT_ROW],
+            tracked.command_times, tracked.commands, e.n_commands[i], tracked.response, i == 0,
+            numbers[LINE_FACTOR], offsets, coordinates, p.state, p.points, p.inputs,
+            p.attacker, previous, tile_ints, tile_floats, tile_words, table_size, p.uniforms,
+            cursor, numbers[LIMIT_X], numbers[LIMIT_Y],
+            (p.table, p.settings[EPSILON], learn, p.trace_idx, p.trace_coef, c[TRACE_LEN],
+             r[LOG_KEEP], c[UPDATES], p.schedules, p.settings[GAMMA], p.settings[LAM],
+             p.settings[TOLERANCE], p.wolf_test, p.always_winning, previous, c[ACTION],
+             r[PENDING_REWARD], r[PENDING_DT], r[TIME]))
+        c[VIEWED] = 1
+        if unchanged:
+            return _GO
+        action, explored, pi, h, n_trace, log_keep, td, winning, delta, alpha = result
+        c[TRACE_LEN], r[LOG_KEEP] = n_trace, log_keep
+        if learn:
+            c[UPDATES] += 1
+            c[WINNING_UPDATES] += winning
+            c[WINNING], c[STEPPED] = winning, 1
+            r[TD_ERROR], r[DELTA], r[ALPHA] = td, delta, alpha
+            r[TIME] += r[PENDING_DT]
+        c[ACTED], c[ACTION] = 1, action
+        r[PENDING_REWARD], r[PENDING_DT] = 0.0, 0.0
     c[CURSOR] += 2
-    action, explored, pi, h, n_trace, log_keep, td, winning, delta, alpha = result
-    c[TRACE_LEN], r[LOG_KEEP] = n_trace, log_keep
-    if learn:
-        c[UPDATES] += 1
-        c[WINNING_UPDATES] += winning
-        c[WINNING], c[STEPPED] = winning, 1
-        r[TD_ERROR], r[DELTA], r[ALPHA] = td, delta, alpha
-        r[TIME] += r[PENDING_DT]
     p.tiles[:, :] = tiles
-    c[ACTED], c[ACTION], c[LAST_ACTION], c[EXPLORED] = 1, action, action, explored
-    r[PENDING_REWARD], r[PENDING_DT] = 0.0, 0.0
+    c[TILED], c[LAST_ACTION], c[EXPLORED] = 1, action, explored
     p.pi[:] = pi
     r[ENTROPY], r[TARGET_X], r[TARGET_Y] = h, x, y
     p.entropies[c[ENTROPIES]] = h
@@ -268,24 +302,33 @@ class _Side:
         self.inputs, self.attacker = np.zeros((n_actions, STATE_DIMS + 1)), np.zeros(2)
         self.uniforms = np.zeros(0)
         self.settings = np.zeros(4)
-        self.player: GraWoLF | None = None
+        self.player: GraWoLF | GibbsPolicy | None = None
         self.bundle: SideArrays | None = None
         self._key: tuple = ()
         self._build: object = None
 
-    def arrays(self, player: GraWoLF, block: int) -> SideArrays:
+    def arrays(self, player: GraWoLF | GibbsPolicy, block: int) -> SideArrays:
         """The bundle for ``player``, built again when an array it holds is new."""
         if len(self.uniforms) != block:
             self.uniforms = np.zeros(block)
-        key = (player, player._trace_idx, player._trace_coef, self.uniforms)
-        if self.bundle is None or any(a is not b for a, b in zip(key, self._key, strict=True)):
-            cfg = player.config
-            self.settings[:] = (cfg.epsilon, cfg.gamma, cfg.lam, cfg.trace_tolerance)
-            arguments = (player._table, player._trace_idx, player._trace_coef,
-                         player._schedules, self.settings, player._wolf_test,
-                         player._always_winning, self.uniforms, self.reals, self.counts,
-                         self.tiles, self.pi, self.entropies, self.state, self.points,
-                         self.inputs, self.attacker)
+        frozen = isinstance(player, GibbsPolicy)
+        key = ((player, player.theta, self.uniforms) if frozen else
+               (player, player._trace_idx, player._trace_coef, self.uniforms))
+        if (self.bundle is None or len(key) != len(self._key)
+                or any(a is not b for a, b in zip(key, self._key, strict=True))):
+            if frozen:
+                self.settings[:] = (player.epsilon, 1.0, 0.0, 0.0)
+                learner = (_NO_TABLE, _NO_TRACE, _NO_COEFFICIENTS, _NO_SCHEDULES, self.settings,
+                           False, False)
+            else:
+                cfg = player.config
+                self.settings[:] = (cfg.epsilon, cfg.gamma, cfg.lam, cfg.trace_tolerance)
+                learner = (player._table, player._trace_idx, player._trace_coef,
+                           player._schedules, self.settings, player._wolf_test,
+                           player._always_winning)
+            arguments = (*learner, self.uniforms, self.reals, self.counts, self.tiles, self.pi,
+                         self.entropies, self.state, self.points, self.inputs, self.attacker,
+                         player.theta if frozen else _NO_THETA, frozen)
             if self._build is None:
                 self._build = entry_point(side_arrays, *arguments)
             self.bundle, self._key, self.player = self._build(*arguments), key, player
@@ -318,12 +361,15 @@ class DecisionLoop:
 
     @staticmethod
     def takes(match, players: dict, on_frame: object) -> bool:  # noqa: ANN001
-        """Whether a trial of ``players`` runs through the loop: two distinct learners of
-        the compiled kind (a subclass may step otherwise), no frame hook, the match's
-        compiled decisions on."""
+        """Whether a trial of ``players`` runs through the loop: two distinct players, each
+        a learner of the compiled kind (a subclass may step otherwise) or a frozen policy
+        over the whole table, no frame hook, the match's compiled decisions on."""
         attacker, defender = players[ATTACKER], players[DEFENDER]
-        return (on_frame is None and match._compiled_decisions and attacker is not defender
-                and type(attacker) is GraWoLF and type(defender) is GraWoLF)
+        if on_frame is not None or not match._compiled_decisions or attacker is defender:
+            return False
+        size = int(match.coder.kernel_plan[-1])
+        return all(type(p) is GraWoLF or (type(p) is GibbsPolicy and len(p.theta) >= size)
+                   for p in (attacker, defender))
 
     def finish(self, trial: Trial, players: dict) -> None:
         """Play ``trial`` to its outcome from a decision period's start, its engine's
@@ -371,24 +417,31 @@ class DecisionLoop:
                 self.payoffs, *self._constants))
         return self._run[1]
 
-    def _load(self, trial: Trial, i: int, player: GraWoLF, block: int) -> SideArrays:
-        """Side ``i``'s learner and decision clock into its arrays."""
+    def _load(self, trial: Trial, i: int, player: GraWoLF | GibbsPolicy,
+              block: int) -> SideArrays:
+        """Side ``i``'s player and decision clock into its arrays."""
         held = self._sides[i]
         side = SIDES[i]
-        if player._features is not None:
+        learner = isinstance(player, GraWoLF)
+        if learner and player._features is not None:
             player._reserve_trace(player._features.shape[1])  # what its next step reserves
         bundle = held.arrays(player, block)
         c, r = held.counts, held.reals
         c[:] = 0
         r[:] = 0.0
-        c[TRACE_LEN], c[UPDATES] = player._trace_len, player.updates
-        c[WINNING_UPDATES], r[LOG_KEEP] = player.winning_updates, player._log_keep
-        c[ACTION] = player._action
-        if player._features is not None:
-            c[ACTED] = 1
-            held.tiles[:] = player._features
-            r[PENDING_REWARD], r[PENDING_DT] = player._pending_reward, player._pending_dt
-            r[TIME] = player._time
+        c[ACTION] = -1
+        tiles = trial.views[side].tiles
+        if tiles is not None:
+            c[TILED] = 1
+            held.tiles[:] = tiles
+        if learner:
+            c[TRACE_LEN], c[UPDATES] = player._trace_len, player.updates
+            c[WINNING_UPDATES], r[LOG_KEEP] = player.winning_updates, player._log_keep
+            c[ACTION] = player._action
+            if player._features is not None:
+                c[ACTED] = 1
+                r[PENDING_REWARD], r[PENDING_DT] = player._pending_reward, player._pending_dt
+                r[TIME] = player._time
         c[SINCE] = trial._since_decision[side]
         c[OPPONENT_ROW] = trial.agents[side].tracker.row(DEFENDER if i == 0 else ATTACKER)
         uniforms, cursor = trial._uniforms[side], trial._cursors[side]
@@ -420,17 +473,20 @@ class DecisionLoop:
             player._reserve_trace(held.tiles.shape[1])
         return held.arrays(player, block)
 
-    def _store(self, trial: Trial, i: int, player: GraWoLF) -> None:
-        """Side ``i``'s arrays back into its learner, its view and its controller; what
+    def _store(self, trial: Trial, i: int, player: GraWoLF | GibbsPolicy) -> None:
+        """Side ``i``'s arrays back into its player, its view and its controller; what
         the call did since the last time is taken in once."""
         held = self._sides[i]
         side = SIDES[i]
         view, controller = trial.views[side], trial.agents[side]
         (trace_len, updates, winning_updates, acted, action, last_action, explored, winning,
-         stepped, viewed, decisions, entropies, cursor, since, _, aimed) = held.counts.tolist()
+         stepped, viewed, decisions, entropies, cursor, since, _, aimed,
+         _) = held.counts.tolist()
         (reward, dt, time, log_keep, td, delta, alpha, entropy, x, y) = held.reals.tolist()
-        player.updates, player.winning_updates = updates, winning_updates
-        player._log_keep, player._trace_len = log_keep, trace_len
+        learner = isinstance(player, GraWoLF)
+        if learner:
+            player.updates, player.winning_updates = updates, winning_updates
+            player._log_keep, player._trace_len = log_keep, trace_len
         if stepped:
             player._last_step = (td, bool(winning), delta, alpha)
         if viewed:
@@ -445,12 +501,12 @@ class DecisionLoop:
             view.entropies.extend(held.entropies[:entropies].tolist())
             if not aimed:
                 controller.target, controller.heading = np.array([x, y]), None
-        if acted:
+        if learner and acted:
             if decisions:
                 player._features = view.tiles
             player._action = action
             player._pending_reward, player._pending_dt, player._time = reward, dt, time
-        else:
+        elif learner:
             player._clear_episode()
         trial._since_decision[side] = since
         trial._uniforms[side], trial._cursors[side] = held.uniforms.copy(), cursor
