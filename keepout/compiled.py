@@ -8,6 +8,8 @@ objects' own arrays.
 
 A bundle goes stale when its owner replaces one of the arrays (a buffer that grew, a pool
 refilled), so each owner builds its bundle again when it sees that (an identity test).
+An owner whose arrays take a few values in turn (a trial's first frames and its later ones,
+trial after trial) keeps a bundle for each (:func:`held_bundle`, :func:`hold_bundle`).
 Build bundles with a cached compiled constructor: the proxy's own Python constructor
 compiles afresh in every process.
 
@@ -36,6 +38,27 @@ class BundleType(types.StructRef):
 
     def preprocess_fields(self, fields: tuple) -> tuple:
         return tuple((name, types.unliteral(typ)) for name, typ in fields)
+
+
+HELD_BUNDLES = 4  # bundles an owner keeps, the latest first
+
+
+def held_bundle(held: list[tuple] | None, *sources: object) -> object | None:
+    """The bundle of ``held`` (:func:`hold_bundle`'s list) built from these very
+    ``sources`` (an identity test), or None."""
+    for bundle, *built in held or ():
+        if all(a is b for a, b in zip(sources, built, strict=True)):
+            return bundle
+    return None
+
+
+def hold_bundle(held: list[tuple] | None, bundle: object, *sources: object) -> list[tuple]:
+    """``held`` (a new list for None) with ``bundle``, built from ``sources``, first; the
+    :data:`HELD_BUNDLES` latest are kept."""
+    held = [] if held is None else held
+    held.insert(0, (bundle, *sources))
+    del held[HELD_BUNDLES:]
+    return held
 
 
 def define_bundle(proxy: type, struct_type: type, fields: Sequence[str]) -> None:

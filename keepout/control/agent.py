@@ -30,7 +30,7 @@ import numba
 import numpy as np
 from numba.experimental import structref
 
-from keepout.compiled import BundleType, define_bundle, hypot
+from keepout.compiled import BundleType, define_bundle, held_bundle, hold_bundle, hypot
 from keepout.control.errt import ERRTConfig, Navigator, Plan, plan_path
 from keepout.control.motion import (
     MotionConfig,
@@ -354,7 +354,8 @@ class RobotController:
         self.radii = dict(radii or {})
         self.target: np.ndarray | None = None
         self.heading: float | None = None
-        self.obstacles = np.zeros((0, 3))
+        self._no_obstacles = np.zeros((0, 3))  # kept across trials, so the bundle is too
+        self.obstacles = self._no_obstacles
         self.predicted: np.ndarray | None = None
         self.command = np.zeros(3)
         self._plan: Plan | None = None
@@ -363,12 +364,15 @@ class RobotController:
         self._plan_info = np.zeros(5, dtype=np.int64)
         self._planned = False  # the compiled frame left a plan in the navigator's buffers
         self._free_goal = np.empty(2)
-        self._opponent_radii = np.zeros(0)
+        # the opponents' radii, one array per set of radii, kept across trials (so that the
+        # frame's bundle is too)
+        self._radii_arrays: dict[tuple[float, ...], np.ndarray] = {}
+        self._opponent_radii = self._radii_array(())
         self.wheel_matrix = np.ascontiguousarray(kind.wheel_matrix)
         self.wheel_pinv = np.ascontiguousarray(kind.wheel_pinv)
         self.max_wheel_speed = float(kind.max_wheel_speed)
         self._holonomic = kind.holonomic
-        self._bundle: tuple | None = None  # frame_arrays(), and what it was built from
+        self._bundle: list[tuple] | None = None  # frame_arrays(), what each was built from
 
     def reset(self, rng: np.random.Generator | int | None = None) -> None:
         """Start afresh (a new trial): nothing tracked, planned, sent or aimed at, no extra
@@ -377,11 +381,11 @@ class RobotController:
         self.navigator.reset(rng if isinstance(rng, np.random.Generator)
                              else np.random.default_rng(rng))
         self.set_target(None)
-        self.obstacles = np.zeros((0, 3))
+        self.obstacles = self._no_obstacles
         self.predicted = None
         self.command = np.zeros(3)
         self._plan, self._planned = None, False
-        self._opponent_radii = np.zeros(0)
+        self._opponent_radii = self._radii_array(())
 
     # -- what the caller sets ------------------------------------------------------------
 
@@ -537,19 +541,26 @@ class RobotController:
         with room for a plan, a free command slot (returned; the buffers may be replaced)."""
         tracker = self.tracker
         if len(self._opponent_radii) != len(tracker.opponent_rows):
-            self._opponent_radii = np.array(
-                [self.radii.get(other, self.kind.radius) for other in tracker.opponents]
-            )
+            self._opponent_radii = self._radii_array(
+                tuple(self.radii.get(other, self.kind.radius) for other in tracker.opponents))
         self.navigator.refill()
         return tracker.reserve_command()
+
+    def _radii_array(self, radii: tuple[float, ...]) -> np.ndarray:
+        """The array of ``radii`` (m), the same one each time they recur."""
+        held = self._radii_arrays.get(radii)
+        if held is None:
+            held = self._radii_arrays[radii] = np.array(radii, dtype=float)
+        return held
 
     def frame_arrays(self) -> FrameArrays:
         """:func:`agent_frame`'s arrays of this agent as one bundle, built again once one of
         them has been replaced (new opponents or obstacles, a refilled random pool, a new
         trial); the others never are."""
-        nav, held = self.navigator, self._bundle
-        if (held is None or self._opponent_radii is not held[1] or self.obstacles is not held[2]
-                or nav.pool is not held[3]):
+        nav = self.navigator
+        sources = (self._opponent_radii, self.obstacles, nav.pool)
+        bundle = held_bundle(self._bundle, *sources)
+        if bundle is None:
             motion = self.motion
             bundle = frame_arrays(
                 self._opponent_radii, self.obstacles, nav.pool, nav.pad, nav.bounds,
@@ -557,8 +568,8 @@ class RobotController:
                 self._free_goal, self._goal, motion.limit_numbers, motion.setting_numbers,
                 self._plan_info, self._request, self.wheel_matrix, self.wheel_pinv,
                 self.max_wheel_speed, nav.goal_memory)
-            held = self._bundle = (bundle, self._opponent_radii, self.obstacles, nav.pool)
-        return held[0]
+            self._bundle = hold_bundle(self._bundle, bundle, *sources)
+        return bundle
 
     def frame_done(self, failed: int, result: int, predicted: np.ndarray,
                    executed: np.ndarray) -> None:

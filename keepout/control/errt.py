@@ -567,8 +567,7 @@ class Navigator:
         self._rng = rng
         self.counts[:] = 0
         self.goal_memory[:] = 0.0
-        self.pool = np.empty((0, 4))
-        self._last_safe_cursor = -1
+        self._last_safe_cursor = -1  # (the pool is kept: the first plan refills it)
 
     @property
     def refill_after(self) -> int:
@@ -588,7 +587,11 @@ class Navigator:
             # (:func:`pool_cursor`), the last block's such point the refill's
             need = self.config.max_iterations + self.config.max_nodes + 2
             blocks = self.config.pool_blocks
-            self.pool = self._rng.random((blocks * 2 * need, 4))
+            rows = blocks * 2 * need
+            if self.pool.shape[0] == rows:  # in place: a bundle holding the pool stays good
+                self._rng.random(out=self.pool)
+            else:
+                self.pool = self._rng.random((rows, 4))
             self.counts[1] = 0
             self._last_safe_cursor = (blocks - 1) * 2 * need + need
 

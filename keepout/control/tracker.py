@@ -28,7 +28,7 @@ import numba
 import numpy as np
 from numba.experimental import structref
 
-from keepout.compiled import BundleType, define_bundle
+from keepout.compiled import BundleType, define_bundle, held_bundle, hold_bundle
 from keepout.control.response import ResponseModel, advance
 
 if TYPE_CHECKING:
@@ -406,7 +406,10 @@ class Tracker:
         self._pose_r = np.array([c.position_noise, c.position_noise, c.angle_noise])
         self.pose_covariance = np.diag(self._pose_r**2)
         self.response_numbers = self.response.numbers
-        self.opponent_rows = np.zeros(0, dtype=np.int64)
+        # one array per set of rows (opponents' rows, a frame's layout), kept across trials
+        # so that bundles holding them are too
+        self._row_arrays: dict[tuple[int, ...], np.ndarray] = {}
+        self.opponent_rows = self._rows_array(())
         self._row: dict[str, int] = {}
         self.own_row = -1
         self.means = np.zeros((4, 2 * _POSE_AXES))  # stacked filter means, one row a robot
@@ -428,7 +431,7 @@ class Tracker:
         self.commands = np.zeros((16, 3))  # body velocities [vx, vy, omega]
         self.n_commands = 0
         self.last_observation_time: float | None = None
-        self._bundle: tuple | None = None  # arrays(), and what it was built from
+        self._bundle: list[tuple] | None = None  # arrays(), and what each was built from
         # The last own prediction, for callers that ask again for the same instant (the
         # reference agent frame after a recording, say); any new input clears it.
         self._own_prediction: Estimate | None = None
@@ -437,7 +440,7 @@ class Tracker:
         """Forget every robot, the ball and the commands (a new trial), as if new."""
         self._row = {}
         self.own_row = -1
-        self.opponent_rows = np.zeros(0, dtype=np.int64)
+        self.opponent_rows = self._rows_array(())
         self._rows_by_names = {}
         self.ball_seen = False
         self.n_commands = 0
@@ -494,15 +497,15 @@ class Tracker:
         the tracker has replaced them (rows for more robots, a command buffer that grew, a
         new opponent, a reset). ``means`` stands for the rows' arrays and ``commands`` for
         the command buffers: each set is replaced together."""
-        held = self._bundle
-        if (held is None or self.means is not held[1] or self.commands is not held[2]
-                or self.opponent_rows is not held[3]):
+        sources = (self.means, self.commands, self.opponent_rows)
+        bundle = held_bundle(self._bundle, *sources)
+        if bundle is None:
             bundle = tracker_arrays(
                 self.means, self.covariances, self.times, self.process_sigmas,
                 self.pose_covariance, self.response_numbers, self.command_times, self.commands,
                 self.opponent_rows)
-            held = self._bundle = (bundle, self.means, self.commands, self.opponent_rows)
-        return held[0]
+            self._bundle = hold_bundle(self._bundle, bundle, *sources)
+        return bundle
 
     def layout(self, names: tuple[str, ...]) -> np.ndarray | None:
         """The rows of a frame's robots (``names``, in order) in the stacked arrays, once
@@ -610,8 +613,16 @@ class Tracker:
             elif np.isfinite(pose).all():
                 self._start_filter(name, pose, t)
         if all(name in self._row for name in names):  # from now on this frame layout is known
-            self._rows_by_names[tuple(names)] = np.array([self._row[n] for n in names])
+            self._rows_by_names[tuple(names)] = self._rows_array(
+                tuple(self._row[n] for n in names))
         return rows
+
+    def _rows_array(self, rows: tuple[int, ...]) -> np.ndarray:
+        """The array of ``rows``, the same one each time they recur (never written to)."""
+        held = self._row_arrays.get(rows)
+        if held is None:
+            held = self._row_arrays[rows] = np.array(rows, dtype=np.int64)
+        return held
 
     def _start_filter(self, name: str, pose: np.ndarray, t: float) -> None:
         i = len(self._row)
@@ -630,7 +641,7 @@ class Tracker:
         if own:
             self.own_row = i
         else:
-            self.opponent_rows = np.append(self.opponent_rows, i)
+            self.opponent_rows = self._rows_array((*self.opponent_rows.tolist(), i))
 
     def _grow(self) -> None:
         def doubled(a: np.ndarray) -> np.ndarray:

@@ -178,6 +178,8 @@ class Engine:
         self._observations = []
         if all(c.tracker.layout(world.robot_names) is not None for c in self.controllers):
             self._compiled = not self._objects_only
+            if self._compiled:  # what the first compiled frame would stop for at once (its
+                self._prepare()  # navigators' first pools, the opponents' radii)
 
     def advance(self, frames: int = 1) -> FramesRun:
         """Up to ``frames`` frames (stopping at a ruling), each robot executing its row of

@@ -200,10 +200,11 @@ class Camera:
     def ready(self) -> None:
         """Make sure a row is left for the next frame (call before :func:`capture_frame`)."""
         if self.cursor[0] == self.BLOCK:
-            self.drops = self._rng.random(self.BLOCK)
-            self.noise = self._rng.standard_normal((self.BLOCK, self._rows, 3))
+            # in place, the same numbers as new arrays: a bundle holding them stays good
+            self._rng.random(out=self.drops)
+            self._rng.standard_normal(out=self.noise)
             if self.config is not None:
-                self.seen = self._draw_seen(self.config)
+                self.seen[...] = self._draw_seen(self.config)
             self.cursor[0] = 0
 
     def _draw_seen(self, config: WorldConfig) -> np.ndarray:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -249,11 +251,13 @@ def test_the_random_pool_always_holds_a_whole_plan():
 def test_pool_blocks_give_the_same_plans_with_fewer_refills():
     """A pool drawn as several refills' blocks at once: every plan the same, to the bit, as
     with a pool drawn one refill at a time (a plan moves to the next block where a refill
-    drew a new pool), and the pool replaced several times less often."""
+    drew a new pool), and the pool drawn again several times less often (a refill sends the
+    cursor back to the pool's start) into the same array (a bundle holding it stays good)."""
     config = dict(cache_size=4, max_iterations=30, step=0.3, max_nodes=40)
     navs = [_navigator(5, **config), _navigator(5, pool_blocks=4, **config)]
     refills = [0, 0]
-    held = [None, None]
+    held = [math.inf, math.inf]  # each pool's cursor after the last plan
+    pools = [None, None]
     rng = np.random.default_rng(2)
     for _ in range(300):
         obstacles = np.column_stack([rng.uniform(-1, 1, (6, 2)), rng.uniform(0.1, 0.3, 6)])
@@ -261,8 +265,10 @@ def test_pool_blocks_give_the_same_plans_with_fewer_refills():
         plans = []
         for k, nav in enumerate(navs):
             plans.append(nav.plan(start, goal, obstacles))
-            refills[k] += nav.pool is not held[k]
-            held[k] = nav.pool
+            refills[k] += nav.counts[1] < held[k]
+            held[k] = nav.counts[1]
+            assert pools[k] is None or nav.pool is pools[k], "a refill draws in place"
+            pools[k] = nav.pool
         np.testing.assert_array_equal(plans[0].path, plans[1].path)
         np.testing.assert_array_equal(plans[0].nodes, plans[1].nodes)
     assert refills[0] > 10  # refills happened, and crossed blocks
