@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
+from operator import is_
 
 import numba
 import numpy as np
@@ -46,8 +47,8 @@ HELD_BUNDLES = 4  # bundles an owner keeps, the latest first
 def held_bundle(held: list[tuple] | None, *sources: object) -> object | None:
     """The bundle of ``held`` (:func:`hold_bundle`'s list) built from these very
     ``sources`` (an identity test), or None."""
-    for bundle, *built in held or ():
-        if all(a is b for a, b in zip(sources, built, strict=True)):
+    for bundle, built in held or ():
+        if all(map(is_, sources, built)):
             return bundle
     return None
 
@@ -56,7 +57,7 @@ def hold_bundle(held: list[tuple] | None, bundle: object, *sources: object) -> l
     """``held`` (a new list for None) with ``bundle``, built from ``sources``, first; the
     :data:`HELD_BUNDLES` latest are kept."""
     held = [] if held is None else held
-    held.insert(0, (bundle, *sources))
+    held.insert(0, (bundle, sources))
     del held[HELD_BUNDLES:]
     return held
 

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from operator import is_
 from typing import NamedTuple
 
 import numpy as np
@@ -315,7 +316,7 @@ class Engine:
         robots = self._robots
         key = (robots, camera.noise, camera.seen, line.due, arrivals.due)
         held = self._bundle
-        if held is None or any(a is not b for a, b in zip(key, held[1], strict=True)):
+        if held is None or not all(map(is_, key, held[1])):
             arguments = (
                 robots, self.n_commands, self.last_seen, self.refill_after, self.latency,
                 self.own_row, self.world_row, self.ball_means, self.ball_covariances,
@@ -342,7 +343,7 @@ class Engine:
             self._fresh = False
         for i in range(len(self.controllers)):
             sources = self._sources(i)
-            if any(a is not b for a, b in zip(sources, self._held[i], strict=True)):
+            if not all(map(is_, sources, self._held[i])):
                 self._put_robot(i, sources)
                 self._held[i] = sources
 
