@@ -31,7 +31,9 @@ def gl_context_class() -> type:
     from mujoco.rendering.classic import gl_context
 
     chosen = getattr(gl_context, "GLContext", None)
-    if chosen is not None:
+    # MuJoCo picks GLFW when it is imported before keepout with MUJOCO_GL unset (``import
+    # mujoco`` first); GLFW needs a display, so without one look for a headless backend
+    if chosen is not None and (chosen.__module__ != "mujoco.glfw" or _has_display()):
         return chosen
     errors = []
     for name in HEADLESS:
@@ -46,6 +48,11 @@ def gl_context_class() -> type:
     raise RuntimeError("no headless OpenGL for MuJoCo's renderer here (" + "; ".join(errors)
                        + "); install EGL (libegl1) or OSMesa (libosmesa6), or set "
                        "MUJOCO_GL before importing keepout")
+
+
+def _has_display() -> bool:
+    return not sys.platform.startswith("linux") or bool(
+        os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
 
 def check_render_mode(mode: str | None) -> None:
@@ -65,8 +72,7 @@ class OverheadRenderer:
         self._data = mujoco.MjData(model)
         self._renderer = self._viewer = None
         if mode == "human":
-            if sys.platform.startswith("linux") and not (os.environ.get("DISPLAY")
-                                                         or os.environ.get("WAYLAND_DISPLAY")):
+            if not _has_display():
                 raise RuntimeError("render_mode='human' needs a display (DISPLAY is unset); "
                                    "use render_mode='rgb_array' headless")
             from mujoco import viewer

@@ -65,3 +65,22 @@ def test_rendering_leaves_the_simulation_as_it_was():
 def test_unknown_render_modes_are_refused():
     with pytest.raises(ValueError, match="render_mode must be one of"):
         KeepoutParallelEnv(render_mode="ascii")
+
+
+def test_glfw_picked_by_an_earlier_mujoco_import_is_passed_over_without_a_display(monkeypatch):
+    """``import mujoco`` before keepout, with MUJOCO_GL unset, leaves MuJoCo on GLFW, which
+    cannot open a context headless: the renderer looks for EGL or OSMesa instead."""
+    import mujoco.glfw
+    from mujoco.rendering.classic import gl_context
+
+    from keepout.sim import render
+
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    monkeypatch.setattr(gl_context, "GLContext", mujoco.glfw.GLContext, raising=False)
+    try:
+        chosen = render.gl_context_class()
+    except RuntimeError as error:  # no headless backend on this machine either
+        pytest.skip(str(error))
+    assert chosen.__module__ in ("mujoco.egl", "mujoco.osmesa")
+    chosen(8, 8).free()
