@@ -1,0 +1,135 @@
+"""scripts/keepout_robustness.py's results file: a killed sweep resumes from it with the
+values of an uninterrupted one, a file of other sizes or a bad option is refused before
+anything is written, and ``--report-only`` prints the table (worst cases and who found
+them) from the file alone."""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+TINY = ["--train-trials", "2", "--challenger-trials", "2", "--deep-steps", "64",
+        "--eval-trials", "2"]
+
+
+def _script():
+    spec = importlib.util.spec_from_file_location("keepout_robustness",
+                                                  REPO / "scripts" / "keepout_robustness.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+robustness = _script()
+
+
+def test_a_killed_sweep_resumes_with_the_values_of_an_uninterrupted_one(tmp_path):
+    pytest.importorskip("torch")
+    pytest.importorskip("stable_baselines3")
+    whole = robustness.main(["--runs", "1", *TINY, "--out", str(tmp_path / "whole.json")])
+    assert sorted(whole.values[0]) == sorted(robustness.VARIANTS)
+    killed = tmp_path / "killed.json"
+    env = {**os.environ, "PYTHONPATH": str(REPO), "OMP_NUM_THREADS": "1"}
+    process = subprocess.Popen(
+        [sys.executable, str(REPO / "scripts" / "keepout_robustness.py"), "--runs", "5",
+         *TINY, "--out", str(killed)], cwd=REPO, env=env,
+        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    try:
+        deadline = time.monotonic() + 300
+        while not killed.exists():  # the first finished variant is saved
+            assert process.poll() is None, process.stderr.read().decode()
+            assert time.monotonic() < deadline
+            time.sleep(0.02)
+    finally:
+        process.send_signal(signal.SIGKILL)
+        process.wait()
+    partial = robustness.Results.load(killed)
+    assert 1 <= sum(map(len, partial.values.values())) < 5 * len(robustness.VARIANTS)
+    resumed = robustness.main(["--runs", "1", *TINY, "--out", str(killed)])
+    assert resumed.values[0] == whole.values[0]
+    # what was saved is skipped (its time is the killed process's), and kept
+    for run, by in partial.values.items():
+        for name, values in by.items():
+            assert resumed.values[run][name] == values
+            assert resumed.seconds[run][name] == partial.seconds[run][name]
+    assert robustness.Results.load(killed).values == resumed.values
+
+
+def test_a_file_of_other_sizes_is_refused_naming_the_difference(tmp_path):
+    path = tmp_path / "r.json"
+    sizes = dict.fromkeys(robustness.SIZES, 2)
+    robustness.Results(path, sizes).add(0, "wolf", _values(0.5, 0.4, 0.6, 0.7), 1.0)
+    before = path.read_bytes()
+    with pytest.raises(SystemExit) as refused:
+        robustness.main(["--runs", "1", *TINY[:-1], "3", "--out", str(path)])
+    message = str(refused.value)
+    assert "\n" not in message and "--eval-trials 2 there, 3 here" in message
+    assert "--train-trials" not in message
+    assert path.read_bytes() == before
+
+
+@pytest.mark.parametrize(("options", "says"), [
+    (["--runs", "2", "--train-trials", "-1"], "--train-trials must be at least 1, got -1"),
+    (["--runs", "2", "--deep-steps", "0"], "--deep-steps must be at least 1, got 0"),
+    (["--runs", "3", "--first-run", "3"], "--runs (3) must be greater than --first-run (3)"),
+    (["--runs", "0"], "--runs (0) must be greater than --first-run (0)"),
+    (["--runs", "2", "--first-run", "-1"], "--first-run must be at least 0, got -1"),
+])
+def test_bad_options_are_one_line_errors_before_anything_is_written(tmp_path, options, says):
+    path = tmp_path / "r.json"
+    with pytest.raises(SystemExit) as refused:
+        robustness.main([*options, "--out", str(path)])
+    assert says in str(refused.value) and "\n" not in str(refused.value)
+    assert not path.exists()
+
+
+def test_a_file_that_is_not_a_results_file_is_a_one_line_error(tmp_path):
+    path = tmp_path / "r.json"
+    path.write_text('{"sizes": {}}')
+    with pytest.raises(SystemExit) as refused:
+        robustness.main(["--runs", "1", *TINY, "--out", str(path)])
+    assert "not a readable results file" in str(refused.value)
+    assert path.read_text() == '{"sizes": {}}'
+
+
+def _values(att_g: float, att_d: float, def_g: float, def_d: float):
+    return {"attacker": {"grawolf": att_g, "deep": att_d},
+            "defender": {"grawolf": def_g, "deep": def_d}}
+
+
+def test_report_only_prints_the_complete_runs_worst_cases_and_who_found_them(tmp_path,
+                                                                             capsys):
+    path = tmp_path / "r.json"
+    results = robustness.Results(path, dict.fromkeys(robustness.SIZES, 5))
+    rng = np.random.default_rng(3)
+    for run in range(3):
+        for name in robustness.VARIANTS:
+            results.add(run, name, _values(*rng.uniform(0, 1, 4)), 2.0)
+    results.add(3, "wolf", _values(0.0, 0.0, 1.0, 1.0), 2.0)  # an unfinished run
+    robustness.main(["--report-only", "--out", str(path)])
+    out = capsys.readouterr().out
+    assert "3 runs (0, 1, 2)" in out
+    loaded = robustness.Results.load(path)
+    for side, pick in (("attacker", min), ("defender", max)):
+        worst = [pick(loaded.values[r]["wolf"][side].values()) for r in range(3)]
+        row = next(line for line in out.splitlines()
+                   if line.startswith(f"| {side} | worst of the two |"))
+        assert row.split(" | ")[2].startswith(f"{np.mean(worst):.3f} ± ")
+        found = sum(pick(robustness.KINDS, key=lambda k, r=r, n=n: loaded.values[r][n][side][k])
+                    == "deep" for r in range(3) for n in robustness.VARIANTS)
+        assert f"{side}: worst case found by grawolf {9 - found}, deep {found};" in out
+
+
+def test_report_only_needs_an_existing_file(tmp_path):
+    with pytest.raises(SystemExit, match="does not exist"):
+        robustness.main(["--report-only", "--out", str(tmp_path / "none.json")])
