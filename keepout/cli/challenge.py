@@ -43,7 +43,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--side", choices=SIDES,
                         help="keepout: the side POLICY plays; the challenger plays the other")
     parser.add_argument("--trials", type=numbers.count, default=None,
-                        help="challenger training trials (keepout, 4000), games (goofspiel) "
+                        help="challenger training trials (keepout, 12000), games (goofspiel) "
                              "or steps (grid soccer); defaults: the converged sizes (README)")
     parser.add_argument("--eval-trials", type=numbers.count, default=None,
                         help="evaluation trials, games or steps (1000, 1000, 100000)")
@@ -61,7 +61,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def run_challenge(args: argparse.Namespace) -> int:
     if args.game != "keepout":
         return _small_game(args)
-    from keepout.learning.challengers import check_kinds
+    from keepout.learning.challengers import KEEPOUT_CHALLENGER_TRIALS, check_kinds
 
     args.challenger = args.challenger or ["grawolf"]
     check_kinds(args.challenger, False, "keepout")
@@ -70,7 +70,7 @@ def run_challenge(args: argparse.Namespace) -> int:
     for name in ("trials", "eval_trials", "deep_steps"):
         if getattr(args, name) is not None and getattr(args, name) < 1:
             raise ValueError(f"--{name.replace('_', '-')} must be at least 1")
-    args.trials = 4000 if args.trials is None else args.trials
+    args.trials = KEEPOUT_CHALLENGER_TRIALS if args.trials is None else args.trials
     args.eval_trials = 1000 if args.eval_trials is None else args.eval_trials
     return _keepout(args)
 

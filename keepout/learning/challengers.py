@@ -22,6 +22,10 @@ KINDS = ("grawolf", "exact", "deep")
 DEEP_STEPS = {"goofspiel": 100_000, "gridsoccer": 200_000, "keepout": 100_000}
 """Environment steps a deep challenger trains by default (README: the calibration)."""
 
+KEEPOUT_CHALLENGER_TRIALS = 12_000
+"""Trials keepout's GraWoLF challenger trains by default: the thesis's 4,000 had not
+converged, its value settling from about 12,000 on (README: the keepout challengers)."""
+
 
 @dataclass(frozen=True)
 class ChallengeResult:
