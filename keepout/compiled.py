@@ -62,6 +62,15 @@ def hold_bundle(held: list[tuple] | None, bundle: object, *sources: object) -> l
     return held
 
 
+def recurring_array(held: dict[tuple, np.ndarray], values: tuple, dtype: type) -> np.ndarray:
+    """The array of ``values``, the same one each time they recur (``held`` keeps them; the
+    array is never written to), so that a bundle holding it stays good."""
+    array = held.get(values)
+    if array is None:
+        array = held[values] = np.array(values, dtype=dtype)
+    return array
+
+
 def define_bundle(proxy: type, struct_type: type, fields: Sequence[str]) -> None:
     """``structref.define_proxy(proxy, struct_type, fields)``; under ``NUMBA_DISABLE_JIT``
     instead make ``proxy(*values)`` a plain object holding ``fields`` as attributes (a

@@ -30,7 +30,14 @@ import numba
 import numpy as np
 from numba.experimental import structref
 
-from keepout.compiled import BundleType, define_bundle, held_bundle, hold_bundle, hypot
+from keepout.compiled import (
+    BundleType,
+    define_bundle,
+    held_bundle,
+    hold_bundle,
+    hypot,
+    recurring_array,
+)
 from keepout.control.errt import ERRTConfig, Navigator, Plan, plan_path
 from keepout.control.motion import (
     MotionConfig,
@@ -548,10 +555,7 @@ class RobotController:
 
     def _radii_array(self, radii: tuple[float, ...]) -> np.ndarray:
         """The array of ``radii`` (m), the same one each time they recur."""
-        held = self._radii_arrays.get(radii)
-        if held is None:
-            held = self._radii_arrays[radii] = np.array(radii, dtype=float)
-        return held
+        return recurring_array(self._radii_arrays, radii, float)
 
     def frame_arrays(self) -> FrameArrays:
         """:func:`agent_frame`'s arrays of this agent as one bundle, built again once one of

@@ -28,7 +28,7 @@ import numba
 import numpy as np
 from numba.experimental import structref
 
-from keepout.compiled import BundleType, define_bundle, held_bundle, hold_bundle
+from keepout.compiled import BundleType, define_bundle, held_bundle, hold_bundle, recurring_array
 from keepout.control.response import ResponseModel, advance
 
 if TYPE_CHECKING:
@@ -618,11 +618,8 @@ class Tracker:
         return rows
 
     def _rows_array(self, rows: tuple[int, ...]) -> np.ndarray:
-        """The array of ``rows``, the same one each time they recur (never written to)."""
-        held = self._row_arrays.get(rows)
-        if held is None:
-            held = self._row_arrays[rows] = np.array(rows, dtype=np.int64)
-        return held
+        """The array of ``rows``, the same one each time they recur."""
+        return recurring_array(self._row_arrays, rows, np.int64)
 
     def _start_filter(self, name: str, pose: np.ndarray, t: float) -> None:
         i = len(self._row)

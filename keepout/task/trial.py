@@ -172,12 +172,6 @@ def observe_frames(player: Player, frames: int, reward: float, dt: float, done: 
     player.observe(reward, dt, done=done)
 
 
-def _mean(values: list[float]) -> float:
-    """``float(np.mean(values))``, its very arithmetic (numpy's pairwise sum, then one
-    division) without its dispatch; 0 for none."""
-    return float(np.add.reduce(np.array(values))) / len(values) if values else 0.0
-
-
 def start_poses(bearing: float, config: KeepoutConfig) -> dict[str, tuple[float, float, float]]:
     """Attacker ``start_distance`` from the centre at ``bearing``, defender half-way, both
     facing the centre and the attacker respectively (rad)."""
@@ -482,5 +476,8 @@ class Trial:
             duration=self.world.time,
             attacker_return=discounted_return(self.outcome, self.world.time, self.config),
             decisions={side: views[side].decisions for side in SIDES},
-            mean_entropy={side: _mean(views[side].entropies) for side in SIDES},
+            mean_entropy={
+                side: float(np.mean(views[side].entropies)) if views[side].entropies else 0.0
+                for side in SIDES
+            },
         )

@@ -7,7 +7,7 @@ from keepout.learning import UniformPolicy
 from keepout.sim import WorldConfig
 from keepout.task.config import KeepoutConfig
 from keepout.task.players import make_learner, make_player
-from keepout.task.trial import ATTACKER, DEFENDER, KeepoutMatch, _mean, start_poses
+from keepout.task.trial import ATTACKER, DEFENDER, KeepoutMatch, start_poses
 
 
 def random_players():
@@ -250,13 +250,3 @@ def test_a_compiled_decision_takes_its_generators_uniforms_in_order(monkeypatch)
         actions.append(taken)
     assert actions[0] == actions[1]
     assert len(set(actions[0])) > 2  # the test sees the uniforms
-
-
-def test_a_trials_mean_entropy_is_numpys_mean_to_the_bit():
-    """The result's mean entropy skips np.mean's dispatch but not its arithmetic: equal to
-    ``float(np.mean(values))`` bit for bit at every length (pairwise sums past eight)."""
-    rng = np.random.default_rng(4)
-    for n in [*range(1, 200), 517, 4099]:
-        values = (rng.random(n) * rng.choice([1e-3, 1.0, 7.3])).tolist()
-        assert _mean(values) == float(np.mean(values)), n
-    assert _mean([]) == 0.0
