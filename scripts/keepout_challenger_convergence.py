@@ -3,9 +3,11 @@ one self-play policy (``--variant``, seed ``--seed``), each side challenged by t
 challenger at each of ``--grawolf-trials`` and by PPO at each of ``--deep-steps``, every
 challenger evaluated over ``--eval-trials`` trials. A challenger has converged when a
 longer training no longer moves the value it holds the policy to (an attacker's is the
-lowest, a defender's the highest). Same seeds as ``scripts/keepout_robustness.py``'s run
-``--seed``, so its sizes there reproduce that run's values; an empty ``--grawolf-trials`` or
-``--deep-steps`` skips that kind.
+lowest, a defender's the highest). Each kind trains once, to its largest size, and is
+evaluated at every size on the way (a GraWoLF run resumed from its checkpoint, a PPO
+checkpoint at a whole number of rollouts: both what a run of that length ends with). Same
+seeds as ``scripts/keepout_robustness.py``'s run ``--seed``, so its sizes there reproduce
+that run's values; an empty ``--grawolf-trials`` or ``--deep-steps`` skips that kind.
 
     PYTHONPATH=. python scripts/keepout_challenger_convergence.py --side attacker \\
         --grawolf-trials 2000 6000 --deep-steps 32768 98304
@@ -20,14 +22,14 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from keepout_robustness import SIDES, VARIANTS, grawolf_value  # noqa: E402
+from keepout_robustness import SIDES, VARIANTS, grawolf_values  # noqa: E402
 
 
 def positive_sizes(values: list[int], name: str) -> list[int]:
     if any(v < 1 for v in values):
         raise SystemExit(f"keepout_challenger_convergence: {name} must be at least 1, "
                          f"got {values}")
-    return sorted(values)
+    return sorted(set(values))
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -59,17 +61,19 @@ def main(argv: list[str] | None = None) -> None:
               f"({time.time() - start:.0f} s)", flush=True)
         for side in sides:
             policy = summary.policies[side].resolve()
-            for trials in grawolf_sizes:
-                value = grawolf_value(policy, side, trials, args.eval_trials,
-                                      1000 + args.seed, folder / f"grawolf-{side}-{trials}")
-                print(f"{side}: GraWoLF challenger {trials} trials: {value:+.4f} "
-                      f"({time.time() - start:.0f} s)", flush=True)
-            for steps in deep_sizes:
-                value = float(deep.keepout_challenger(
-                    str(policy), side, steps, args.eval_trials,
-                    1000 + args.seed).returns.mean())
-                print(f"{side}: PPO challenger {steps} decisions: {value:+.4f} "
-                      f"({time.time() - start:.0f} s)", flush=True)
+            if grawolf_sizes:
+                values = grawolf_values(policy, side, grawolf_sizes, args.eval_trials,
+                                        1000 + args.seed, folder / f"grawolf-{side}")
+                for trials, value in values.items():
+                    print(f"{side}: GraWoLF challenger {trials} trials: {value:+.4f} "
+                          f"({time.time() - start:.0f} s)", flush=True)
+            if deep_sizes:
+                verdicts = deep.keepout_challenger_checkpoints(
+                    str(policy), side, deep_sizes, args.eval_trials, 1000 + args.seed)
+                for steps, verdict in verdicts.items():
+                    print(f"{side}: PPO challenger {steps} decisions: "
+                          f"{verdict.returns.mean():+.4f} ({time.time() - start:.0f} s)",
+                          flush=True)
 
 
 if __name__ == "__main__":

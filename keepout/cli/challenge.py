@@ -35,7 +35,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                              "the game offers except deep (keepout: grawolf)")
     parser.add_argument("--deep-steps", type=numbers.count, default=None,
                         help="deep challenger's training steps (defaults: goofspiel 100000, "
-                             "grid soccer 200000, keepout 100000 decisions; README)")
+                             "grid soccer 200000, keepout 393216 decisions; README)")
     parser.add_argument("--deep-tries", type=numbers.count, default=1,
                         help="grid soccer: PPO seeds the deep challenger trains, keeping the "
                              "one that finds the lowest value (default 1; README)")

@@ -272,20 +272,53 @@ def keepout_challenger(policy: str, side: str, steps: int, eval_trials: int, see
     """PPO in the other side's seat of ``keepout/Attacker-v0`` / ``Defender-v0`` against
     the saved ``policy`` (frozen, playing ``side``), trained ``steps`` decisions, then
     ``eval_trials`` trials of its greedy policy (trial ``k`` seeded from ``[seed, k]``)."""
+    return keepout_challenger_checkpoints(policy, side, [steps], eval_trials, seed, config,
+                                          world_config, settings)[steps]
+
+
+def keepout_challenger_checkpoints(policy: str, side: str, steps: Sequence[int],
+                                   eval_trials: int, seed: int, config=None,
+                                   world_config=None, settings: PPOSettings = KEEPOUT
+                                   ) -> dict[int, KeepoutChallenge]:
+    """:func:`keepout_challenger` evaluated after each count in ``steps`` of one run
+    trained to the largest (for convergence: a checkpoint at a multiple of the rollout,
+    ``n_envs * n_steps`` decisions, is the model a run of that length ends with)."""
     from keepout.task.gym_env import KeepoutGymEnv
-    from keepout.task.rules import PAYOFFS, Outcome
     from keepout.task.trial import ATTACKER, DEFENDER
 
     if eval_trials < 1:
         raise ValueError(f"evaluation trials must be at least 1, got {eval_trials}")
+    if not steps or min(steps) < 1:
+        raise ValueError(f"deep challenger steps must be at least 1, got {list(steps)}")
     other = DEFENDER if side == ATTACKER else ATTACKER
 
     def make() -> KeepoutGymEnv:
         return KeepoutGymEnv(other, str(policy), config, world_config)
 
+    probe = make()
+    gamma = probe.config.discount ** probe.parallel.decision_dt
+    probe.close()
+    sizes = sorted(set(int(n) for n in steps))
+    verdicts: dict[int, KeepoutChallenge] = {}
+
+    def report(model) -> None:
+        due = [n for n in sizes if n not in verdicts and n <= model.num_timesteps]
+        if due:
+            verdict = _evaluate_keepout(model, make, eval_trials, seed)
+            verdicts.update(dict.fromkeys(due, verdict))
+
+    model = train_ppo(make, sizes[-1], seed, replace(settings, gamma=gamma),
+                      at_steps=sizes[:-1], report=report)
+    verdicts[sizes[-1]] = _evaluate_keepout(model, make, eval_trials, seed)
+    return {n: verdicts[n] for n in sizes}
+
+
+def _evaluate_keepout(model, make: Callable[[], object], eval_trials: int,
+                      seed: int) -> KeepoutChallenge:
+    """``eval_trials`` trials of ``model``'s greedy policy in a fresh ``make()``."""
+    from keepout.task.rules import PAYOFFS, Outcome
+
     env = make()
-    gamma = env.config.discount ** env.parallel.decision_dt
-    model = train_ppo(make, steps, seed, replace(settings, gamma=gamma))
     returns, scored = [], []
     seeds = np.random.SeedSequence([seed, 1]).generate_state(eval_trials, np.uint64)
     for k in range(eval_trials):

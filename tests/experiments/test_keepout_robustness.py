@@ -84,6 +84,12 @@ def test_a_file_of_other_sizes_is_refused_naming_the_difference(tmp_path):
     (["--runs", "3", "--first-run", "3"], "--runs (3) must be greater than --first-run (3)"),
     (["--runs", "0"], "--runs (0) must be greater than --first-run (0)"),
     (["--runs", "2", "--first-run", "-1"], "--first-run must be at least 0, got -1"),
+    (["--runs", "1", "--deep-steps", "64", "--deep-checkpoints", "32", "64"],
+     "--deep-checkpoints must lie between 1 and the full size 64 (exclusive), got [64]"),
+    (["--runs", "1", "--challenger-trials", "8", "--challenger-checkpoints", "0"],
+     "--challenger-checkpoints must lie between 1 and the full size 8 (exclusive), got [0]"),
+    (["--runs", "1", "--merge", "other.json"], "--merge is for --report-only"),
+    (["--runs", "1", "--plot", "figure.svg"], "--plot must name a .png file, got figure.svg"),
 ])
 def test_bad_options_are_one_line_errors_before_anything_is_written(tmp_path, options, says):
     path = tmp_path / "r.json"
@@ -133,3 +139,52 @@ def test_report_only_prints_the_complete_runs_worst_cases_and_who_found_them(tmp
 def test_report_only_needs_an_existing_file(tmp_path):
     with pytest.raises(SystemExit, match="does not exist"):
         robustness.main(["--report-only", "--out", str(tmp_path / "none.json")])
+
+
+def test_grawolf_checkpoints_are_the_values_of_shorter_challengers(tmp_path):
+    """One GraWoLF challenger trained to 6 trials and evaluated at 2 and 4 on the way (its
+    run resumed from each checkpoint) gives what challengers trained 2 and 4 trials give."""
+    from keepout.task.training import Run, TrainConfig
+
+    summary = Run(TrainConfig(trials=2, checkpoint_every=2), tmp_path / "self").train()
+    policy = summary.policies["attacker"].resolve()
+    on_the_way = robustness.grawolf_values(policy, "attacker", [6, 2, 4], 3, 9,
+                                           tmp_path / "one")
+    assert sorted(on_the_way) == [2, 4, 6]
+    for n in (2, 4):
+        alone = robustness.grawolf_value(policy, "attacker", n, 3, 9, tmp_path / f"n{n}")
+        assert on_the_way[n] == alone
+
+
+def test_report_only_merges_a_sweep_split_over_files(tmp_path, capsys):
+    """Runs split over two files (``--first-run``, ``--variants``) report as one; a file of
+    other sizes or a run that differs between them is refused in one line."""
+    sizes = {**dict.fromkeys(robustness.SIZES, 5), "deep_checkpoints": [2]}
+    first, second = tmp_path / "a.json", tmp_path / "b.json"
+    a, b = robustness.Results(first, sizes), robustness.Results(second, sizes)
+    rng = np.random.default_rng(4)
+    for run in range(2):
+        for name in robustness.VARIANTS:
+            values = _values(*rng.uniform(0, 1, 4))
+            for side in robustness.SIDES:
+                values[side]["at"] = {"grawolf": {"5": values[side]["grawolf"]},
+                                      "deep": {"2": 0.5, "5": values[side]["deep"]}}
+            (a if (run, name) < (1, "slow") else b).add(run, name, values, 1.0)
+    robustness.main(["--report-only", "--out", str(first)])
+    assert "only 1 complete run" in capsys.readouterr().out
+    figure = tmp_path / "convergence.png"
+    merged = robustness.main(["--report-only", "--out", str(first), "--merge", str(second),
+                              "--plot", str(figure)])
+    out = capsys.readouterr().out
+    assert merged.complete_runs() == [0, 1] and "2 runs (0, 1)" in out
+    assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "| defender | deep | 2 | 0.500 ± 0.000 |" in out  # the checkpoint rows
+    other = tmp_path / "c.json"
+    robustness.Results(other, dict.fromkeys(robustness.SIZES, 5)).add(
+        0, "wolf", _values(0, 0, 0, 0), 1.0)
+    with pytest.raises(SystemExit, match="other sizes than .* \\(deep_checkpoints\\)"):
+        robustness.main(["--report-only", "--out", str(first), "--merge", str(other)])
+    clash = tmp_path / "d.json"
+    robustness.Results(clash, sizes).add(0, "wolf", _values(0, 0, 0, 0), 1.0)
+    with pytest.raises(SystemExit, match="run 0, wolf differs between"):
+        robustness.main(["--report-only", "--out", str(first), "--merge", str(clash)])

@@ -288,3 +288,21 @@ def test_deep_gridsoccer_challenger_recovers_most_of_the_exact_exploitability():
                       gridsoccer_challenger(table, DEEP_STEPS["gridsoccer"], 0))
     assert won >= exact - 1e-9  # nothing beats the exact best response
     assert (50.0 - won) / (50.0 - exact) >= 0.85
+
+
+def test_keepout_deep_checkpoints_are_the_models_shorter_runs_end_with(tmp_path):
+    """A checkpoint at a whole number of rollouts (4 copies x 512 decisions) of one PPO run
+    is evaluated as a run of that length ends: the convergence sweep trains once and reads
+    every size on the way."""
+    from keepout.learning.deep import keepout_challenger, keepout_challenger_checkpoints
+    from keepout.task.training import Run, TrainConfig
+
+    summary = Run(TrainConfig(trials=2, checkpoint_every=2), tmp_path / "run").train()
+    policy = str(summary.policies["defender"])
+    both = keepout_challenger_checkpoints(policy, "defender", [4096, 2048], 3, 5)
+    assert sorted(both) == [2048, 4096]
+    short = keepout_challenger(policy, "defender", 2048, 3, 5)
+    np.testing.assert_array_equal(both[2048].returns, short.returns)
+    np.testing.assert_array_equal(both[2048].scored, short.scored)
+    with pytest.raises(ValueError, match="at least 1"):
+        keepout_challenger_checkpoints(policy, "defender", [0, 64], 3, 5)
