@@ -383,13 +383,14 @@ def plot(results: Results, path: Path | None) -> None:
 
     panels = []
     for side in SIDES:
-        for kind, unit in (("grawolf", "GraWoLF trials"), ("deep", "PPO decisions")):
+        for kind, unit, scale in (("grawolf", "GraWoLF trials (thousands)", 1e3),
+                                  ("deep", "PPO decisions (thousands)", 1e3)):
             lines = {}
             for name in VARIANTS:
                 sizes = sorted(int(n) for n in results.values[runs[0]][name][side]["at"][kind])
                 got = [sample([results.values[r][name][side]["at"][kind][str(n)]
                                for r in runs]) for n in sizes]
-                lines[LABEL[name]] = (sizes, [g.mean for g in got],
+                lines[LABEL[name]] = ([n / scale for n in sizes], [g.mean for g in got],
                                       [g.half_width for g in got])
             panels.append(Curves(f"frozen {side}, {kind} challenger", lines, unit,
                                  "attacker's discounted reward", bounds=(0.0, 1.0)))
