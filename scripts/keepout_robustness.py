@@ -383,14 +383,14 @@ def plot(results: Results, path: Path | None) -> None:
 
     panels = []
     for side in SIDES:
-        for kind, unit, scale in (("grawolf", "GraWoLF trials (thousands)", 1e3),
-                                  ("deep", "PPO decisions (thousands)", 1e3)):
+        for kind, unit in (("grawolf", "GraWoLF trials (thousands)"),
+                           ("deep", "PPO decisions (thousands)")):
             lines = {}
             for name in VARIANTS:
                 sizes = sorted(int(n) for n in results.values[runs[0]][name][side]["at"][kind])
                 got = [sample([results.values[r][name][side]["at"][kind][str(n)]
                                for r in runs]) for n in sizes]
-                lines[LABEL[name]] = ([n / scale for n in sizes], [g.mean for g in got],
+                lines[LABEL[name]] = ([n / 1000 for n in sizes], [g.mean for g in got],
                                       [g.half_width for g in got])
             panels.append(Curves(f"frozen {side}, {kind} challenger", lines, unit,
                                  "attacker's discounted reward", bounds=(0.0, 1.0)))
@@ -425,9 +425,10 @@ def checkpoints(results: Results, runs: list[int]) -> None:
                 tests = [stats.ttest_ind(by["wolf"], by[o], equal_var=False,
                                          alternative=better).pvalue for o in ("fast", "slow")]
                 flat = [v for name in VARIANTS for v in by[name]]
-                change = "" if previous is None else (
-                    lambda x: f"{x.mean:+.3f} ± {x.half_width:.3f}")(
-                        sample(np.subtract(flat, previous)))
+                change = ""
+                if previous is not None:
+                    moved = sample(np.subtract(flat, previous))
+                    change = f"{moved.mean:+.3f} ± {moved.half_width:.3f}"
                 print(f"| {side} | {kind} | {n} | " + " | ".join(cells) + " | "
                       + " | ".join(f"{t:.3f}" for t in tests) + f" | {change} |")
                 previous = flat

@@ -21,8 +21,8 @@ KINDS = ("grawolf", "exact", "deep")
 
 DEEP_STEPS = {"goofspiel": 100_000, "gridsoccer": 200_000, "keepout": 393_216}
 """Environment steps a deep challenger trains by default (README: the calibration; keepout's
-192 rollouts of 4 x 512 decisions, where a defender's value gains about 0.01-0.02 a
-doubling, against 0.05 from 32,768 to 98,304)."""
+192 rollouts of 4 x 512 decisions: an attacker's value no longer moves there, a defender's
+still gains about 0.03 a doubling, against 0.11 from 32,768 to 98,304)."""
 
 KEEPOUT_CHALLENGER_TRIALS = 12_000
 """Trials keepout's GraWoLF challenger trains by default: the thesis's 4,000 had not
