@@ -12,16 +12,26 @@ one-sided Welch tests of WoLF above Fast and above Slow.
 
     python scripts/goofspiel_robustness.py --small          # 4 runs, 10,000 training games
     python scripts/goofspiel_robustness.py --runs 30        # the thesis's size
+    python scripts/goofspiel_robustness.py --runs 30 --out fig63.json   # resumable
+
+With ``--out`` the values are written (atomically) after every run, and a killed sweep
+started again with the same command goes on from the first run the file lacks: every run
+is seeded by its number alone, so the resumed sweep ends with the same values.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
+import sys
 import time
+from collections import Counter
+from pathlib import Path
 
 import numpy as np
 from scipy import stats
 
+from keepout.atomic import write_json_atomic
 from keepout.experiments.stats import sample
 from keepout.learning.games.goofspiel import (
     CHALLENGER_GAMES,
@@ -35,6 +45,8 @@ from keepout.learning.policy import UniformPolicy
 from keepout.learning.validation import EXACT_CARDS, train_goofspiel_challenger
 
 VARIANTS = ("wolf", "fast", "slow")
+KINDS = ("thesis challenger", "full-strength challenger", "deep challenger",
+         "exact best response")
 
 
 def challenged(n: int, policy, coder, ch_coder, games: int, eval_games: int,
@@ -85,14 +97,26 @@ def main() -> None:
                              "as a learner's)")
     parser.add_argument("--small", action="store_true",
                         help="4 runs of 10,000 training games")
+    parser.add_argument("--out", type=Path,
+                        help="results file, written after every run; an existing one of the "
+                             "same settings is resumed")
     args = parser.parse_args()
     if args.small:
         args.runs, args.train_games = 4, 10_000
+    if args.runs < 1:
+        sys.exit(f"--runs must be at least 1, got {args.runs}")
     n = args.cards
-    values: dict[str, dict[str, list[float]]] = {}
-    finders: dict[str, list[str]] = {}
+    settings = {key: value for key, value in vars(args).items()
+                if key not in ("out", "small", "runs")}
+    values, done = resumed(args.out, settings)
+    if done > args.runs:
+        values = {kind: {name: v[:args.runs] for name, v in by.items()}
+                  for kind, by in values.items()}
+        done = args.runs
     start = time.time()
-    for run in range(args.runs):
+    if done:
+        print(f"resuming {args.out}: {done} runs done", flush=True)
+    for run in range(done, args.runs):
         for name in VARIANTS:
             coder = goofspiel_coder(n, seed=run)
             config = goofspiel_config(coder.table_size, Variant(name))
@@ -105,19 +129,38 @@ def main() -> None:
             for kind, v in found.items():
                 values.setdefault(kind, {}).setdefault(name, []).append(v)
                 print(f"run {run}, {name}, {kind}: {v:+.4f}", flush=True)
-            worst = min(found, key=found.get)
-            finders.setdefault(name, []).append(worst)
-            print(f"run {run}, {name}: worst case found by {worst}", flush=True)
+            print(f"run {run}, {name}: worst case found by {min(found, key=found.get)}",
+                  flush=True)
         if not args.skip_random:
             for kind, v in worst_cases(n, UniformPolicy(), run, args.thesis_games,
                                        args.full_games, args.eval_games,
                                        args.deep_steps).items():
                 values[kind].setdefault("random", []).append(v)
         print(f"run {run} done ({time.time() - start:.0f} s)", flush=True)
+        if args.out:
+            write_json_atomic(args.out, {"settings": settings, "runs": run + 1,
+                                         "values": values})
         if run >= 1:
             report(values, n, run + 1, args)
-            print("worst case found by (per run): " + "; ".join(
-                f"{name}: {', '.join(kinds)}" for name, kinds in finders.items()), flush=True)
+    if done >= args.runs >= 2:
+        report(values, n, args.runs, args)
+
+
+def resumed(path: Path | None, settings: dict) -> tuple[dict, int]:
+    """The values and count of runs of an earlier sweep to go on from."""
+    if path is None or not path.exists():
+        return {}, 0
+    try:
+        saved = json.loads(path.read_text())
+        saved_settings, runs = saved["settings"], int(saved["runs"])
+        values = saved["values"]
+    except (ValueError, KeyError, TypeError):
+        sys.exit(f"--out {path} is not a results file of this script")
+    if saved_settings != settings:
+        changed = sorted(k for k in settings.keys() | saved_settings.keys()
+                         if settings.get(k) != saved_settings.get(k))
+        sys.exit(f"--out {path} holds a sweep of other settings ({', '.join(changed)})")
+    return values, runs
 
 
 def report(values: dict[str, dict[str, list[float]]], n: int, runs: int, args) -> None:
@@ -128,7 +171,8 @@ def report(values: dict[str, dict[str, list[float]]], n: int, runs: int, args) -
     names = (*VARIANTS, *(() if args.skip_random else ("random",)))
     print("| challenger | " + " | ".join(names) + " | WoLF > Fast (p) | WoLF > Slow (p) |")
     print("|---" * (len(names) + 3) + "|")
-    for kind, by in values.items():
+    for kind in sorted(values, key=KINDS.index):
+        by = values[kind]
         cells = [str(sample(by[name])).replace(f" (n={runs} runs)", "") for name in names]
         tests = [stats.ttest_ind(by["wolf"], by[o], equal_var=False, alternative="greater")
                  for o in ("fast", "slow")]
@@ -138,6 +182,11 @@ def report(values: dict[str, dict[str, list[float]]], n: int, runs: int, args) -
             for kind, by in values.items()}
     print("most robust (highest mean worst case): "
           + "; ".join(f"{kind}: {name}" for kind, name in best.items()), flush=True)
+    for name in VARIANTS:
+        finders = Counter(min(values, key=lambda kind: values[kind][name][run])
+                          for run in range(runs))
+        print(f"{name}: worst case found by " + ", ".join(
+            f"{kind} {count}" for kind, count in finders.items()), flush=True)
 
 
 if __name__ == "__main__":
