@@ -171,23 +171,39 @@ def report(values: dict[str, dict[str, list[float]]], n: int, runs: int, args) -
     names = (*VARIANTS, *(() if args.skip_random else ("random",)))
     print("| challenger | " + " | ".join(names) + " | WoLF > Fast (p) | WoLF > Slow (p) |")
     print("|---" * (len(names) + 3) + "|")
-    for kind in sorted(values, key=KINDS.index):
+    kinds = sorted(values, key=KINDS.index)
+    for kind in kinds:
         by = values[kind]
         cells = [str(sample(by[name])).replace(f" (n={runs} runs)", "") for name in names]
         tests = [stats.ttest_ind(by["wolf"], by[o], equal_var=False, alternative="greater")
                  for o in ("fast", "slow")]
         print(f"| {kind} | " + " | ".join(cells) + " | "
-              + " | ".join(f"{t.pvalue:.3f}" for t in tests) + " |")
-    best = {kind: max(VARIANTS, key=lambda name: np.mean(by[name]))
-            for kind, by in values.items()}
-    print("most robust (highest mean worst case): "
-          + "; ".join(f"{kind}: {name}" for kind, name in best.items()), flush=True)
+              + " | ".join(p_value(t.pvalue) for t in tests) + " |")
+    print("most robust (highest mean worst case): " + "; ".join(
+        f"{kind}: {max(VARIANTS, key=lambda name: np.mean(values[kind][name]))}"
+        for kind in kinds), flush=True)
     for name in VARIANTS:
-        finders = Counter(min(values, key=lambda kind: values[kind][name][run])
+        finders = Counter(min(kinds, key=lambda kind: values[kind][name][run])
                           for run in range(runs))
         print(f"{name}: worst case found by " + ", ".join(
             f"{kind} {count}" for kind, count in finders.items()), flush=True)
+    if "exact best response" in values:
+        exact = np.concatenate([values["exact best response"][name] for name in VARIANTS])
+        print("share of the exact exploitability recovered, over the learned policies: "
+              + "; ".join(f"{kind} {shares(values[kind], exact)}" for kind in kinds
+                          if kind != "exact best response"), flush=True)
 
+
+def shares(by: dict[str, list[float]], exact: np.ndarray) -> str:
+    """A challenger's value over the exact best response's, mean with a 95% interval and
+    the lowest, over every learned policy (WoLF's, Fast's and Slow's of each run)."""
+    share = np.concatenate([by[name] for name in VARIANTS]) / exact
+    half = stats.t.ppf(0.975, len(share) - 1) * share.std(ddof=1) / np.sqrt(len(share))
+    return f"{share.mean():.1%} ± {half:.1%} (lowest {share.min():.1%})"
+
+
+def p_value(p: float) -> str:
+    return "< 0.001" if p < 0.001 else f"{p:.3f}"
 
 if __name__ == "__main__":
     main()
