@@ -43,7 +43,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--side", choices=SIDES,
                         help="keepout: the side POLICY plays; the challenger plays the other")
     parser.add_argument("--trials", type=numbers.count, default=None,
-                        help="challenger training trials (keepout, 12000), games (goofspiel) "
+                        help="challenger training trials (keepout, 48000), games (goofspiel) "
                              "or steps (grid soccer); defaults: the converged sizes (README)")
     parser.add_argument("--eval-trials", type=numbers.count, default=None,
                         help="evaluation trials, games or steps (1000, 1000, 100000)")

@@ -24,9 +24,10 @@ DEEP_STEPS = {"goofspiel": 100_000, "gridsoccer": 200_000, "keepout": 393_216}
 192 rollouts of 4 x 512 decisions: an attacker's value no longer moves there, a defender's
 still gains about 0.03 a doubling, against 0.11 from 32,768 to 98,304)."""
 
-KEEPOUT_CHALLENGER_TRIALS = 12_000
+KEEPOUT_CHALLENGER_TRIALS = 48_000
 """Trials keepout's GraWoLF challenger trains by default: the thesis's 4,000 had not
-converged, its value settling from about 12,000 on (README: the keepout challengers)."""
+converged; against attackers its value settles by 12,000, against defenders by 48,000
+(README: the keepout challengers)."""
 
 
 @dataclass(frozen=True)

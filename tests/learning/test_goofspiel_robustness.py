@@ -36,7 +36,7 @@ def test_a_resumed_sweep_ends_with_the_values_of_an_uninterrupted_one(tmp_path):
     for name in ("wolf", "fast", "slow"):
         assert len(exact[name]) == 2
         # the exact best response is the worst case: no learned challenger goes below it
-        assert all(e <= t + 1e-12 for e, t in zip(exact[name], thesis[name]))
+        assert all(e <= t + 1e-12 for e, t in zip(exact[name], thesis[name], strict=True))
     assert "worst case found by exact best response 2" in resumed.stdout
 
 
