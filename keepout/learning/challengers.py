@@ -26,8 +26,9 @@ still gains about 0.03 a doubling, against 0.11 from 32,768 to 98,304)."""
 
 KEEPOUT_CHALLENGER_TRIALS = 48_000
 """Trials keepout's GraWoLF challenger trains by default: the thesis's 4,000 had not
-converged; against attackers its value settles by 12,000, against defenders by 48,000
-(README: the keepout challengers)."""
+converged, and on single policies its value still jumped between 24,000 and 48,000 after a
+plateau (README: the keepout challengers); 48,000 is past the jumps measured, not a proof
+that none follows."""
 
 
 @dataclass(frozen=True)
