@@ -105,6 +105,13 @@ def main() -> None:
         args.runs, args.train_games = 4, 10_000
     if args.runs < 1:
         sys.exit(f"--runs must be at least 1, got {args.runs}")
+    for name, least in (("train_games", 1), ("thesis_games", 1), ("eval_games", 1),
+                        ("full_games", 0), ("deep_steps", 0), ("cards", 2)):
+        if getattr(args, name) < least:
+            sys.exit(f"--{name.replace('_', '-')} must be at least {least}, "
+                     f"got {getattr(args, name)}")
+    if args.out is not None and not args.out.parent.is_dir():
+        sys.exit(f"--out {args.out}: no folder {args.out.parent}")
     n = args.cards
     settings = {key: value for key, value in vars(args).items()
                 if key not in ("out", "small", "runs")}
@@ -198,12 +205,13 @@ def shares(by: dict[str, list[float]], exact: np.ndarray) -> str:
     """A challenger's value over the exact best response's, mean with a 95% interval and
     the lowest, over every learned policy (WoLF's, Fast's and Slow's of each run)."""
     share = np.concatenate([by[name] for name in VARIANTS]) / exact
-    half = stats.t.ppf(0.975, len(share) - 1) * share.std(ddof=1) / np.sqrt(len(share))
-    return f"{share.mean():.1%} ± {half:.1%} (lowest {share.min():.1%})"
+    summary = sample(share)
+    return f"{summary.mean:.1%} ± {summary.half_width:.1%} (lowest {share.min():.1%})"
 
 
 def p_value(p: float) -> str:
     return "< 0.001" if p < 0.001 else f"{p:.3f}"
+
 
 if __name__ == "__main__":
     main()
