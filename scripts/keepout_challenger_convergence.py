@@ -9,13 +9,24 @@ checkpoint at a whole number of rollouts: both what a run of that length ends wi
 seeds as ``scripts/keepout_robustness.py``'s run ``--seed``, so its sizes there reproduce
 that run's values; an empty ``--grawolf-trials`` or ``--deep-steps`` skips that kind.
 
+With ``--work-dir DIR`` the self-play run, each GraWoLF challenger and every value measured
+are kept there (``values.json``, written atomically after each value), so the same command
+started again resumes a killed run to the same values, and a later call with larger sizes
+trains the GraWoLF challengers on from where they stopped (PPO, which keeps no checkpoint,
+trains again from the start: the same seed gives the same model). A folder of other
+settings, or a size below what a kept challenger has trained and not measured, is refused
+in one line before anything is written.
+
     PYTHONPATH=. python scripts/keepout_challenger_convergence.py --side attacker \\
         --grawolf-trials 2000 6000 --deep-steps 32768 98304
+    PYTHONPATH=. python scripts/keepout_challenger_convergence.py --side defender \
+        --grawolf-trials 48000 96000 --deep-steps --work-dir wolf0   # then 192000 later
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 import tempfile
 import time
@@ -24,12 +35,70 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from keepout_robustness import SIDES, VARIANTS, grawolf_values  # noqa: E402
 
+from keepout.atomic import write_json_atomic  # noqa: E402
+
+KINDS = {"grawolf": "GraWoLF challenger {} trials", "deep": "PPO challenger {} decisions"}
+
 
 def positive_sizes(values: list[int], name: str) -> list[int]:
     if any(v < 1 for v in values):
         raise SystemExit(f"keepout_challenger_convergence: {name} must be at least 1, "
                          f"got {values}")
     return sorted(set(values))
+
+
+def trained_trials(folder: Path) -> int:
+    """How many trials the GraWoLF challenger kept in ``folder`` has trained (0: none)."""
+    state = folder / "checkpoint" / "state.json"
+    return int(json.loads(state.read_text())["trials_done"]) if state.is_file() else 0
+
+
+class WorkDir:
+    """The runs and values of one ``--work-dir``, checked before anything is written."""
+
+    def __init__(self, folder: Path, settings: dict, sides: tuple[str, ...],
+                 grawolf_sizes: list[int]) -> None:
+        self.folder, self.settings = folder, settings
+        self.settings_path, self.values_path = folder / "settings.json", folder / "values.json"
+        if folder.exists() and not folder.is_dir():
+            raise SystemExit(f"keepout_challenger_convergence: {folder} is a file, not a folder")
+        try:
+            stored = (json.loads(self.settings_path.read_text())
+                      if self.settings_path.is_file() else None)
+            self.values = (json.loads(self.values_path.read_text())
+                           if self.values_path.is_file() else {})
+        except ValueError as error:
+            raise SystemExit(f"keepout_challenger_convergence: {folder}: unreadable "
+                             f"({error})") from None
+        if stored is None and any(folder.iterdir() if folder.is_dir() else ()):
+            raise SystemExit(f"keepout_challenger_convergence: {folder} holds other files "
+                             f"and no settings.json; give an empty or new --work-dir")
+        if stored is not None and stored != settings:
+            raise SystemExit(f"keepout_challenger_convergence: {folder} was made with "
+                             f"{stored}, not {settings}; give those or a new --work-dir")
+        for side in sides:
+            done = trained_trials(folder / f"grawolf-{side}")
+            lost = [n for n in self.missing(side, "grawolf", grawolf_sizes) if n < done]
+            if lost:
+                raise SystemExit(f"keepout_challenger_convergence: the {side}'s GraWoLF "
+                                 f"challenger in {folder} has trained {done} trials and was "
+                                 f"not measured at {lost}; ask for {done} trials or more")
+
+    def missing(self, side: str, kind: str, sizes: list[int]) -> list[int]:
+        have = self.values.get(side, {}).get(kind, {})
+        return [n for n in sizes if str(n) not in have]
+
+    def value(self, side: str, kind: str, size: int) -> float:
+        return self.values[side][kind][str(size)]
+
+    def begin(self) -> None:
+        """Claim the folder for these settings (after every check has passed)."""
+        self.folder.mkdir(parents=True, exist_ok=True)
+        write_json_atomic(self.settings_path, self.settings)
+
+    def record(self, side: str, kind: str, size: int, value: float) -> None:
+        self.values.setdefault(side, {}).setdefault(kind, {})[str(size)] = float(value)
+        write_json_atomic(self.values_path, self.values)
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -41,39 +110,65 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--grawolf-trials", type=int, nargs="*", default=[2000, 6000])
     parser.add_argument("--deep-steps", type=int, nargs="*", default=[32768, 98304])
     parser.add_argument("--eval-trials", type=int, default=200)
+    parser.add_argument("--work-dir", type=Path, default=None,
+                        help="keep the runs and values here, to resume or extend them "
+                             "(default: a temporary folder, removed at the end)")
     args = parser.parse_args(argv)
     grawolf_sizes = positive_sizes(args.grawolf_trials, "--grawolf-trials")
     deep_sizes = positive_sizes(args.deep_steps, "--deep-steps")
     positive_sizes([args.train_trials, args.eval_trials], "--train-trials/--eval-trials")
+    sides = SIDES if args.side == "both" else (args.side,)
+    settings = {"variant": args.variant, "seed": args.seed, "train_trials": args.train_trials,
+                "eval_trials": args.eval_trials}
+    if args.work_dir is None:
+        with tempfile.TemporaryDirectory() as tmp:
+            measure(WorkDir(Path(tmp), settings, sides, grawolf_sizes), sides,
+                    grawolf_sizes, deep_sizes)
+    else:
+        measure(WorkDir(args.work_dir.resolve(), settings, sides, grawolf_sizes), sides,
+                grawolf_sizes, deep_sizes)
 
+
+def measure(work: WorkDir, sides: tuple[str, ...], grawolf_sizes: list[int],
+            deep_sizes: list[int]) -> None:
+    """Self-play, then each side's challengers at each size, each value printed in
+    ascending size (a value already in the work folder printed as kept)."""
     from keepout.learning import deep
     from keepout.task.training import Run, TrainConfig
 
     start = time.time()
-    sides = SIDES if args.side == "both" else (args.side,)
-    with tempfile.TemporaryDirectory() as tmp:
-        folder = Path(tmp)
-        summary = Run(TrainConfig(attacker=args.variant, defender=args.variant,
-                                  trials=args.train_trials, seed=args.seed,
-                                  checkpoint_every=args.train_trials),
-                      folder / "selfplay").train()
-        print(f"{args.variant} self-play {args.train_trials} trials, seed {args.seed} "
-              f"({time.time() - start:.0f} s)", flush=True)
-        for side in sides:
-            policy = summary.policies[side].resolve()
-            if grawolf_sizes:
-                values = grawolf_values(policy, side, grawolf_sizes, args.eval_trials,
-                                        1000 + args.seed, folder / f"grawolf-{side}")
-                for trials, value in values.items():
-                    print(f"{side}: GraWoLF challenger {trials} trials: {value:+.4f} "
-                          f"({time.time() - start:.0f} s)", flush=True)
-            if deep_sizes:
-                verdicts = deep.keepout_challenger_checkpoints(
-                    str(policy), side, deep_sizes, args.eval_trials, 1000 + args.seed)
-                for steps, verdict in verdicts.items():
-                    print(f"{side}: PPO challenger {steps} decisions: "
-                          f"{verdict.returns.mean():+.4f} ({time.time() - start:.0f} s)",
-                          flush=True)
+    work.begin()
+    variant, seed = work.settings["variant"], work.settings["seed"]
+    train_trials, eval_trials = work.settings["train_trials"], work.settings["eval_trials"]
+    selfplay = work.folder / "selfplay"
+    summary = Run(TrainConfig(attacker=variant, defender=variant, trials=train_trials,
+                              seed=seed, checkpoint_every=train_trials),
+                  selfplay, resume=(selfplay / "config.json").is_file()).train()
+    print(f"{variant} self-play {train_trials} trials, seed {seed} "
+          f"({time.time() - start:.0f} s)", flush=True)
+
+    def show(side: str, kind: str, size: int, fresh: bool) -> None:
+        when = f"{time.time() - start:.0f} s" if fresh else "kept"
+        print(f"{side}: {KINDS[kind].format(size)}: {work.value(side, kind, size):+.4f} "
+              f"({when})", flush=True)
+
+    for side in sides:
+        policy = summary.policies[side].resolve()
+        missing = work.missing(side, "grawolf", grawolf_sizes)
+        for trials in grawolf_sizes:
+            if trials in missing:  # one challenger, resumed at each size
+                value = grawolf_values(policy, side, [trials], eval_trials, 1000 + seed,
+                                       work.folder / f"grawolf-{side}")[trials]
+                work.record(side, "grawolf", trials, value)
+            show(side, "grawolf", trials, trials in missing)
+        missing = work.missing(side, "deep", deep_sizes)
+        if missing:
+            verdicts = deep.keepout_challenger_checkpoints(
+                str(policy), side, missing, eval_trials, 1000 + seed)
+            for steps, verdict in verdicts.items():
+                work.record(side, "deep", steps, float(verdict.returns.mean()))
+        for steps in deep_sizes:
+            show(side, "deep", steps, steps in missing)
 
 
 if __name__ == "__main__":

@@ -57,10 +57,17 @@ def grawolf_value(policy: Path, side: str, trials: int, eval_trials: int, seed: 
     return grawolf_values(policy, side, [trials], eval_trials, seed, folder)[trials]
 
 
+GRAWOLF_CHECKPOINT_EVERY = 4000
+"""A GraWoLF challenger's checkpoint interval (under a minute of training here): a killed
+challenger resumed from ``folder`` loses at most this many trials."""
+
+
 def grawolf_values(policy: Path, side: str, trials: Sequence[int], eval_trials: int,
                    seed: int, folder: Path) -> dict[int, float]:
     """:func:`grawolf_value` after each count in ``trials`` of one challenger's training
-    (resumed from its checkpoint at each count, which ends as an uninterrupted run)."""
+    (resumed from its checkpoint at each count, which ends as an uninterrupted run). A run
+    already in ``folder`` is resumed, so a killed or finished challenger trains on from its
+    last checkpoint; a count below what it has trained is refused by its :class:`Run`."""
     from keepout.task.evaluate import evaluate
     from keepout.task.players import make_player
     from keepout.task.training import Run, TrainConfig
@@ -70,10 +77,11 @@ def grawolf_values(policy: Path, side: str, trials: Sequence[int], eval_trials: 
     players = {side: str(policy), other: "challenger"}
     sizes = sorted(set(int(n) for n in trials))
     values = {}
+    existing = (folder / "config.json").is_file()
     for k, n in enumerate(sizes):
         train = TrainConfig(attacker=players["attacker"], defender=players["defender"],
-                            trials=n, seed=seed, checkpoint_every=sizes[-1])
-        with Run(train, folder, resume=k > 0) as run:
+                            trials=n, seed=seed, checkpoint_every=GRAWOLF_CHECKPOINT_EVERY)
+        with Run(train, folder, resume=existing or k > 0) as run:
             challenger = run.train().policies[other]
             config = run.config.keepout
             match = KeepoutMatch(config, run.config.world_config())
