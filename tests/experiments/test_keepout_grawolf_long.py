@@ -1,0 +1,66 @@
+"""scripts/keepout_grawolf_long.py: the convergence logs read back, a disagreement between
+logs or with the sweep refused, and the mean move over the policies measured at both."""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def _script():
+    sys.path.insert(0, str(REPO / "scripts"))
+    spec = importlib.util.spec_from_file_location(
+        "keepout_grawolf_long", REPO / "scripts" / "keepout_grawolf_long.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+long = _script()
+
+
+def _log(path: Path, variant: str, seed: int, lines: dict[tuple[str, int], float]) -> Path:
+    text = [f"{variant} self-play 2000 trials, seed {seed} (40 s)"]
+    text += [f"{side}: GraWoLF challenger {n} trials: {v:+.4f} (9 s)"
+             for (side, n), v in lines.items()]
+    text.append("attacker: PPO challenger 4096 decisions: +0.0100 (9 s)")  # not GraWoLF
+    path.write_text("\n".join(text) + "\n")
+    return path
+
+
+def test_logs_merge_by_policy_and_a_disagreement_is_refused(tmp_path):
+    a = _log(tmp_path / "a.log", "wolf", 0, {("attacker", 100): 0.3, ("defender", 100): 0.5})
+    b = _log(tmp_path / "b.log", "wolf", 0, {("attacker", 100): 0.3, ("attacker", 200): 0.2})
+    values = long.read_logs([a, b])
+    assert values == {("wolf", 0, "attacker"): {100: 0.3, 200: 0.2},
+                      ("wolf", 0, "defender"): {100: 0.5}}
+    c = _log(tmp_path / "c.log", "wolf", 0, {("attacker", 200): 0.25})
+    with pytest.raises(SystemExit, match="another log has"):
+        long.read_logs([a, b, c])
+    (tmp_path / "junk.log").write_text("not a log\n")
+    with pytest.raises(SystemExit, match="no self-play line"):
+        long.read_logs([tmp_path / "junk.log"])
+
+
+def test_the_mean_move_is_over_the_policies_measured_at_both_sizes(tmp_path, capsys):
+    logs = [_log(tmp_path / f"{v}.log", v, 0, {("defender", 100): base,
+                                                ("defender", 200): base + step})
+            for v, base, step in (("wolf", 0.4, 0.1), ("fast", 0.5, -0.02),
+                                  ("slow", 0.6, 0.04))]
+    logs.append(_log(tmp_path / "x.log", "wolf", 1, {("defender", 200): 0.9}))
+    long.moves(long.read_logs(logs), [100, 200])
+    row = [line for line in capsys.readouterr().out.splitlines() if "100 → 200" in line]
+    assert row == ["| defender | 100 → 200 | 3 | +0.040 ± 0.149 | 0.37 | +0.100 |"]
+
+
+def test_the_committed_logs_agree_with_the_committed_sweep(capsys):
+    long.main([])
+    out = capsys.readouterr().out
+    compared = int(out.split(" values the sweep measured too")[0].rsplit(" ", 1)[1])
+    assert compared >= 14
+    assert "Figure 6.8 with the GraWoLF challenger at 48,000 trials" in out
