@@ -3,25 +3,10 @@ and a run prints one value per challenger size, the same for the same seed."""
 
 from __future__ import annotations
 
-import importlib.util
-import sys
-from pathlib import Path
-
 import pytest
+from script_kit import load_script
 
-REPO = Path(__file__).resolve().parents[2]
-
-
-def _script():
-    sys.path.insert(0, str(REPO / "scripts"))
-    spec = importlib.util.spec_from_file_location(
-        "keepout_challenger_convergence", REPO / "scripts" / "keepout_challenger_convergence.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-convergence = _script()
+convergence = load_script("keepout_challenger_convergence")
 TINY = ["--side", "attacker", "--train-trials", "2", "--eval-trials", "2", "--deep-steps"]
 
 

@@ -3,25 +3,12 @@ logs or with the sweep refused, and the mean move over the policies measured at 
 
 from __future__ import annotations
 
-import importlib.util
-import sys
 from pathlib import Path
 
 import pytest
+from script_kit import load_script
 
-REPO = Path(__file__).resolve().parents[2]
-
-
-def _script():
-    sys.path.insert(0, str(REPO / "scripts"))
-    spec = importlib.util.spec_from_file_location(
-        "keepout_grawolf_long", REPO / "scripts" / "keepout_grawolf_long.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-long = _script()
+long = load_script("keepout_grawolf_long")
 
 
 def _log(path: Path, variant: str, seed: int, lines: dict[tuple[str, int], float]) -> Path:

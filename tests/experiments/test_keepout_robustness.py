@@ -5,7 +5,6 @@ them) from the file alone."""
 
 from __future__ import annotations
 
-import importlib.util
 import os
 import signal
 import subprocess
@@ -15,22 +14,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from script_kit import load_script
 
 REPO = Path(__file__).resolve().parents[2]
 TINY = ["--train-trials", "2", "--challenger-trials", "2", "--deep-steps", "64",
         "--eval-trials", "2"]
 
 
-def _script():
-    spec = importlib.util.spec_from_file_location("keepout_robustness",
-                                                  REPO / "scripts" / "keepout_robustness.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module
-    spec.loader.exec_module(module)
-    return module
-
-
-robustness = _script()
+robustness = load_script("keepout_robustness")
 
 
 def test_a_killed_sweep_resumes_with_the_values_of_an_uninterrupted_one(tmp_path):

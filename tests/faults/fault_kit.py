@@ -5,12 +5,12 @@ of a run folder with the uninterrupted reference."""
 from __future__ import annotations
 
 import errno
-import importlib.util
 import os
 import shutil
-import sys
 import tempfile
 from pathlib import Path
+
+from script_kit import load_script
 
 from keepout.task.training import Run, TrainConfig
 
@@ -62,12 +62,7 @@ def temporary_files(folder: Path) -> list[str]:
 
 def _campaign():
     """scripts/fault_campaign.py, which holds the comparison of two run folders."""
-    spec = importlib.util.spec_from_file_location("fault_campaign",
-                                                  REPO / "scripts" / "fault_campaign.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module  # dataclasses look their module up
-    spec.loader.exec_module(module)
-    return module
+    return load_script("fault_campaign")
 
 
 campaign = _campaign()
