@@ -19,7 +19,7 @@ in one line before anything is written.
 
     PYTHONPATH=. python scripts/keepout_challenger_convergence.py --side attacker \\
         --grawolf-trials 2000 6000 --deep-steps 32768 98304
-    PYTHONPATH=. python scripts/keepout_challenger_convergence.py --side defender \
+    PYTHONPATH=. python scripts/keepout_challenger_convergence.py --side defender \\
         --grawolf-trials 48000 96000 --deep-steps --work-dir wolf0   # then 192000 later
 """
 
@@ -42,47 +42,85 @@ KINDS = {"grawolf": "GraWoLF challenger {} trials", "deep": "PPO challenger {} d
 
 def positive_sizes(values: list[int], name: str) -> list[int]:
     if any(v < 1 for v in values):
-        raise SystemExit(f"keepout_challenger_convergence: {name} must be at least 1, "
-                         f"got {values}")
+        raise _refuse(f"{name} must be at least 1, got {values}")
     return sorted(set(values))
 
 
-def trained_trials(folder: Path) -> int:
-    """How many trials the GraWoLF challenger kept in ``folder`` has trained (0: none)."""
-    state = folder / "checkpoint" / "state.json"
-    return int(json.loads(state.read_text())["trials_done"]) if state.is_file() else 0
+def _refuse(message: str) -> SystemExit:
+    return SystemExit(f"keepout_challenger_convergence: {message}")
+
+
+def _read_values(path: Path) -> dict:
+    """``values.json``: side -> kind -> {size: value}, checked (a file of another shape is
+    refused rather than half-used)."""
+    if not path.is_file():
+        return {}
+    values = json.loads(path.read_text())
+    ok = isinstance(values, dict) and all(
+        side in SIDES and isinstance(by, dict) and all(
+            kind in KINDS and isinstance(at, dict) and all(
+                n.isdigit() and isinstance(v, float) for n, v in at.items())
+            for kind, at in by.items())
+        for side, by in values.items())
+    if not ok:
+        raise ValueError(f"{path.name} is not side -> kind -> {{size: value}}")
+    return values
 
 
 class WorkDir:
-    """The runs and values of one ``--work-dir``, checked before anything is written."""
+    """The runs and values of one ``--work-dir``, locked while in use and checked before
+    anything in it is written."""
 
     def __init__(self, folder: Path, settings: dict, sides: tuple[str, ...],
                  grawolf_sizes: list[int]) -> None:
+        from keepout.lock import LOCK_NAME, FolderLock
+        from keepout.task.training import TrainConfig
+
         self.folder, self.settings = folder, settings
         self.settings_path, self.values_path = folder / "settings.json", folder / "values.json"
         if folder.exists() and not folder.is_dir():
-            raise SystemExit(f"keepout_challenger_convergence: {folder} is a file, not a folder")
+            raise _refuse(f"{folder} is a file, not a folder")
+        try:
+            self.lock = FolderLock(folder)  # one command at a time: values.json is whole
+        except ValueError as error:
+            raise _refuse(str(error)) from None
         try:
             stored = (json.loads(self.settings_path.read_text())
                       if self.settings_path.is_file() else None)
-            self.values = (json.loads(self.values_path.read_text())
-                           if self.values_path.is_file() else {})
-        except ValueError as error:
-            raise SystemExit(f"keepout_challenger_convergence: {folder}: unreadable "
-                             f"({error})") from None
-        if stored is None and any(folder.iterdir() if folder.is_dir() else ()):
-            raise SystemExit(f"keepout_challenger_convergence: {folder} holds other files "
-                             f"and no settings.json; give an empty or new --work-dir")
-        if stored is not None and stored != settings:
-            raise SystemExit(f"keepout_challenger_convergence: {folder} was made with "
-                             f"{stored}, not {settings}; give those or a new --work-dir")
+            self.values = _read_values(self.values_path)
+            done, frozen = {}, {}
+            for side in sides:
+                run = folder / f"grawolf-{side}"
+                state = run / "checkpoint" / "state.json"
+                done[side] = (int(json.loads(state.read_text())["trials_done"])
+                              if state.is_file() else 0)
+                if (run / "config.json").is_file():
+                    config = TrainConfig.from_dict(json.loads((run / "config.json").read_text()))
+                    frozen[side] = getattr(config, side)
+        except (ValueError, KeyError, TypeError) as error:
+            self.lock.release()
+            raise _refuse(f"{folder}: unreadable ({type(error).__name__}: {error})") from None
+        problem = None
+        if stored is None and any(p.name != LOCK_NAME for p in folder.iterdir()):
+            problem = (f"{folder} holds other files and no settings.json; give an empty or "
+                       f"new --work-dir")
+        elif stored is not None and stored != settings:
+            problem = (f"{folder} was made with {stored}, not {settings}; give those or a "
+                       f"new --work-dir")
         for side in sides:
-            done = trained_trials(folder / f"grawolf-{side}")
-            lost = [n for n in self.missing(side, "grawolf", grawolf_sizes) if n < done]
-            if lost:
-                raise SystemExit(f"keepout_challenger_convergence: the {side}'s GraWoLF "
-                                 f"challenger in {folder} has trained {done} trials and was "
-                                 f"not measured at {lost}; ask for {done} trials or more")
+            policy = str((folder / "selfplay" / f"{side}.npz").resolve())
+            lost = [n for n in self.missing(side, "grawolf", grawolf_sizes) if n < done[side]]
+            if problem is None and side in frozen and frozen[side] != policy:
+                problem = (f"the {side}'s GraWoLF challenger in {folder} was trained against "
+                           f"{frozen[side]}, not {policy} (was the folder moved?); give a new "
+                           f"--work-dir")
+            if problem is None and lost:
+                problem = (f"the {side}'s GraWoLF challenger in {folder} has trained "
+                           f"{done[side]} trials and was not measured at {lost}; ask for "
+                           f"{done[side]} trials or more")
+        if problem is not None:
+            self.lock.release()
+            raise _refuse(problem)
 
     def missing(self, side: str, kind: str, sizes: list[int]) -> list[int]:
         have = self.values.get(side, {}).get(kind, {})
@@ -93,8 +131,10 @@ class WorkDir:
 
     def begin(self) -> None:
         """Claim the folder for these settings (after every check has passed)."""
-        self.folder.mkdir(parents=True, exist_ok=True)
         write_json_atomic(self.settings_path, self.settings)
+
+    def close(self) -> None:
+        self.lock.release()
 
     def record(self, side: str, kind: str, size: int, value: float) -> None:
         self.values.setdefault(side, {}).setdefault(kind, {})[str(size)] = float(value)
@@ -120,13 +160,13 @@ def main(argv: list[str] | None = None) -> None:
     sides = SIDES if args.side == "both" else (args.side,)
     settings = {"variant": args.variant, "seed": args.seed, "train_trials": args.train_trials,
                 "eval_trials": args.eval_trials}
-    if args.work_dir is None:
-        with tempfile.TemporaryDirectory() as tmp:
-            measure(WorkDir(Path(tmp), settings, sides, grawolf_sizes), sides,
-                    grawolf_sizes, deep_sizes)
-    else:
-        measure(WorkDir(args.work_dir.resolve(), settings, sides, grawolf_sizes), sides,
-                grawolf_sizes, deep_sizes)
+    with tempfile.TemporaryDirectory() as tmp:
+        work = WorkDir(Path(tmp) if args.work_dir is None else args.work_dir.resolve(),
+                       settings, sides, grawolf_sizes)
+        try:
+            measure(work, sides, grawolf_sizes, deep_sizes)
+        finally:
+            work.close()
 
 
 def measure(work: WorkDir, sides: tuple[str, ...], grawolf_sizes: list[int],
@@ -141,11 +181,12 @@ def measure(work: WorkDir, sides: tuple[str, ...], grawolf_sizes: list[int],
     variant, seed = work.settings["variant"], work.settings["seed"]
     train_trials, eval_trials = work.settings["train_trials"], work.settings["eval_trials"]
     selfplay = work.folder / "selfplay"
+    kept = (selfplay / "checkpoint" / "state.json").is_file()
     summary = Run(TrainConfig(attacker=variant, defender=variant, trials=train_trials,
                               seed=seed, checkpoint_every=train_trials),
                   selfplay, resume=(selfplay / "config.json").is_file()).train()
-    print(f"{variant} self-play {train_trials} trials, seed {seed} "
-          f"({time.time() - start:.0f} s)", flush=True)
+    print(f"{variant} self-play {train_trials} trials, seed {seed}, evaluation {eval_trials} "
+          f"trials ({'kept' if kept else f'{time.time() - start:.0f} s'})", flush=True)
 
     def show(side: str, kind: str, size: int, fresh: bool) -> None:
         when = f"{time.time() - start:.0f} s" if fresh else "kept"

@@ -27,7 +27,8 @@ from keepout_robustness import SIDES, VARIANTS, Results, merge  # noqa: E402
 from keepout.experiments.stats import sample  # noqa: E402
 
 RESULTS = Path(__file__).resolve().parents[1] / "docs" / "results" / "figure_6_8"
-HEADER = re.compile(r"^(\w+) self-play (\d+) trials, seed (\d+)", re.M)
+HEADER = re.compile(r"^(\w+) self-play (\d+) trials, seed (\d+)"
+                    r"(?:, evaluation (\d+) trials)?", re.M)
 VALUE = re.compile(r"^(attacker|defender): GraWoLF challenger (\d+) trials: ([+-]?[\d.]+)",
                    re.M)
 
@@ -35,23 +36,29 @@ Policy = tuple[str, int, str]
 """(variant, run, frozen side)."""
 
 
-def read_logs(paths: Sequence[Path]) -> dict[Policy, dict[int, float]]:
-    """Every GraWoLF value in the logs, by policy and size; a disagreement is refused."""
+def read_logs(paths: Sequence[Path], train_trials: int, eval_trials: int
+              ) -> dict[Policy, dict[int, float]]:
+    """Every GraWoLF value in the logs, by policy and size. A log of other self-play or
+    evaluation sizes than the sweep's (a log that does not print its evaluation size is
+    taken as the sweep's), or a disagreement between logs, is refused."""
     values: dict[Policy, dict[int, float]] = {}
-    train = None
     for path in paths:
         text = path.read_text()
-        header = HEADER.search(text)
-        if header is None:
+        headers = set(HEADER.findall(text))
+        if not headers:
             raise SystemExit(f"keepout_grawolf_long: {path} has no self-play line; is it a "
                              f"log of keepout_challenger_convergence.py?")
-        variant, trials, run = header[1], int(header[2]), int(header[3])
-        if train is not None and trials != train:
-            raise SystemExit(f"keepout_grawolf_long: {path} trained {trials} self-play "
-                             f"trials, the other logs {train}")
-        train = trials
+        if len(headers) > 1:
+            raise SystemExit(f"keepout_grawolf_long: {path} holds more than one self-play "
+                             f"run ({len(headers)}); give one log per run")
+        variant, trials, run, evaluation = headers.pop()
+        evaluation = int(evaluation or eval_trials)
+        if (int(trials), evaluation) != (train_trials, eval_trials):
+            raise SystemExit(f"keepout_grawolf_long: {path} has self-play {trials} trials "
+                             f"and evaluation {evaluation}, the sweep {train_trials} and "
+                             f"{eval_trials}")
         for side, size, value in VALUE.findall(text):
-            at = values.setdefault((variant, run, side), {})
+            at = values.setdefault((variant, int(run), side), {})
             if int(size) in at and at[int(size)] != float(value):
                 raise SystemExit(f"keepout_grawolf_long: {path}: {variant} run {run} "
                                  f"{side} at {size} trials is {value}, another log has "
@@ -171,8 +178,8 @@ def main(argv: Sequence[str] | None = None) -> None:
             raise SystemExit(f"keepout_grawolf_long: {path} does not exist")
     if not args.logs or not args.sweep:
         raise SystemExit("keepout_grawolf_long: give at least one log and one sweep file")
-    values = read_logs(args.logs)
     sweep = merge(Results.load(args.sweep[0]), args.sweep[1:])
+    values = read_logs(args.logs, sweep.sizes["train_trials"], sweep.sizes["eval_trials"])
     compared = check_against(values, sweep)
     print(f"{len(args.logs)} logs, {len(values)} (policy, side) pairs; {compared} values the "
           f"sweep measured too agree with it to the printed digit")

@@ -45,8 +45,8 @@ def test_a_work_dir_resumes_and_extends_to_the_values_of_one_uninterrupted_run(
     first = _values(capsys.readouterr().out)
     convergence.main([*TINY, "--grawolf-trials", "2", "3", "5", *work])
     out = capsys.readouterr().out
-    assert out.count("(kept)") == 2
-    assert "attacker: GraWoLF challenger 5 trials" in out and "5 trials: " in out
+    assert out.count("(kept)") == 3  # the self-play run and the values at 2 and 3
+    assert "attacker: GraWoLF challenger 5 trials" in out
     assert '"trials_done": 5' in (tmp_path / "work" / "grawolf-attacker" / "checkpoint"
                                   / "state.json").read_text()
     extended = _values(out)
@@ -71,3 +71,37 @@ def test_a_work_dir_of_other_settings_or_a_size_already_passed_is_refused(tmp_pa
         convergence.main([*TINY, "--work-dir", str(tmp_path / "other")])
     assert "self-play" not in capsys.readouterr().out
     assert {p: p.read_bytes() for p in work.rglob("*") if p.is_file()} == kept
+
+
+def test_a_moved_busy_or_malformed_work_dir_is_refused_in_one_line(tmp_path, capsys):
+    import json
+    import shutil
+
+    from keepout.lock import FolderLock
+
+    work = tmp_path / "work"
+    convergence.main([*TINY, "--grawolf-trials", "2", "--work-dir", str(work)])
+    capsys.readouterr()
+    with FolderLock(work), pytest.raises(SystemExit, match="in use by another"):
+        convergence.main([*TINY, "--grawolf-trials", "2", "--work-dir", str(work)])
+    moved = tmp_path / "moved"
+    shutil.move(work, moved)
+    with pytest.raises(SystemExit, match="was the folder moved"):
+        convergence.main([*TINY, "--grawolf-trials", "2", "3", "--work-dir", str(moved)])
+    (moved / "values.json").write_text(json.dumps({"attacker": {"grawolf": {"2": "high"}}}))
+    with pytest.raises(SystemExit, match="unreadable.*not side -> kind"):
+        convergence.main([*TINY, "--grawolf-trials", "2", "--work-dir", str(moved)])
+    assert "self-play" not in capsys.readouterr().out
+
+
+def test_kept_ppo_values_are_reprinted_not_retrained(tmp_path, capsys):
+    pytest.importorskip("torch")
+    work = ["--work-dir", str(tmp_path / "work")]
+    tiny = [*TINY[:-1], "--grawolf-trials", "--deep-steps", "64"]
+    convergence.main([*tiny, *work])
+    first = _values(capsys.readouterr().out)
+    convergence.main([*tiny, *work])
+    out = capsys.readouterr().out
+    assert "attacker: PPO challenger 64 decisions: " in out
+    assert out.count("(kept)") == 2  # the self-play run and the PPO value
+    assert _values(out) == first
