@@ -101,10 +101,13 @@ def by_size(values: dict[Policy, dict[int, float]]) -> None:
 
 def moves(values: dict[Policy, dict[int, float]], ladder: list[int]) -> None:
     print("\nthe value's mean move from the previous size, 95% interval over the policies "
-          "measured at both, two-sided p of no move, and the largest single move toward a "
-          "stronger challenger (an attacker's value down, a defender's up):")
-    print("| frozen side | from → to | policies | mean move | p | largest gain |")
-    print("|---|---|---|---|---|---|")
+          "measured at both, two-sided p of no move, the largest single move toward a "
+          "stronger challenger (an attacker's value down, a defender's up) and the largest "
+          "either way (a 200-trial evaluation's standard error is at most 0.5 / sqrt(200) = "
+          "0.035):")
+    print("| frozen side | from → to | policies | mean move | p | largest gain | largest "
+          "move either way |")
+    print("|---|---|---|---|---|---|---|")
     for side in SIDES:
         for a, b in zip(ladder, ladder[1:], strict=False):
             d = [at[b] - at[a] for (_, _, s), at in values.items()
@@ -117,7 +120,7 @@ def moves(values: dict[Policy, dict[int, float]], ladder: list[int]) -> None:
                 spread, p = f" ± {x.half_width:.3f}", f"{stats.ttest_1samp(d, 0).pvalue:.2f}"
             gain = max(stronger(side, m) for m in d)
             print(f"| {side} | {a:,} → {b:,} | {len(d)} | {x.mean:+.3f}{spread} | {p} | "
-                  f"{gain:+.3f} |")
+                  f"{gain:+.3f} | {max(map(abs, d)):.3f} |")
 
 
 def figure(values: dict[Policy, dict[int, float]], sweep: Results, trials: int) -> None:

@@ -48,13 +48,14 @@ def test_the_mean_move_is_over_the_policies_measured_at_both_sizes(tmp_path, cap
                                                 ("attacker", 100): 0.3,
                                                 ("attacker", 200): 0.3 - step})
             for v, base, step in (("wolf", 0.4, 0.1), ("fast", 0.5, -0.02),
-                                  ("slow", 0.6, 0.04))]
+                                  ("slow", 0.6, -0.15))]
     logs.append(_log(tmp_path / "x.log", "wolf", 1, {("defender", 200): 0.9}))
     long.moves(long.read_logs(logs, 2000, 200), [100, 200])
     rows = [line for line in capsys.readouterr().out.splitlines() if "100 → 200" in line]
-    # an attacker's value falling is a stronger challenger: the largest gain is +0.100 too
-    assert rows == ["| attacker | 100 → 200 | 3 | -0.040 ± 0.149 | 0.37 | +0.100 |",
-                    "| defender | 100 → 200 | 3 | +0.040 ± 0.149 | 0.37 | +0.100 |"]
+    # an attacker's value falling is a stronger challenger: its largest gain is +0.100 too,
+    # while the largest move either way is Slow's 0.15 (toward a weaker challenger)
+    assert rows == ["| attacker | 100 → 200 | 3 | +0.023 ± 0.311 | 0.78 | +0.100 | 0.150 |",
+                    "| defender | 100 → 200 | 3 | -0.023 ± 0.311 | 0.78 | +0.100 | 0.150 |"]
 
 
 def test_a_log_that_disagrees_with_the_sweep_is_refused():
