@@ -26,9 +26,9 @@ still gains about 0.03 a doubling, against 0.11 from 32,768 to 98,304)."""
 
 KEEPOUT_CHALLENGER_TRIALS = 48_000
 """Trials keepout's GraWoLF challenger trains by default: the thesis's 4,000 had not
-converged, and on single policies its value still jumped between 24,000 and 48,000 after a
-plateau (README: the keepout challengers); 48,000 is past the jumps measured, not a proof
-that none follows."""
+converged, single policies still jumped between 24,000 and 48,000, and from 48,000 to
+96,000 no policy's value moved by more than a 200-trial evaluation resolves (README: the
+keepout challengers). Converged is not the worst case: PPO finds lower values."""
 
 
 @dataclass(frozen=True)
